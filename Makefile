@@ -1,0 +1,34 @@
+# sphkit front door. `make run` and `make test` install what is missing, configure, build, and
+# then run the default scene or the whole test suite.
+PRESET ?= release
+BUILD_DIR := build/$(PRESET)
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+SPHKIT := $(BUILD_DIR)/apps/cli/sphkit
+
+.PHONY: all deps configure build run test test-unit bench clean format
+
+all: build
+
+deps:
+	@scripts/install-deps.sh
+
+configure: deps
+	@cmake --preset $(PRESET) >/dev/null
+
+build: configure
+	@cmake --build --preset $(PRESET) -j $(JOBS)
+
+run: build
+	$(SPHKIT) run
+
+test: build
+	@scripts/run-tests.sh $(BUILD_DIR)
+
+test-unit: build
+	cd $(BUILD_DIR) && ctest -L unit --output-on-failure -j $(JOBS)
+
+clean:
+	rm -rf build
+
+format:
+	clang-format -i $$(git ls-files '*.cpp' '*.hpp')

@@ -1,0 +1,121 @@
+#pragma once
+// Uniform-grid neighbour search (seed "Grid-based Spatial Partitioning").
+//
+// Cell size h, cell index c = floor(r / h) (seed eq. 9). The grid is rebuilt from scratch by a
+// counting sort: cell key per particle -> counts -> prefix sum (cellStart) -> scatter
+// (cellEntries); there are no per-cell containers. Within a cell, particles are listed in
+// increasing index order, so every query visits neighbours in a fixed order.
+//
+// The grid covers the bounding box of the particles, so nothing is ever dropped. When that box
+// would need too many cells (a particle flung far away), the covered range is shrunk around the
+// median and outlying particles are clamped into the border cells. Clamping is monotone and
+// moves a coordinate by no more than it moves its neighbour, so two particles closer than h
+// still lie in adjacent (clamped) cells: the result stays exact, only slower for the outliers.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "sph/math/vec.hpp"
+#include "sph/neighbors/neighbor_info.hpp"
+
+namespace sph {
+
+template <int D>
+  requires SupportedDim<D>
+class UniformGrid {
+ public:
+  /// Offsets of the 3^D cells around (and including) a cell.
+  static constexpr int kNeighborCells = D == 2 ? 9 : 27;
+
+  /// Sorts `positions` into cells of size h. h must be > 0 and positions finite.
+  void build(std::span<const Vec<D>> positions, Real h);
+
+  Real cellSize() const { return h_; }
+  std::size_t particleCount() const { return cellOf_.size(); }
+  std::size_t cellCount() const { return cellStart_.empty() ? 0 : cellStart_.size() - 1; }
+  IVec<D> gridMin() const { return min_; }
+  IVec<D> gridDims() const { return dims_; }
+
+  /// Integer cell coordinate floor(x / h), clamped into the covered range.
+  IVec<D> cellCoord(const Vec<D>& x) const;
+  /// Linear key of a (clamped) cell coordinate.
+  std::uint32_t cellKey(const IVec<D>& c) const;
+
+  /// Particle indices sorted by cell (a permutation of [0, n)).
+  std::span<const std::uint32_t> sortedIndices() const { return entries_; }
+  /// [cellStart[k], cellStart[k+1]) indexes sortedIndices() for cell k.
+  std::span<const std::uint32_t> cellStart() const { return cellStart_; }
+  /// Cell key of each particle (by particle index).
+  std::span<const std::uint32_t> cellOfParticle() const { return cellOf_; }
+
+  /// Calls f(NeighborInfo) for every particle j with |x - x_j| < h, including x itself when x
+  /// is a particle position. `positions` must be the array the grid was built from.
+  template <class F>
+  void forEachNeighbor(const Vec<D>& x, std::span<const Vec<D>> positions, F&& f) const {
+    const IVec<D> c = cellCoord(x);
+    const Real h2 = h_ * h_;
+    for (const IVec<D>& off : offsets()) {
+      IVec<D> nc = c + off;
+      bool inside = true;
+      for (int k = 0; k < D; ++k) inside = inside && nc[k] >= 0 && nc[k] < dims_[k];
+      if (!inside) continue;
+      const std::uint32_t key = linearKey(nc);
+      const std::uint32_t end = cellStart_[key + 1];
+      for (std::uint32_t s = cellStart_[key]; s < end; ++s) {
+        const std::uint32_t j = entries_[s];
+        const Vec<D> r = x - positions[j];
+        const Real d2 = dot<D>(r, r);
+        if (d2 < h2) f(NeighborInfo<D>{static_cast<int>(j), std::sqrt(d2), d2, r});
+      }
+    }
+  }
+
+  /// Upper bound on cells the grid may allocate for n particles.
+  static std::size_t maxCells(std::size_t n);
+
+  std::size_t memoryBytes() const {
+    return (cellStart_.capacity() + entries_.capacity() + cellOf_.capacity()) * sizeof(std::uint32_t);
+  }
+
+ private:
+  static const std::array<IVec<D>, kNeighborCells>& offsets();
+  std::uint32_t linearKey(const IVec<D>& c) const {
+    // c is relative to min_ here (0 <= c < dims_)
+    std::uint32_t key = static_cast<std::uint32_t>(c[D - 1]);
+    for (int k = D - 2; k >= 0; --k) key = key * static_cast<std::uint32_t>(dims_[k]) + static_cast<std::uint32_t>(c[k]);
+    return key;
+  }
+
+  Real h_ = 0;
+  double invH_ = 0;
+  IVec<D> min_{0};   // absolute cell coordinate of the first covered cell
+  IVec<D> dims_{0};  // covered cells per axis
+  std::vector<std::uint32_t> cellStart_;
+  std::vector<std::uint32_t> entries_;
+  std::vector<std::uint32_t> cellOf_;
+};
+
+/// Oracle for tests: every j with |x - x_j| < h, by checking all particles.
+template <int D>
+std::vector<NeighborInfo<D>> bruteForceNeighbors(const Vec<D>& x, std::span<const Vec<D>> positions, Real h);
+
+/// Compact (CSR) neighbour lists: neighbours of i are entries[offsets[i] .. offsets[i+1]).
+template <int D>
+struct NeighborList {
+  std::vector<std::uint32_t> offsets;
+  std::vector<NeighborInfo<D>> entries;
+
+  void build(const UniformGrid<D>& grid, std::span<const Vec<D>> positions);
+  std::span<const NeighborInfo<D>> of(std::size_t i) const {
+    return {entries.data() + offsets[i], entries.data() + offsets[i + 1]};
+  }
+};
+
+extern template class UniformGrid<2>;
+extern template class UniformGrid<3>;
+extern template struct NeighborList<2>;
+extern template struct NeighborList<3>;
+
+}  // namespace sph

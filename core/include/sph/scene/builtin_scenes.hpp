@@ -1,0 +1,26 @@
+#pragma once
+// Scenes built in code: the default the `sphkit` command runs without a scene file, and small
+// setups for tests and benchmarks.
+#include <memory>
+
+#include "sph/solvers/wcsph/wcsph_solver.hpp"
+
+namespace sph {
+
+/// 2D dam break in the geometry of Martin & Moyce (1952), n^2 = 2: a water column of width a and
+/// height 2a at the left wall of a tank 6a long and 4a high.
+struct DamBreak2DOptions {
+  Real columnWidth = Real(0.05715);  ///< a, m (Martin & Moyce's experiment)
+  int particlesAcross = 40;          ///< spacing = a / particlesAcross
+  Real tankLength = 6;               ///< in units of a
+  Real tankHeight = 4;               ///< in units of a
+};
+
+std::unique_ptr<WcsphSolver<2>> makeDamBreak2D(const DamBreak2DOptions& options = {});
+
+/// A resting column of water of width w and height H (and depth w in 3D) filling the bottom
+/// of a box of the same width; used to check hydrostatics.
+template <int D>
+std::unique_ptr<WcsphSolver<D>> makeHydrostaticColumn(Real width, Real height, Real spacing);
+
+}  // namespace sph

@@ -1,0 +1,127 @@
+#pragma once
+// Weakly compressible SPH (Monaghan 1994, "Simulating free surface flows with SPH"; Becker &
+// Teschner 2007, "Weakly compressible SPH for free surface flows"), in the seed's stage order:
+//
+//   resetAcceleration -> gridSearch -> densityAndPressure -> viscosityAcceleration
+//   -> pressureAcceleration -> moveStep -> checkBoundary
+//
+// Every stage is one parallel loop that writes only particle i, so results are bitwise the
+// same for any number of threads.
+#include <string>
+#include <vector>
+
+#include "sph/boundary/box_boundary.hpp"
+#include "sph/kernels/cubic_spline.hpp"
+#include "sph/neighbors/uniform_grid.hpp"
+#include "sph/solvers/solver.hpp"
+
+namespace sph {
+
+enum class EquationOfState {
+  Linear,  ///< P = k (rho - rho0)                      (seed eq. 4)
+  Tait,    ///< P = B ((rho/rho0)^gamma - 1), B = rho0 k / gamma   (Monaghan 1994; Becker & Teschner 2007)
+};
+
+/// Parameters of the WCSPH solver. In both equations of state the stiffness k = c0^2 is the
+/// slope dP/drho at rest density, so c0 = sqrt(k) is the numerical speed of sound.
+template <int D>
+struct WcsphParams {
+  Real restDensity = 1000;     ///< rho0, kg/m^3
+  Real supportRadius = 0;      ///< h, m: kernel support and grid cell size (usually 2 x spacing)
+  Real particleSpacing = 0;    ///< dx, m, for the wall model; 0: (mean mass / rho0)^(1/D)
+  EquationOfState equationOfState = EquationOfState::Linear;
+  Real stiffness = 0;          ///< k, m^2/s^2 (= c0^2). 0: chosen at initialize() so that
+                               ///< c0 = 10 sqrt(2 |g| H), H the fluid's height (Mach ~0.1, ~1 % compression)
+  Real taitExponent = 7;       ///< gamma, for the Tait equation
+  bool clampNegativePressure = true;  ///< P = max(P, 0): no tension at free surfaces
+  Real viscosity = 1e-6;       ///< nu, m^2/s, kinematic viscosity (water: 1e-6)
+  Real alpha = 0.02;           ///< Monaghan artificial viscosity, linear coefficient (seed eq. 11)
+  Real beta = 0;               ///< Monaghan artificial viscosity, quadratic coefficient
+  Real epsilon = 0.01;         ///< eps in mu_ij's denominator |r|^2 + eps h^2
+  Vec<D> gravity = defaultGravity();  ///< m/s^2
+  Real cflFactor = 0.4;        ///< lambda in dt = lambda h / (c0 + max|v|)
+  Real fixedTimeStep = 0;      ///< s; > 0 replaces the adaptive step
+  Real maxTimeStep = 0.005;    ///< s; the adaptive step never exceeds it
+  int reorderInterval = 16;    ///< steps between sorts of the particles by cell (0: never)
+  bool checkFinite = true;     ///< blow-up guard: stop with DivergenceError on NaN/infinity
+
+  static Vec<D> defaultGravity() {
+    Vec<D> g(0);
+    g[D - 1] = Real(-9.81);
+    return g;
+  }
+
+  /// Every problem with these values, one line each, naming the field.
+  std::vector<std::string> validate() const;
+};
+
+template <int D>
+  requires SupportedDim<D>
+class WcsphSolver final : public Solver<D> {
+ public:
+  using Params = WcsphParams<D>;
+
+  WcsphSolver(const Params& params, const BoxBoundaryParams<D>& box);
+
+  std::string_view name() const override { return "wcsph"; }
+  void initialize() override;
+  StepInfo step(Real dtCap = std::numeric_limits<Real>::infinity()) override;
+
+  ParticleSet<D>& particles() override { return particles_; }
+  const ParticleSet<D>& particles() const override { return particles_; }
+  const BoxBoundary<D>& boundary() const override { return boundary_; }
+  double time() const override { return time_; }
+  std::uint64_t stepCount() const override { return steps_; }
+  const StageTimer& timings() const override { return timer_; }
+  Real restDensity() const override { return params_.restDensity; }
+
+  const Params& params() const { return params_; }
+  /// Changes parameters between steps (the viewer edits them live); re-validated on next step.
+  void setParams(const Params& p);
+  const CubicSplineKernel<D>& kernel() const { return kernel_; }
+  const UniformGrid<D>& grid() const { return grid_; }
+  /// c0 = sqrt(k), m/s (valid after initialize()).
+  Real soundSpeed() const { return soundSpeed_; }
+  /// The stiffness in use (resolves the automatic choice; valid after initialize()).
+  Real stiffness() const { return stiffness_; }
+  /// The adaptive time step the current state allows, s.
+  Real stableTimeStep() const;
+  /// For checkpoints: restores the clock.
+  void setClock(double time, std::uint64_t steps) { time_ = time, steps_ = steps; }
+
+  // The stages, in order. Public so tests and tools can run them one at a time.
+  void resetAcceleration();
+  void gridSearch();
+  void densityAndPressure();
+  void viscosityAcceleration();
+  void pressureAcceleration();
+  Real moveStep(Real dtCap);  ///< returns the dt taken
+  void checkBoundary();
+
+  Real lastMaxCompression() const { return lastMaxCompression_; }
+
+ private:
+  void checkFinite(std::size_t stage, const char* field, const std::vector<Real>* s,
+                   const std::vector<Vec<D>>* v) const;
+  Real pressureOf(Real rho) const;
+
+  Params params_;
+  BoxBoundary<D> boundary_;
+  ParticleSet<D> particles_;
+  CubicSplineKernel<D> kernel_;
+  UniformGrid<D> grid_;
+  StageTimer timer_;
+  std::vector<Real> pOverRho2_;  // P_i / rho_i^2, filled by densityAndPressure
+  bool initialized_ = false;
+  Real stiffness_ = 0, soundSpeed_ = 0;
+  Real lastMaxCompression_ = 0;
+  double time_ = 0;
+  std::uint64_t steps_ = 0;
+};
+
+extern template class WcsphSolver<2>;
+extern template class WcsphSolver<3>;
+extern template struct WcsphParams<2>;
+extern template struct WcsphParams<3>;
+
+}  // namespace sph

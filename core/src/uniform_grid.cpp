@@ -1,0 +1,160 @@
+#include "sph/neighbors/uniform_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "sph/parallel/parallel_for.hpp"
+
+namespace sph {
+
+namespace {
+
+// floor(x * invH) as a double, with NaN mapped to 0 (the caller checks finiteness; this only
+// keeps the integer conversion defined).
+double cellOf(Real x, double invH) {
+  const double c = std::floor(static_cast<double>(x) * invH);
+  return std::isnan(c) ? 0.0 : c;
+}
+
+}  // namespace
+
+template <int D>
+  requires SupportedDim<D>
+const std::array<IVec<D>, UniformGrid<D>::kNeighborCells>& UniformGrid<D>::offsets() {
+  static const std::array<IVec<D>, kNeighborCells> table = [] {
+    std::array<IVec<D>, kNeighborCells> t{};
+    for (int n = 0; n < kNeighborCells; ++n) {
+      int rest = n;
+      for (int k = 0; k < D; ++k) {
+        t[n][k] = rest % 3 - 1;
+        rest /= 3;
+      }
+    }
+    return t;
+  }();
+  return table;
+}
+
+template <int D>
+  requires SupportedDim<D>
+std::size_t UniformGrid<D>::maxCells(std::size_t n) {
+  return std::max<std::size_t>(std::size_t{1} << 21, 8 * n);
+}
+
+template <int D>
+  requires SupportedDim<D>
+IVec<D> UniformGrid<D>::cellCoord(const Vec<D>& x) const {
+  IVec<D> c;
+  for (int k = 0; k < D; ++k) {
+    const double rel = cellOf(x[k], invH_) - static_cast<double>(min_[k]);
+    c[k] = static_cast<int>(std::clamp(rel, 0.0, static_cast<double>(dims_[k] - 1)));
+  }
+  return c;
+}
+
+template <int D>
+  requires SupportedDim<D>
+std::uint32_t UniformGrid<D>::cellKey(const IVec<D>& c) const {
+  return linearKey(c);
+}
+
+template <int D>
+  requires SupportedDim<D>
+void UniformGrid<D>::build(std::span<const Vec<D>> positions, Real h) {
+  if (!(h > 0)) throw std::invalid_argument("UniformGrid::build: cell size h must be > 0");
+  const std::size_t n = positions.size();
+  if (n > std::numeric_limits<std::uint32_t>::max() / 2)
+    throw std::length_error("UniformGrid::build: too many particles");
+  h_ = h;
+  invH_ = 1.0 / static_cast<double>(h);
+
+  // Covered range: the bounding box of all cells in use.
+  std::array<double, D> lo, hi;
+  lo.fill(0.0);
+  hi.fill(0.0);
+  for (int k = 0; k < D; ++k) {
+    lo[k] = -parallelMax<double>(n, -std::numeric_limits<double>::infinity(),
+                                 [&](std::size_t i) { return -cellOf(positions[i][k], invH_); });
+    hi[k] = parallelMax<double>(n, -std::numeric_limits<double>::infinity(),
+                                [&](std::size_t i) { return cellOf(positions[i][k], invH_); });
+    if (n == 0) lo[k] = hi[k] = 0.0;
+  }
+  // Shrink the widest axes around their median until the cell count is affordable.
+  const double budget = static_cast<double>(maxCells(n));
+  auto cellsOf = [&] {
+    double c = 1.0;
+    for (int k = 0; k < D; ++k) c *= hi[k] - lo[k] + 1.0;
+    return c;
+  };
+  if (cellsOf() > budget) {
+    const double perAxis = std::floor(std::pow(budget, 1.0 / D));
+    for (int k = 0; k < D; ++k) {
+      if (hi[k] - lo[k] + 1.0 <= perAxis) continue;
+      std::vector<double> coord(n);
+      for (std::size_t i = 0; i < n; ++i) coord[i] = cellOf(positions[i][k], invH_);
+      std::nth_element(coord.begin(), coord.begin() + n / 2, coord.end());
+      const double mid = coord[n / 2];
+      const double half = std::floor((perAxis - 1.0) / 2.0);
+      lo[k] = std::max(lo[k], mid - half);
+      hi[k] = std::min(hi[k], lo[k] + perAxis - 1.0);
+    }
+  }
+  for (int k = 0; k < D; ++k) {
+    min_[k] = static_cast<int>(std::clamp(lo[k], -1e9, 1e9));
+    dims_[k] = static_cast<int>(hi[k] - lo[k] + 1.0);
+  }
+  std::size_t cells = 1;
+  for (int k = 0; k < D; ++k) cells *= static_cast<std::size_t>(dims_[k]);
+
+  // Counting sort.
+  cellOf_.resize(n);
+  parallelFor(n, [&](std::size_t i) { cellOf_[i] = linearKey(cellCoord(positions[i])); });
+  cellStart_.assign(cells + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) ++cellStart_[cellOf_[i] + 1];
+  for (std::size_t c = 0; c < cells; ++c) cellStart_[c + 1] += cellStart_[c];
+  entries_.resize(n);
+  {
+    std::vector<std::uint32_t> fill(cellStart_.begin(), cellStart_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) entries_[fill[cellOf_[i]]++] = static_cast<std::uint32_t>(i);
+  }
+}
+
+template <int D>
+std::vector<NeighborInfo<D>> bruteForceNeighbors(const Vec<D>& x, std::span<const Vec<D>> positions, Real h) {
+  std::vector<NeighborInfo<D>> out;
+  const Real h2 = h * h;
+  for (std::size_t j = 0; j < positions.size(); ++j) {
+    const Vec<D> r = x - positions[j];
+    const Real d2 = dot<D>(r, r);
+    if (d2 < h2) out.push_back({static_cast<int>(j), std::sqrt(d2), d2, r});
+  }
+  return out;
+}
+
+template <int D>
+void NeighborList<D>::build(const UniformGrid<D>& grid, std::span<const Vec<D>> positions) {
+  const std::size_t n = positions.size();
+  offsets.assign(n + 1, 0);
+  parallelFor(n, [&](std::size_t i) {
+    std::uint32_t c = 0;
+    grid.forEachNeighbor(positions[i], positions, [&](const NeighborInfo<D>&) { ++c; });
+    offsets[i + 1] = c;
+  });
+  for (std::size_t i = 0; i < n; ++i) offsets[i + 1] += offsets[i];
+  entries.resize(offsets[n]);
+  parallelFor(n, [&](std::size_t i) {
+    std::uint32_t w = offsets[i];
+    grid.forEachNeighbor(positions[i], positions, [&](const NeighborInfo<D>& nb) { entries[w++] = nb; });
+  });
+}
+
+template class UniformGrid<2>;
+template class UniformGrid<3>;
+template struct NeighborList<2>;
+template struct NeighborList<3>;
+template std::vector<NeighborInfo<2>> bruteForceNeighbors<2>(const Vec<2>&, std::span<const Vec<2>>, Real);
+template std::vector<NeighborInfo<3>> bruteForceNeighbors<3>(const Vec<3>&, std::span<const Vec<3>>, Real);
+
+}  // namespace sph

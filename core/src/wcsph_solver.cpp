@@ -1,0 +1,385 @@
+#include "sph/solvers/wcsph/wcsph_solver.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "sph/parallel/parallel_for.hpp"
+
+namespace sph {
+
+namespace {
+
+std::string formatValue(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+// Adds "field: must be <rule>, got <value>" when ok is false.
+void require(std::vector<std::string>& out, bool ok, const std::string& field, const std::string& rule, double value) {
+  if (!ok) out.push_back(field + ": must be " + rule + ", got " + formatValue(value));
+}
+
+bool finite(double v) { return std::isfinite(v); }
+
+enum Stage : std::size_t {
+  kReset,
+  kGrid,
+  kDensity,
+  kViscosity,
+  kPressure,
+  kMove,
+  kBoundary,
+};
+const char* const kStageNames[] = {"resetAcceleration", "gridSearch", "densityAndPressure", "viscosityAcceleration",
+                                   "pressureAcceleration", "moveStep", "checkBoundary"};
+
+}  // namespace
+
+DivergenceError::DivergenceError(std::string stage_, std::string field_, std::size_t index, ParticleId id_,
+                                 double time_, std::uint64_t step_)
+    : std::runtime_error("simulation diverged: " + field_ + " of particle " + std::to_string(index) + " (id " +
+                         std::to_string(id_) + ") is not finite after stage " + stage_ + " in step " +
+                         std::to_string(step_) + " at t = " + formatValue(time_) + " s"),
+      stage(std::move(stage_)),
+      field(std::move(field_)),
+      particleIndex(index),
+      particleId(id_),
+      time(time_),
+      step(step_) {}
+
+template <int D>
+std::vector<std::string> WcsphParams<D>::validate() const {
+  std::vector<std::string> e;
+  require(e, finite(restDensity) && restDensity > 0, "restDensity", "> 0", restDensity);
+  require(e, finite(supportRadius) && supportRadius > 0, "supportRadius", "> 0", supportRadius);
+  require(e, finite(stiffness) && stiffness >= 0, "stiffness", ">= 0 (0: automatic)", stiffness);
+  require(e, finite(taitExponent) && taitExponent >= 1, "taitExponent", ">= 1", taitExponent);
+  require(e, finite(viscosity) && viscosity >= 0, "viscosity", ">= 0", viscosity);
+  require(e, finite(alpha) && alpha >= 0, "alpha", ">= 0", alpha);
+  require(e, finite(beta) && beta >= 0, "beta", ">= 0", beta);
+  require(e, finite(epsilon) && epsilon > 0, "epsilon", "> 0", epsilon);
+  for (int k = 0; k < D; ++k)
+    require(e, finite(gravity[k]), "gravity[" + std::to_string(k) + "]", "finite", gravity[k]);
+  require(e, finite(cflFactor) && cflFactor > 0 && cflFactor <= 1, "cflFactor", "in (0, 1]", cflFactor);
+  require(e, finite(fixedTimeStep) && fixedTimeStep >= 0, "fixedTimeStep", ">= 0 (0: adaptive)", fixedTimeStep);
+  require(e, finite(maxTimeStep) && maxTimeStep > 0, "maxTimeStep", "> 0", maxTimeStep);
+  require(e, finite(particleSpacing) && particleSpacing >= 0, "particleSpacing", ">= 0 (0: from the particle mass)",
+          particleSpacing);
+  require(e, reorderInterval >= 0, "reorderInterval", ">= 0", reorderInterval);
+  return e;
+}
+
+template <int D>
+std::vector<std::string> validateBox(const BoxBoundaryParams<D>& b) {
+  std::vector<std::string> e;
+  for (int k = 0; k < D; ++k) {
+    const std::string axis = "[" + std::to_string(k) + "]";
+    require(e, finite(b.min[k]), "box.min" + axis, "finite", b.min[k]);
+    require(e, finite(b.max[k]) && b.max[k] > b.min[k], "box.max" + axis, "finite and > box.min" + axis, b.max[k]);
+  }
+  require(e, finite(b.restitution) && b.restitution >= 0 && b.restitution <= 1, "box.restitution", "in [0, 1]",
+          b.restitution);
+  return e;
+}
+
+template <int D>
+  requires SupportedDim<D>
+WcsphSolver<D>::WcsphSolver(const Params& params, const BoxBoundaryParams<D>& box)
+    : params_(params), boundary_(box) {
+  for (const char* n : kStageNames) timer_.add(n);
+}
+
+template <int D>
+  requires SupportedDim<D>
+void WcsphSolver<D>::setParams(const Params& p) {
+  const bool stiffnessChanged = p.stiffness != params_.stiffness;
+  params_ = p;
+  if (stiffnessChanged) stiffness_ = 0;
+  initialized_ = false;
+}
+
+template <int D>
+  requires SupportedDim<D>
+void WcsphSolver<D>::initialize() {
+  std::vector<std::string> problems = params_.validate();
+  for (auto& s : validateBox(boundary_.params())) problems.push_back(std::move(s));
+  const auto& P = particles_;
+  for (std::size_t i = 0; i < P.size() && problems.size() < 20; ++i) {
+    const std::string who = "particle " + std::to_string(i) + " (id " + std::to_string(P.id[i]) + ")";
+    if (!(std::isfinite(P.mass[i]) && P.mass[i] > 0)) problems.push_back(who + ".mass: must be > 0, got " + formatValue(P.mass[i]));
+    if (!isFinite<D>(P.position[i])) problems.push_back(who + ".position: must be finite");
+    if (!isFinite<D>(P.velocity[i])) problems.push_back(who + ".velocity: must be finite");
+  }
+  if (!problems.empty()) {
+    std::string msg = "invalid WCSPH setup:";
+    for (const auto& p : problems) msg += "\n  " + p;
+    throw std::invalid_argument(msg);
+  }
+
+  kernel_.setSupportRadius(params_.supportRadius);
+  Real spacing = params_.particleSpacing;
+  if (!(spacing > 0)) {
+    // dx from the mean particle volume m / rho0 = dx^D (the lattice the fluid was made on)
+    double meanMass = 0;
+    for (Real m : P.mass) meanMass += m;
+    spacing = P.empty() ? params_.supportRadius / 2
+                        : static_cast<Real>(std::pow(meanMass / static_cast<double>(P.size()) / params_.restDensity, 1.0 / D));
+  }
+  boundary_.prepare(kernel_, spacing);
+
+  if (params_.stiffness > 0) {
+    stiffness_ = params_.stiffness;
+  } else if (stiffness_ <= 0) {
+    // c0 = 10 sqrt(2 |g| H) keeps the Mach number near 0.1 for flows driven by a fall of
+    // height H (Monaghan 1994), i.e. density variations of about 1 %.
+    const Real g = glm::length(params_.gravity);
+    Real height = 0;
+    if (g > 0) {
+      const Vec<D> up = -params_.gravity / g;
+      if (!P.empty()) {
+        const Real hi = parallelMax<Real>(P.size(), -1e30f, [&](std::size_t i) { return dot<D>(P.position[i], up); });
+        const Real lo = -parallelMax<Real>(P.size(), -1e30f, [&](std::size_t i) { return -dot<D>(P.position[i], up); });
+        height = hi - lo + params_.supportRadius / 2;
+      } else {
+        height = std::abs(dot<D>(boundary_.params().max - boundary_.params().min, up));
+      }
+    }
+    const Real vmax = std::sqrt(parallelMax<Real>(P.size(), 0, [&](std::size_t i) { return lengthSquared<D>(P.velocity[i]); }));
+    const Real c0 = std::max(Real(10) * std::sqrt(Real(2) * g * height), Real(10) * vmax);
+    if (!(c0 > 0))
+      throw std::invalid_argument(
+          "stiffness: cannot be chosen automatically without gravity or moving fluid; set it (k = c0^2, m^2/s^2)");
+    stiffness_ = c0 * c0;
+  }
+  soundSpeed_ = std::sqrt(stiffness_);
+  pOverRho2_.resize(P.size());
+  initialized_ = true;
+}
+
+template <int D>
+  requires SupportedDim<D>
+Real WcsphSolver<D>::pressureOf(Real rho) const {
+  const Real rho0 = params_.restDensity;
+  Real p;
+  if (params_.equationOfState == EquationOfState::Linear) {
+    p = stiffness_ * (rho - rho0);  // seed eq. 4
+  } else {
+    const Real gamma = params_.taitExponent;
+    const Real B = rho0 * stiffness_ / gamma;
+    p = B * (std::pow(rho / rho0, gamma) - Real(1));
+  }
+  return params_.clampNegativePressure ? std::max(p, Real(0)) : p;
+}
+
+template <int D>
+  requires SupportedDim<D>
+void WcsphSolver<D>::checkFinite(std::size_t stage, const char* field, const std::vector<Real>* s,
+                                 const std::vector<Vec<D>>* v) const {
+  if (!params_.checkFinite) return;
+  const std::size_t n = particles_.size();
+  const std::size_t bad = parallelFindFirst(n, [&](std::size_t i) {
+    return s ? !std::isfinite((*s)[i]) : !isFinite<D>((*v)[i]);
+  });
+  if (bad < n) throw DivergenceError(kStageNames[stage], field, bad, particles_.id[bad], time_, steps_);
+}
+
+template <int D>
+  requires SupportedDim<D>
+void WcsphSolver<D>::resetAcceleration() {
+  auto& a = particles_.acceleration;
+  const Vec<D> g = params_.gravity;
+  parallelFor(particles_.size(), [&](std::size_t i) { a[i] = g; });
+}
+
+template <int D>
+  requires SupportedDim<D>
+void WcsphSolver<D>::gridSearch() {
+  const Real h = params_.supportRadius;
+  grid_.build(particles_.position, h);
+  if (params_.reorderInterval > 0 && steps_ % static_cast<std::uint64_t>(params_.reorderInterval) == 0) {
+    // Sort the particles by cell so that neighbours sit close in memory.
+    const std::vector<std::uint32_t> order(grid_.sortedIndices().begin(), grid_.sortedIndices().end());
+    particles_.reorder(order);
+    grid_.build(particles_.position, h);
+  }
+}
+
+template <int D>
+  requires SupportedDim<D>
+void WcsphSolver<D>::densityAndPressure() {
+  auto& P = particles_;
+  const std::size_t n = P.size();
+  const std::span<const Vec<D>> x = P.position;
+  const Real rho0 = params_.restDensity;
+  pOverRho2_.resize(n);
+  parallelFor(n, [&](std::size_t i) {
+    Real rho = 0;
+    grid_.forEachNeighbor(x[i], x, [&](const NeighborInfo<D>& nb) {
+      rho += P.mass[nb.particleIndex] * kernel_.value(nb.distance);  // seed eq. 3
+    });
+    rho += rho0 * boundary_.wallVolume(x[i]);
+    P.density[i] = rho;
+    P.pressure[i] = pressureOf(rho);
+    pOverRho2_[i] = P.pressure[i] / (rho * rho);
+  });
+  lastMaxCompression_ =
+      parallelMax<Real>(n, 0, [&](std::size_t i) { return (P.density[i] - rho0) / rho0; });
+  checkFinite(kDensity, "density", &P.density, nullptr);
+  checkFinite(kDensity, "pressure", &P.pressure, nullptr);
+}
+
+template <int D>
+  requires SupportedDim<D>
+void WcsphSolver<D>::viscosityAcceleration() {
+  auto& P = particles_;
+  const std::span<const Vec<D>> x = P.position;
+  const Real h = params_.supportRadius;
+  const Real h2 = h * h;
+  const Real nu = params_.viscosity;
+  const Real alpha = params_.alpha, beta = params_.beta, eps = params_.epsilon;
+  const Real cbar = soundSpeed_;  // one fluid: c_i = c_j = c0
+  const Real laplacianFactor = Real(2 * (D + 2)) * nu;
+  parallelFor(P.size(), [&](std::size_t i) {
+    Vec<D> acc(0);
+    const Vec<D> vi = P.velocity[i];
+    const Real rhoi = P.density[i];
+    grid_.forEachNeighbor(x[i], x, [&](const NeighborInfo<D>& nb) {
+      const auto j = static_cast<std::size_t>(nb.particleIndex);
+      if (j == i || nb.distance <= 0) return;
+      const Vec<D> gradW = kernel_.gradient(nb.radiusVector, nb.distance);
+      const Vec<D> vij = vi - P.velocity[j];
+      const Real vr = dot<D>(vij, nb.radiusVector);
+      const Real mj = P.mass[j];
+      const Real rhoj = P.density[j];
+      const Real rhoBar = Real(0.5) * (rhoi + rhoj);
+      // Physical viscosity: the SPH Laplacian of Monaghan (2005, Rep. Prog. Phys. 68, sec. 6.2)
+      // and Morris et al. (1997), nu lap(v)_i = 2(d+2) nu sum_j m_j/rho_j (v_ij.r_ij)/(r^2 + 0.01h^2) gradW_ij,
+      // with rho_j replaced by the pair mean rhoBar so that the pair forces are equal and opposite
+      // (linear momentum is conserved exactly). It replaces the seed's garbled eq. 7, keeping its intent.
+      acc += (laplacianFactor * mj / rhoBar * vr / (nb.distanceSquared + Real(0.01) * h2)) * gradW;
+      // Monaghan (1992) artificial viscosity, seed eq. 11: only for approaching particles.
+      if (vr < 0 && alpha + beta > 0) {
+        const Real mu = h * vr / (nb.distanceSquared + eps * h2);
+        const Real pi = (-alpha * cbar * mu + beta * mu * mu) / rhoBar;
+        acc -= (mj * pi) * gradW;
+      }
+    });
+    P.acceleration[i] += acc;
+  });
+  checkFinite(kViscosity, "acceleration", nullptr, &P.acceleration);
+}
+
+template <int D>
+  requires SupportedDim<D>
+void WcsphSolver<D>::pressureAcceleration() {
+  auto& P = particles_;
+  const std::span<const Vec<D>> x = P.position;
+  const Real rho0 = params_.restDensity;
+  parallelFor(P.size(), [&](std::size_t i) {
+    Vec<D> acc(0);
+    const Real pi = pOverRho2_[i];
+    grid_.forEachNeighbor(x[i], x, [&](const NeighborInfo<D>& nb) {
+      const auto j = static_cast<std::size_t>(nb.particleIndex);
+      if (j == i || nb.distance <= 0) return;
+      // Symmetric pressure gradient, seed eq. 6 (Monaghan 1992): conserves linear momentum.
+      acc -= (P.mass[j] * (pi + pOverRho2_[j])) * kernel_.gradient(nb.radiusVector, nb.distance);
+    });
+    // Walls as rest-density fluid with mirrored pressure (see box_boundary.hpp).
+    acc += (Real(2) * rho0 * pi) * boundary_.wallSlabNormal(x[i]);
+    P.acceleration[i] += acc;
+  });
+  checkFinite(kPressure, "acceleration", nullptr, &P.acceleration);
+}
+
+template <int D>
+  requires SupportedDim<D>
+Real WcsphSolver<D>::stableTimeStep() const {
+  const auto& P = particles_;
+  const std::size_t n = P.size();
+  const Real h = params_.supportRadius;
+  const Real hs = h / 2;  // smoothing length of this kernel (support = 2 hs)
+  const Real vmax = std::sqrt(parallelMax<Real>(n, 0, [&](std::size_t i) { return lengthSquared<D>(P.velocity[i]); }));
+  const Real amax = std::sqrt(parallelMax<Real>(n, 0, [&](std::size_t i) { return lengthSquared<D>(P.acceleration[i]); }));
+  // CFL: dt = lambda h / (c0 + max|v|) (the seed's eq. 10 with the sound speed added, as WCSPH
+  // needs: Monaghan 1992; Becker & Teschner 2007 eq. 12).
+  Real dt = params_.cflFactor * h / (soundSpeed_ + vmax);
+  // Viscous diffusion limit 0.125 hs^2 / nu and force limit 0.25 sqrt(hs / max|a|)
+  // (Monaghan 1992; Morris et al. 1997, eqs. 10-11).
+  if (params_.viscosity > 0) dt = std::min(dt, Real(0.125) * hs * hs / params_.viscosity);
+  if (amax > 0) dt = std::min(dt, Real(0.25) * std::sqrt(hs / amax));
+  return std::min(dt, params_.maxTimeStep);
+}
+
+template <int D>
+  requires SupportedDim<D>
+Real WcsphSolver<D>::moveStep(Real dtCap) {
+  Real dt = params_.fixedTimeStep > 0 ? params_.fixedTimeStep : stableTimeStep();
+  dt = std::min(dt, dtCap);
+  auto& P = particles_;
+  // Symplectic Euler: v^{n+1} = v^n + dt a^n,  x^{n+1} = x^n + dt v^{n+1}.
+  parallelFor(P.size(), [&](std::size_t i) {
+    P.velocity[i] += dt * P.acceleration[i];
+    P.position[i] += dt * P.velocity[i];
+  });
+  checkFinite(kMove, "velocity", nullptr, &P.velocity);
+  checkFinite(kMove, "position", nullptr, &P.position);
+  return dt;
+}
+
+template <int D>
+  requires SupportedDim<D>
+void WcsphSolver<D>::checkBoundary() {
+  auto& P = particles_;
+  parallelFor(P.size(), [&](std::size_t i) { boundary_.reflect(P.position[i], P.velocity[i]); });
+}
+
+template <int D>
+  requires SupportedDim<D>
+StepInfo WcsphSolver<D>::step(Real dtCap) {
+  if (!initialized_) initialize();
+  if (!(dtCap > 0)) throw std::invalid_argument("step: dtCap must be > 0");
+  using Clock = std::chrono::steady_clock;
+  auto t0 = Clock::now();
+  auto lap = [&](std::size_t stage) {
+    const auto t1 = Clock::now();
+    timer_.record(stage, std::chrono::duration<double>(t1 - t0).count());
+    t0 = t1;
+  };
+  // State handed in from outside (initial data, edits between steps) is checked first, so a
+  // bad value is blamed on the particle that carries it, not on its neighbours.
+  checkFinite(kReset, "position", nullptr, &particles_.position);
+  checkFinite(kReset, "velocity", nullptr, &particles_.velocity);
+  resetAcceleration();
+  lap(kReset);
+  gridSearch();
+  lap(kGrid);
+  densityAndPressure();
+  lap(kDensity);
+  viscosityAcceleration();
+  lap(kViscosity);
+  pressureAcceleration();
+  lap(kPressure);
+  const Real dt = moveStep(dtCap);
+  lap(kMove);
+  checkBoundary();
+  lap(kBoundary);
+  time_ += dt;
+  ++steps_;
+  StepInfo info;
+  info.dt = dt;
+  info.maxCompression = lastMaxCompression_;
+  const auto& v = particles_.velocity;
+  info.maxSpeed = std::sqrt(parallelMax<Real>(v.size(), 0, [&](std::size_t i) { return lengthSquared<D>(v[i]); }));
+  return info;
+}
+
+template struct WcsphParams<2>;
+template struct WcsphParams<3>;
+template class WcsphSolver<2>;
+template class WcsphSolver<3>;
+
+}  // namespace sph

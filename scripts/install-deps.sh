@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# Installs what sphkit needs to build and test, and only what is missing.
+#
+#   scripts/install-deps.sh            core build + tests (+ viewer, bench tools when their groups are set)
+#   SPH_DEPS_DRY_RUN=1 scripts/...     print what would be installed, install nothing
+#
+# On Debian/Ubuntu it uses apt-get (as root, or through sudo). Elsewhere it prints the
+# packages to install and stops with exit code 1.
+set -euo pipefail
+
+# Debian package groups. Each later feature appends to its own group.
+CORE_PKGS=(build-essential cmake ninja-build pkg-config libglm-dev libgtest-dev nlohmann-json3-dev libcli11-dev)
+VIEWER_PKGS=()
+BENCH_PKGS=()
+EXTRA_PKGS=()
+
+ALL_PKGS=("${CORE_PKGS[@]}" "${VIEWER_PKGS[@]}" "${BENCH_PKGS[@]}" "${EXTRA_PKGS[@]}")
+
+say() { echo "[install-deps] $*" >&2; }
+
+missing=()
+if command -v dpkg-query >/dev/null 2>&1; then
+  for p in "${ALL_PKGS[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+      missing+=("$p")
+    fi
+  done
+else
+  say "this is not a Debian or Ubuntu system (no dpkg)."
+  say "install these packages (or your system's equivalents) and run again:"
+  say "  ${ALL_PKGS[*]}"
+  say "  (a C++20 compiler, CMake >= 3.25, Ninja, glm, GoogleTest, nlohmann-json, CLI11)"
+  exit 1
+fi
+
+if ((${#missing[@]} == 0)); then
+  say "all system packages present"
+else
+  if [[ -n "${SPH_DEPS_DRY_RUN:-}" ]]; then
+    say "would install: ${missing[*]}"
+    exit 0
+  fi
+  SUDO=()
+  if [[ $(id -u) -ne 0 ]]; then
+    if command -v sudo >/dev/null 2>&1; then SUDO=(sudo); else
+      say "missing packages: ${missing[*]}"
+      say "run as root or install them with: apt-get install ${missing[*]}"
+      exit 1
+    fi
+  fi
+  say "installing: ${missing[*]}"
+  # Refresh the package lists once per machine (or when they are older than a day).
+  lists=(/var/lib/apt/lists/*Packages)
+  if [[ ! -e ${lists[0]} ]] || [[ -z $(find /var/lib/apt/lists -maxdepth 1 -name '*Packages' -mmin -1440 2>/dev/null | head -n1) ]]; then
+    "${SUDO[@]}" apt-get update -qq
+  fi
+  DEBIAN_FRONTEND=noninteractive "${SUDO[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+fi
+
+# Python tools used by the build or tests (appended by later features).
+PIP_PKGS=()
+if ((${#PIP_PKGS[@]})); then
+  :
+fi

@@ -1,0 +1,30 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# sph_add_gtest(NAME LABEL SOURCES...): one GoogleTest executable, its tests registered with CTest
+# under LABEL (unit: fast, physics: seconds, cli, viewer: needs a display).
+function(sph_add_gtest name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE sph::core GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+sph_add_gtest(unit_tests unit
+  unit/kernel_test.cpp
+  unit/grid_test.cpp
+  unit/particle_set_test.cpp
+  unit/params_test.cpp
+  unit/boundary_test.cpp
+)
+sph_add_gtest(physics_tests physics
+  physics/density_test.cpp
+  physics/motion_test.cpp
+  physics/hydrostatic_test.cpp
+  physics/dam_break_test.cpp
+)
+
+foreach(dir cli viewer)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -1,0 +1,192 @@
+#include "sph/neighbors/uniform_grid.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <vector>
+
+#include "test_util.hpp"
+
+namespace sph {
+namespace {
+
+template <class T>
+class GridTest : public ::testing::Test {
+ public:
+  static constexpr int D = T::value;
+};
+TYPED_TEST_SUITE(GridTest, test::Dims);
+
+// For every point as a query, the grid's neighbours equal brute force: same indices, same
+// distances and radius vectors. Also checks the CSR list.
+template <int D>
+void expectMatchesBruteForce(const std::vector<Vec<D>>& pts, Real h) {
+  UniformGrid<D> grid;
+  grid.build(pts, h);
+  NeighborList<D> list;
+  list.build(grid, pts);
+  std::size_t pairs = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    std::vector<NeighborInfo<D>> got;
+    grid.forEachNeighbor(pts[i], pts, [&](const NeighborInfo<D>& nb) { got.push_back(nb); });
+    auto want = bruteForceNeighbors<D>(pts[i], pts, h);
+    auto byIndex = [](const NeighborInfo<D>& a, const NeighborInfo<D>& b) { return a.particleIndex < b.particleIndex; };
+    std::sort(got.begin(), got.end(), byIndex);
+    ASSERT_EQ(got.size(), want.size()) << "query " << i;
+    for (std::size_t k = 0; k < got.size(); ++k) {
+      ASSERT_EQ(got[k].particleIndex, want[k].particleIndex) << "query " << i;
+      EXPECT_EQ(got[k].distanceSquared, want[k].distanceSquared);
+      EXPECT_EQ(got[k].distance, want[k].distance);
+      for (int c = 0; c < D; ++c) EXPECT_EQ(got[k].radiusVector[c], want[k].radiusVector[c]);
+    }
+    auto csr = list.of(i);
+    ASSERT_EQ(csr.size(), want.size());
+    pairs += want.size();
+  }
+  // the configuration must actually have neighbours for the comparison to mean something
+  EXPECT_GT(pairs, pts.size());
+}
+
+TYPED_TEST(GridTest, RandomPoints) {
+  constexpr int D = TestFixture::D;
+  std::mt19937 rng(1);
+  std::vector<Vec<D>> pts;
+  for (int i = 0; i < 1500; ++i) pts.push_back(test::randomVec<D>(rng, -1.0f, 1.0f));
+  expectMatchesBruteForce<D>(pts, D == 2 ? 0.1f : 0.25f);
+}
+
+TYPED_TEST(GridTest, ClusteredPoints) {
+  constexpr int D = TestFixture::D;
+  std::mt19937 rng(2);
+  std::normal_distribution<Real> n(0, 0.02f);
+  std::vector<Vec<D>> pts;
+  for (int c = 0; c < 5; ++c) {
+    const Vec<D> centre = test::randomVec<D>(rng, -2.0f, 2.0f);
+    for (int i = 0; i < 200; ++i) {
+      Vec<D> p = centre;
+      for (int k = 0; k < D; ++k) p[k] += n(rng);
+      pts.push_back(p);
+    }
+  }
+  expectMatchesBruteForce<D>(pts, 0.05f);
+}
+
+TYPED_TEST(GridTest, CoincidentPoints) {
+  constexpr int D = TestFixture::D;
+  std::vector<Vec<D>> pts(50, Vec<D>(0.3f));
+  for (int i = 1; i <= 30; ++i) pts.push_back(Vec<D>(0.3f + 0.001f * i));
+  expectMatchesBruteForce<D>(pts, 0.1f);
+  UniformGrid<D> grid;
+  grid.build(pts, 0.1f);
+  int selfCount = 0;
+  grid.forEachNeighbor(pts[0], pts, [&](const NeighborInfo<D>& nb) { selfCount += nb.distance == 0 ? 1 : 0; });
+  EXPECT_EQ(selfCount, 50);
+}
+
+TYPED_TEST(GridTest, PointsOnCellFaces) {
+  constexpr int D = TestFixture::D;
+  // Lattice with spacing h/2: every other point lies exactly on a cell face, and pairs at
+  // distance exactly h must not count (|r| < h).
+  const Real h = 0.25f;
+  std::vector<Vec<D>> pts;
+  const int n = D == 2 ? 16 : 8;
+  IVec<D> idx(0);
+  int total = 1;
+  for (int k = 0; k < D; ++k) total *= n;
+  for (int m = 0; m < total; ++m) {
+    int rest = m;
+    Vec<D> p;
+    for (int k = 0; k < D; ++k) {
+      p[k] = static_cast<Real>(rest % n - n / 2) * (h / 2);
+      rest /= n;
+    }
+    pts.push_back(p);
+  }
+  expectMatchesBruteForce<D>(pts, h);
+}
+
+TYPED_TEST(GridTest, PointsFarOutside) {
+  constexpr int D = TestFixture::D;
+  std::mt19937 rng(3);
+  std::vector<Vec<D>> pts;
+  for (int i = 0; i < 800; ++i) pts.push_back(test::randomVec<D>(rng, 0.0f, 1.0f));
+  // A pair far away (still neighbours of each other), and one lone point further still: the
+  // bounding box then needs far more cells than the budget, so the grid clamps.
+  Vec<D> far(5000.0f);
+  pts.push_back(far);
+  far[0] += 0.01f;
+  pts.push_back(far);
+  pts.push_back(Vec<D>(-2.0e5f));
+  const Real h = 0.003f;
+  UniformGrid<D> grid;
+  grid.build(pts, h);
+  EXPECT_LE(grid.cellCount(), UniformGrid<D>::maxCells(pts.size()));
+  expectMatchesBruteForce<D>(pts, D == 2 ? 0.1f : 0.2f);
+  // with the tiny h the pair far away must still find each other
+  int found = 0;
+  grid.forEachNeighbor(pts[800], pts, [&](const NeighborInfo<D>& nb) { found += nb.particleIndex == 801; });
+  EXPECT_EQ(found, 0);  // 0.01 > h: not neighbours
+  UniformGrid<D> g2;
+  g2.build(pts, 0.02f);
+  g2.forEachNeighbor(pts[800], pts, [&](const NeighborInfo<D>& nb) { found += nb.particleIndex == 801; });
+  EXPECT_EQ(found, 1);
+}
+
+TYPED_TEST(GridTest, ClampedGridStillExact) {
+  constexpr int D = TestFixture::D;
+  // Cells in the bounding box far exceed the budget: outliers are clamped into border cells.
+  std::mt19937 rng(4);
+  std::vector<Vec<D>> pts;
+  for (int i = 0; i < 400; ++i) pts.push_back(test::randomVec<D>(rng, 0.0f, 0.1f));
+  for (int i = 0; i < 100; ++i) pts.push_back(test::randomVec<D>(rng, -3000.0f, 3000.0f));
+  for (int i = 0; i < 20; ++i) pts.push_back(pts[400 + i] + Vec<D>(0.001f));  // neighbours of outliers
+  const Real h = 0.01f;
+  UniformGrid<D> grid;
+  grid.build(pts, h);
+  ASSERT_LE(grid.cellCount(), UniformGrid<D>::maxCells(pts.size()));
+  expectMatchesBruteForce<D>(pts, h);
+}
+
+TYPED_TEST(GridTest, SortedIndicesArePermutationInCellOrder) {
+  constexpr int D = TestFixture::D;
+  std::mt19937 rng(5);
+  std::vector<Vec<D>> pts;
+  for (int i = 0; i < 1000; ++i) pts.push_back(test::randomVec<D>(rng, -1.0f, 1.0f));
+  UniformGrid<D> grid;
+  grid.build(pts, 0.2f);
+  auto s = grid.sortedIndices();
+  std::vector<std::uint32_t> sorted(s.begin(), s.end());
+  auto cells = grid.cellOfParticle();
+  for (std::size_t k = 1; k < sorted.size(); ++k) {
+    EXPECT_LE(cells[sorted[k - 1]], cells[sorted[k]]);
+    if (cells[sorted[k - 1]] == cells[sorted[k]]) EXPECT_LT(sorted[k - 1], sorted[k]);
+  }
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t k = 0; k < sorted.size(); ++k) EXPECT_EQ(sorted[k], k);
+  // the cell index is floor(x/h) (seed eq. 9) relative to the grid origin
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    IVec<D> c = grid.cellCoord(pts[i]);
+    for (int k = 0; k < D; ++k)
+      EXPECT_EQ(c[k] + grid.gridMin()[k], static_cast<int>(std::floor(static_cast<double>(pts[i][k]) / 0.2f)));
+  }
+}
+
+TYPED_TEST(GridTest, EmptyAndSingle) {
+  constexpr int D = TestFixture::D;
+  std::vector<Vec<D>> none;
+  UniformGrid<D> grid;
+  grid.build(none, 0.1f);
+  int count = 0;
+  grid.forEachNeighbor(Vec<D>(0), none, [&](const NeighborInfo<D>&) { ++count; });
+  EXPECT_EQ(count, 0);
+  std::vector<Vec<D>> one{Vec<D>(1.0f)};
+  grid.build(one, 0.1f);
+  grid.forEachNeighbor(one[0], one, [&](const NeighborInfo<D>&) { ++count; });
+  EXPECT_EQ(count, 1);
+  EXPECT_THROW(grid.build(one, 0.0f), std::invalid_argument);
+  EXPECT_THROW(grid.build(one, -1.0f), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace sph
