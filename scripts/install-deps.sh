@@ -18,6 +18,9 @@ ALL_PKGS=("${CORE_PKGS[@]}" "${VIEWER_PKGS[@]}" "${BENCH_PKGS[@]}" "${EXTRA_PKGS
 
 say() { echo "[install-deps] $*" >&2; }
 
+SUDO=()
+if [[ $(id -u) -ne 0 ]] && command -v sudo >/dev/null 2>&1; then SUDO=(sudo); fi
+
 missing=()
 if command -v dpkg-query >/dev/null 2>&1; then
   for p in "${ALL_PKGS[@]}"; do
@@ -40,13 +43,10 @@ else
     say "would install: ${missing[*]}"
     exit 0
   fi
-  SUDO=()
-  if [[ $(id -u) -ne 0 ]]; then
-    if command -v sudo >/dev/null 2>&1; then SUDO=(sudo); else
-      say "missing packages: ${missing[*]}"
-      say "run as root or install them with: apt-get install ${missing[*]}"
-      exit 1
-    fi
+  if [[ $(id -u) -ne 0 ]] && ((${#SUDO[@]} == 0)); then
+    say "missing packages: ${missing[*]}"
+    say "run as root or install them with: apt-get install ${missing[*]}"
+    exit 1
   fi
   say "installing: ${missing[*]}"
   # Refresh the package lists once per machine (or when they are older than a day).
@@ -57,8 +57,28 @@ else
   DEBIAN_FRONTEND=noninteractive "${SUDO[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
 fi
 
-# Python tools used by the build or tests (appended by later features).
+# Python tools used by the build or tests go into a project virtual environment, .venv/ at the
+# repository root (git-ignored), so the system Python is never touched. CMake and the tests use
+# .venv/bin/python. Each feature appends its packages (pinned) here.
 PIP_PKGS=()
 if ((${#PIP_PKGS[@]})); then
-  :
+  root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+  venv="$root/.venv"
+  if [[ ! -x "$venv/bin/python" ]]; then
+    if ! python3 -m venv --help >/dev/null 2>&1 || ! python3 -c 'import ensurepip' >/dev/null 2>&1; then
+      say "python3 venv support missing: installing python3-venv"
+      DEBIAN_FRONTEND=noninteractive "${SUDO[@]}" apt-get install -y -qq --no-install-recommends python3-venv >&2
+    fi
+    say "creating $venv"
+    python3 -m venv "$venv"
+  fi
+  need=()
+  for p in "${PIP_PKGS[@]}"; do
+    name=${p%%[=<>]*}
+    "$venv/bin/python" -m pip show -q "$name" >/dev/null 2>&1 || need+=("$p")
+  done
+  if ((${#need[@]})); then
+    say "pip installing into .venv: ${need[*]}"
+    "$venv/bin/python" -m pip install -q --disable-pip-version-check "${need[@]}" >&2
+  fi
 fi
