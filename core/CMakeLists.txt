@@ -19,3 +19,23 @@ else()
   message(WARNING "OpenMP not found: sphkit will run on one thread")
 endif()
 set_target_properties(sph_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# sph::io: scene files, the simulation runtime (emitters, sinks), frame writers and checkpoints.
+# Links nlohmann_json privately; still no OpenGL.
+find_package(nlohmann_json REQUIRED)
+set(SPH_DEFAULT_SCENE ${PROJECT_SOURCE_DIR}/scenes/dam_break_2d.json)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SPH_DEFAULT_SCENE})
+file(READ ${SPH_DEFAULT_SCENE} SPH_DEFAULT_SCENE_TEXT)
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/default_scene.inc
+     CONTENT "constexpr const char* kDefaultSceneJson = R\"sphscene(@SPH_DEFAULT_SCENE_TEXT@)sphscene\";\n" @ONLY)
+add_library(sph_io
+  src/scene_loader.cpp
+  src/simulation.cpp
+  src/atomic_file.cpp
+  src/frame_writers.cpp
+  src/checkpoint.cpp
+)
+add_library(sph::io ALIAS sph_io)
+target_include_directories(sph_io PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(sph_io PUBLIC sph::core PRIVATE nlohmann_json::nlohmann_json sph_warnings)
+set_target_properties(sph_io PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -5,15 +5,16 @@
 namespace sph {
 
 std::unique_ptr<WcsphSolver<2>> makeDamBreak2D(const DamBreak2DOptions& o) {
-  const Real a = o.columnWidth;
-  const Real dx = a / static_cast<Real>(o.particlesAcross);
+  const double a = o.columnWidth;
+  const double dx = a / o.particlesAcross;
+  auto r = [](double v) { return static_cast<Real>(v); };
   WcsphParams<2> p;
-  p.supportRadius = 2 * dx;
+  p.supportRadius = r(2 * dx);
   BoxBoundaryParams<2> box;
   box.min = Vec<2>(0, 0);
-  box.max = Vec<2>(o.tankLength * a, o.tankHeight * a);
+  box.max = Vec<2>(r(o.tankLength * a), r(o.tankHeight * a));
   auto solver = std::make_unique<WcsphSolver<2>>(p, box);
-  addFluidBox<2>(solver->particles(), Vec<2>(0, 0), Vec<2>(a, 2 * a), dx, p.restDensity);
+  addFluidBox<2>(solver->particles(), Vec<2>(0, 0), Vec<2>(r(a), r(2 * a)), r(dx), p.restDensity);
   return solver;
 }
 
@@ -29,6 +30,7 @@ std::unique_ptr<WcsphSolver<D>> makeHydrostaticColumn(Real width, Real height, R
   Vec<D> hi(width);
   hi[D - 1] = height;
   addFluidBox<D>(solver->particles(), Vec<D>(0), hi, spacing, p.restDensity);
+  solver->applyHydrostaticInitialState(height);
   return solver;
 }
 

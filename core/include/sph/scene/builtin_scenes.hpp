@@ -10,11 +10,16 @@ namespace sph {
 /// 2D dam break in the geometry of Martin & Moyce (1952), n^2 = 2: a water column of width a and
 /// height 2a at the left wall of a tank 6a long and 4a high.
 struct DamBreak2DOptions {
-  Real columnWidth = Real(0.05715);  ///< a, m (Martin & Moyce's experiment)
-  int particlesAcross = 40;          ///< spacing = a / particlesAcross
-  Real tankLength = 6;               ///< in units of a
-  Real tankHeight = 4;               ///< in units of a
+  double columnWidth = 0.05715;  ///< a, m (Martin & Moyce's experiment)
+  int particlesAcross = 40;      ///< spacing = a / particlesAcross
+  double tankLength = 6;         ///< in units of a
+  double tankHeight = 4;         ///< in units of a
+  double endTime = 1;            ///< s (used by the scene file and the command, not by the solver)
 };
+
+/// Lengths are computed in double and rounded once, as the scene loader does, so that this
+/// solver and the one built from scenes/dam_break_2d.json (the command's default) hold the same
+/// particles and parameters bit for bit (tests/cli checks it).
 
 std::unique_ptr<WcsphSolver<2>> makeDamBreak2D(const DamBreak2DOptions& options = {});
 

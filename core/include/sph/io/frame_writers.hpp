@@ -1,0 +1,62 @@
+#pragma once
+// Particle frames in the formats other tools read:
+//   VTK XML unstructured grid (.vtu, binary, base64 inline) + a .pvd series: ParaView;
+//   PLY, binary little-endian, float x y z + fields: Blender, splashsurf;
+//   CSV with a header line: quick scripts.
+// Point fields: velocity (3 components, z = 0 in 2D), density (kg/m^3), pressure (Pa), id.
+// 2D particles get z = 0. Every file is written atomically (sph/io/atomic_file.hpp).
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "sph/particles/particle_set.hpp"
+
+namespace sph {
+
+/// One frame, dimension-free: 3 components per vector.
+struct FrameData {
+  int dimension = 3;
+  double time = 0;                   ///< s
+  std::vector<Real> position;        ///< 3 n, m
+  std::vector<Real> velocity;        ///< 3 n, m/s
+  std::vector<Real> density;         ///< n, kg/m^3
+  std::vector<Real> pressure;        ///< n, Pa
+  std::vector<std::uint64_t> id;     ///< n
+  std::size_t size() const { return id.size(); }
+};
+
+template <int D>
+FrameData frameOf(const ParticleSet<D>& particles, double time);
+
+std::string encodeVtu(const FrameData& f);
+std::string encodePly(const FrameData& f);
+std::string encodeCsv(const FrameData& f);
+/// A ParaView collection: (time, file name relative to the .pvd) per frame.
+std::string encodePvd(const std::vector<std::pair<double, std::string>>& frames);
+
+/// File name of frame `index` in a format ("vtk" -> frame_000012.vtu, "ply", "csv").
+std::string frameFileName(const std::string& format, std::uint64_t index);
+
+/// Writes the frames of a run into one folder: frame_NNNNNN.{vtu,ply,csv} and <name>.pvd.
+class FrameWriter {
+ public:
+  FrameWriter(std::filesystem::path folder, std::vector<std::string> formats, std::string sceneName, double fps);
+  /// Writes frame `index` (the .pvd then lists frames 0..index at time index / fps, or the
+  /// frame's own time when fps is 0).
+  void write(std::uint64_t index, const FrameData& frame);
+  const std::filesystem::path& folder() const { return folder_; }
+  bool enabled() const { return !formats_.empty(); }
+  std::uint64_t framesWritten() const { return written_; }
+
+ private:
+  std::filesystem::path folder_;
+  std::vector<std::string> formats_;
+  std::string name_;
+  double fps_;
+  std::vector<std::pair<double, std::string>> pvd_;
+  std::uint64_t written_ = 0;
+};
+
+}  // namespace sph

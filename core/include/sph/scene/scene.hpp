@@ -1,0 +1,102 @@
+#pragma once
+// A scene: everything a run needs, as read from a scene file (docs/scene-format.md), already
+// validated and with every default filled in. Dimension-agnostic: vectors are stored as three
+// doubles, of which the first `dimension` are used. SI units throughout.
+#include <array>
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace sph {
+
+using Vec3d = std::array<double, 3>;
+
+/// Thrown when a scene (or a checkpoint) cannot be used: lists every problem, one per line,
+/// each starting with the JSON path it concerns (`/fluids/1/spacing: must be > 0, got -0.01`).
+class SceneError : public std::runtime_error {
+ public:
+  SceneError(std::string what, std::vector<std::string> problems = {});
+  std::vector<std::string> problems;
+};
+
+struct FluidBlockDesc {
+  enum class Shape { Box, Sphere };  ///< Sphere is a disc in 2D
+  Shape shape = Shape::Box;
+  Vec3d min{}, max{};     ///< m, box corners (Box)
+  Vec3d center{};         ///< m (Sphere)
+  double radius = 0;      ///< m (Sphere)
+  double spacing = 0;     ///< m, lattice spacing of the particles
+  double restDensity = 1000;  ///< kg/m^3
+  Vec3d velocity{};       ///< m/s, initial velocity
+};
+
+/// A nozzle: a disc (a segment in 2D) of the given radius, normal to `direction`, that emits
+/// layers of particles on a lattice of the scene's spacing at `speed` along `direction`, at
+/// `rate` particles per second, from `start` to `stop` seconds.
+struct EmitterDesc {
+  Vec3d position{};       ///< m, centre of the nozzle
+  Vec3d direction{};      ///< unit vector (normalised by the loader)
+  double speed = 0;       ///< m/s
+  double radius = 0;      ///< m
+  double rate = 0;        ///< particles/s (0 in the file: a continuous jet, layerSize * speed / spacing)
+  double start = 0;       ///< s
+  double stop = 0;        ///< s
+};
+
+/// A region that removes every particle inside it after each step.
+struct SinkDesc {
+  Vec3d min{}, max{};     ///< m, box corners
+};
+
+struct SceneDesc {
+  std::string name;           ///< identifies the run (output folder, marker file)
+  std::string description;
+  int dimension = 2;
+  Vec3d domainMin{}, domainMax{};  ///< m, the box of walls
+  double particleSpacing = 0;      ///< m, the scene's lattice spacing (emitters, wall model)
+  Vec3d gravity{};                 ///< m/s^2
+  std::vector<FluidBlockDesc> fluids;
+  std::vector<EmitterDesc> emitters;
+  std::vector<SinkDesc> sinks;
+
+  std::string solver = "wcsph";
+  // wcsph: maps onto WcsphParams
+  bool taitEquation = false;
+  double stiffness = 0;        ///< m^2/s^2; 0: automatic
+  double taitExponent = 7;
+  double viscosity = 1e-6;     ///< m^2/s
+  double alpha = 0.02, beta = 0, epsilon = 0.01;
+  bool clampNegativePressure = true;
+  int reorderInterval = 16;
+  bool checkFinite = true;
+
+  std::string kernel = "cubic_spline";
+  double supportRadius = 0;    ///< m (resolved: 2 x spacing when the file has none)
+
+  double restitution = 0.5;
+  bool ghostWalls = true;  ///< walls mirror the fluid (BoxBoundaryParams::ghostWalls)
+
+  double endTime = 1;          ///< s
+  double fixedTimeStep = 0;    ///< s; 0: adaptive
+  double cflFactor = 0.4;
+  double maxTimeStep = 0.005;  ///< s
+
+  double fps = 30;                     ///< frames per second of simulated time (0: only the last)
+  std::vector<std::string> formats;    ///< of "vtk", "ply", "csv"
+  std::string outputFolder;            ///< "" : out/<name>
+
+  /// The resolved scene as canonical JSON (every key, defaults filled in): what `info` prints
+  /// and what checkpoints store to recognise their scene.
+  std::string resolvedJson;
+};
+
+/// Particles the fluid blocks of a scene produce (exact, without building them), per block.
+std::vector<std::size_t> countBlockParticles(const SceneDesc& scene);
+/// Particles one emitter adds per layer, and in total over its active time.
+std::size_t emitterLayerSize(const SceneDesc& scene, const EmitterDesc& e);
+std::size_t emitterTotalParticles(const SceneDesc& scene, const EmitterDesc& e);
+/// Estimated memory of a run with this many particles at its peak, bytes.
+double estimateMemoryBytes(int dimension, double particles);
+
+}  // namespace sph

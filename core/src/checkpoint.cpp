@@ -1,0 +1,215 @@
+#include "sph/io/checkpoint.hpp"
+
+#include <cmath>
+#include <cstring>
+
+#include <nlohmann/json.hpp>
+
+#include "sph/io/atomic_file.hpp"
+
+namespace sph {
+
+namespace {
+
+constexpr char kMagic[8] = {'S', 'P', 'H', 'K', 'C', 'K', 'P', 'T'};
+constexpr std::size_t kHeaderSize = 8 + 4 * 4 + 8 + 8;
+
+std::uint64_t fnv1a(const char* p, std::size_t n) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= static_cast<unsigned char>(p[i]);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+template <class T>
+void put(std::string& s, const T& v) {
+  s.append(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+
+/// The scene as far as the physics goes: the resolved JSON without the end time, the output
+/// settings and the description, which a resumed run may change.
+std::string physicsOf(const SceneDesc& scene) {
+  auto j = nlohmann::json::parse(scene.resolvedJson);
+  j.erase("output");
+  j.erase("description");
+  if (j.contains("time")) j["time"].erase("end");
+  return j.dump();
+}
+
+class Reader {
+ public:
+  Reader(const std::string& data, std::size_t pos, std::string file) : d_(data), pos_(pos), file_(std::move(file)) {}
+  template <class T>
+  T get(const char* what) {
+    need(sizeof(T), what);
+    T v;
+    std::memcpy(&v, d_.data() + pos_, sizeof(T));
+    pos_ += sizeof(T);
+    return v;
+  }
+  void need(std::size_t n, const char* what) const {
+    if (n > d_.size() - pos_) throw CheckpointError(file_ + ": truncated checkpoint (ends inside " + what + ")");
+  }
+  std::string bytes(std::size_t n, const char* what) {
+    need(n, what);
+    std::string s = d_.substr(pos_, n);
+    pos_ += n;
+    return s;
+  }
+  template <class T>
+  void array(std::vector<T>& v, std::size_t n, const char* what) {
+    // size check before allocating, so a corrupt count cannot ask for terabytes
+    if (n > (d_.size() - pos_) / sizeof(T)) throw CheckpointError(file_ + ": truncated checkpoint (ends inside " + what + ")");
+    v.resize(n);
+    std::memcpy(v.data(), d_.data() + pos_, n * sizeof(T));
+    pos_ += n * sizeof(T);
+  }
+  std::size_t left() const { return d_.size() - pos_; }
+
+ private:
+  const std::string& d_;
+  std::size_t pos_;
+  std::string file_;
+};
+
+template <class T>
+bool allFinite(const std::vector<T>& v) {
+  if constexpr (std::is_floating_point_v<T>) {
+    for (const T& x : v)
+      if (!std::isfinite(x)) return false;
+  } else if constexpr (!std::is_integral_v<T>) {
+    for (const T& x : v)
+      for (int k = 0; k < T::length(); ++k)
+        if (!std::isfinite(x[k])) return false;
+  }
+  return true;
+}
+
+template <int D>
+RunProgress restore(const std::string& data, const std::string& file, Simulation<D>& sim) {
+  Reader r(data, kHeaderSize, file);
+  const auto sceneLen = r.get<std::uint64_t>("the scene length");
+  if (sceneLen > r.left()) throw CheckpointError(file + ": truncated checkpoint (ends inside the scene)");
+  const std::string scene = r.bytes(static_cast<std::size_t>(sceneLen), "the scene");
+  if (scene != physicsOf(sim.scene()))
+    throw CheckpointError(file + ": the checkpoint was written for a different scene (or different --set values) than \"" +
+                          sim.scene().name + "\"; resume it with the scene and settings it was written with");
+  const auto time = r.get<double>("the clock");
+  const auto steps = r.get<std::uint64_t>("the clock");
+  const auto stiffness = r.get<Real>("the stiffness");
+  const auto nextId = r.get<std::uint64_t>("the particle ids");
+  RunProgress progress;
+  progress.nextFrame = r.get<std::uint64_t>("the run counters");
+  progress.checkpointsWritten = r.get<std::uint64_t>("the run counters");
+  SimulationCounters c;
+  const auto emitters = r.get<std::uint64_t>("the emitter counters");
+  if (emitters != sim.scene().emitters.size())
+    throw CheckpointError(file + ": the checkpoint has " + std::to_string(emitters) + " emitters, the scene " +
+                          std::to_string(sim.scene().emitters.size()));
+  for (std::uint64_t i = 0; i < emitters; ++i) c.layersEmitted.push_back(r.get<std::uint64_t>("the emitter counters"));
+  c.particlesEmitted = r.get<std::uint64_t>("the emitter counters");
+  c.particlesRemoved = r.get<std::uint64_t>("the emitter counters");
+  c.maxCompression = r.get<double>("the run counters");
+  const auto n = r.get<std::uint64_t>("the particle count");
+  ParticleSet<D> P;
+  bool finite = true;
+  P.forEachField([&](const char* name, auto& v) {
+    r.array(v, static_cast<std::size_t>(n), name);
+    finite = finite && allFinite(v);
+  });
+  if (r.left() != 0) throw CheckpointError(file + ": corrupt checkpoint (" + std::to_string(r.left()) + " unexpected bytes at the end)");
+  P.setNextId(nextId);
+  if (!finite || !P.consistent() || !std::isfinite(time) || time < 0 || !std::isfinite(stiffness) || stiffness < 0)
+    throw CheckpointError(file + ": corrupt checkpoint (inconsistent or non-finite particle data)");
+  auto& solver = sim.wcsph();
+  solver.particles() = std::move(P);
+  auto params = solver.params();
+  if (stiffness > 0) params.stiffness = stiffness;  // the value the interrupted run had resolved
+  solver.setParams(params);
+  solver.setClock(time, steps);
+  sim.setCounters(c);
+  return progress;
+}
+
+}  // namespace
+
+template <int D>
+std::string encodeCheckpoint(const Simulation<D>& sim, const RunProgress& progress) {
+  std::string payload;
+  const std::string scene = physicsOf(sim.scene());
+  put<std::uint64_t>(payload, scene.size());
+  payload += scene;
+  const auto& solver = sim.wcsph();
+  put<double>(payload, solver.time());
+  put<std::uint64_t>(payload, solver.stepCount());
+  put<Real>(payload, solver.stiffness());
+  const auto& P = solver.particles();
+  put<std::uint64_t>(payload, P.nextId());
+  put<std::uint64_t>(payload, progress.nextFrame);
+  put<std::uint64_t>(payload, progress.checkpointsWritten);
+  const auto& c = sim.counters();
+  put<std::uint64_t>(payload, c.layersEmitted.size());
+  for (auto k : c.layersEmitted) put<std::uint64_t>(payload, k);
+  put<std::uint64_t>(payload, c.particlesEmitted);
+  put<std::uint64_t>(payload, c.particlesRemoved);
+  put<double>(payload, c.maxCompression);
+  put<std::uint64_t>(payload, P.size());
+  P.forEachField([&](const char*, const auto& v) {
+    payload.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(v[0]));
+  });
+  std::string out(kMagic, 8);
+  put<std::uint32_t>(out, kCheckpointVersion);
+  put<std::uint32_t>(out, D);
+  put<std::uint32_t>(out, sizeof(Real));
+  put<std::uint32_t>(out, 0);
+  put<std::uint64_t>(out, payload.size());
+  put<std::uint64_t>(out, fnv1a(payload.data(), payload.size()));
+  out += payload;
+  return out;
+}
+template std::string encodeCheckpoint<2>(const Simulation<2>&, const RunProgress&);
+template std::string encodeCheckpoint<3>(const Simulation<3>&, const RunProgress&);
+
+void writeCheckpoint(const std::filesystem::path& file, const AnySimulation& sim, const RunProgress& progress) {
+  std::visit([&](const auto& s) { writeFileAtomic(file, encodeCheckpoint(*s, progress)); }, sim);
+}
+
+RunProgress readCheckpoint(const std::filesystem::path& file, AnySimulation& sim) {
+  std::string data;
+  try {
+    data = readFile(file);
+  } catch (const IoError& e) {
+    throw CheckpointError(e.what());
+  }
+  const std::string f = file.string();
+  if (data.size() < 8 || std::memcmp(data.data(), kMagic, 8) != 0)
+    throw CheckpointError(f + ": not a sphkit checkpoint (bad magic)");
+  Reader r(data, 8, f);
+  const auto version = r.get<std::uint32_t>("the header");
+  const auto dim = r.get<std::uint32_t>("the header");
+  const auto realSize = r.get<std::uint32_t>("the header");
+  r.get<std::uint32_t>("the header");
+  const auto payload = r.get<std::uint64_t>("the header");
+  const auto checksum = r.get<std::uint64_t>("the header");
+  if (version != kCheckpointVersion)
+    throw CheckpointError(f + ": checkpoint version " + std::to_string(version) + " is not supported (this sphkit reads version " +
+                          std::to_string(kCheckpointVersion) + ")");
+  if (dim != 2 && dim != 3) throw CheckpointError(f + ": corrupt checkpoint (dimension " + std::to_string(dim) + ")");
+  if (realSize != sizeof(Real))
+    throw CheckpointError(f + ": the checkpoint stores " + std::to_string(realSize * 8) + "-bit reals, this sphkit " +
+                          std::to_string(sizeof(Real) * 8) + "-bit (SPH_USE_DOUBLE)");
+  if (payload != data.size() - kHeaderSize)
+    throw CheckpointError(f + (payload > data.size() - kHeaderSize ? ": truncated checkpoint (" : ": corrupt checkpoint (") +
+                          std::to_string(data.size() - kHeaderSize) + " payload bytes, the header says " +
+                          std::to_string(payload) + ")");
+  if (fnv1a(data.data() + kHeaderSize, data.size() - kHeaderSize) != checksum)
+    throw CheckpointError(f + ": corrupt checkpoint (checksum mismatch)");
+  const int want = std::holds_alternative<std::unique_ptr<Simulation<2>>>(sim) ? 2 : 3;
+  if (static_cast<int>(dim) != want)
+    throw CheckpointError(f + ": the checkpoint is " + std::to_string(dim) + "D, the scene " + std::to_string(want) + "D");
+  return std::visit([&](auto& s) { return restore(data, f, *s); }, sim);
+}
+
+}  // namespace sph

@@ -1,0 +1,207 @@
+#include "sph/io/frame_writers.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <sstream>
+
+#include "sph/io/atomic_file.hpp"
+
+namespace sph {
+
+namespace {
+
+constexpr bool kDoubleReal = sizeof(Real) == 8;
+
+void appendBase64(std::string& out, const std::string& raw) {
+  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::size_t i = 0;
+  const auto* b = reinterpret_cast<const unsigned char*>(raw.data());
+  const std::size_t n = raw.size();
+  out.reserve(out.size() + (n + 2) / 3 * 4);
+  for (; i + 2 < n; i += 3) {
+    const unsigned v = (b[i] << 16) | (b[i + 1] << 8) | b[i + 2];
+    out += t[(v >> 18) & 63], out += t[(v >> 12) & 63], out += t[(v >> 6) & 63], out += t[v & 63];
+  }
+  if (i + 1 == n) {
+    const unsigned v = b[i] << 16;
+    out += t[(v >> 18) & 63], out += t[(v >> 12) & 63], out += "==";
+  } else if (i + 2 == n) {
+    const unsigned v = (b[i] << 16) | (b[i + 1] << 8);
+    out += t[(v >> 18) & 63], out += t[(v >> 12) & 63], out += t[(v >> 6) & 63], out += '=';
+  }
+}
+
+template <class T>
+void appendRaw(std::string& s, const T* p, std::size_t n) {
+  s.append(reinterpret_cast<const char*>(p), n * sizeof(T));  // the host is little-endian (x86, ARM)
+}
+
+/// A binary DataArray: base64 of (UInt64 byte count, data).
+template <class T>
+void dataArray(std::string& out, const char* type, const char* name, int components, const T* p, std::size_t n) {
+  out += "        <DataArray type=\"";
+  out += type;
+  out += "\"";
+  if (name) out += std::string(" Name=\"") + name + "\"";
+  if (components > 1) out += " NumberOfComponents=\"" + std::to_string(components) + "\"";
+  out += " format=\"binary\">\n          ";
+  std::string raw;
+  const std::uint64_t bytes = n * sizeof(T);
+  appendRaw(raw, &bytes, 1);
+  appendRaw(raw, p, n);
+  appendBase64(out, raw);
+  out += "\n        </DataArray>\n";
+}
+
+}  // namespace
+
+template <int D>
+FrameData frameOf(const ParticleSet<D>& P, double time) {
+  FrameData f;
+  f.dimension = D;
+  f.time = time;
+  const std::size_t n = P.size();
+  f.position.assign(3 * n, 0);
+  f.velocity.assign(3 * n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < D; ++k) {
+      f.position[3 * i + static_cast<std::size_t>(k)] = P.position[i][k];
+      f.velocity[3 * i + static_cast<std::size_t>(k)] = P.velocity[i][k];
+    }
+  f.density = P.density;
+  f.pressure = P.pressure;
+  f.id = P.id;
+  return f;
+}
+template FrameData frameOf<2>(const ParticleSet<2>&, double);
+template FrameData frameOf<3>(const ParticleSet<3>&, double);
+
+std::string encodeVtu(const FrameData& f) {
+  const std::size_t n = f.size();
+  const char* real = kDoubleReal ? "Float64" : "Float32";
+  std::string out;
+  out += "<?xml version=\"1.0\"?>\n";
+  out += "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
+  out += "  <UnstructuredGrid>\n";
+  out += "    <FieldData>\n";
+  {
+    const double t = f.time;
+    out += "      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"binary\">\n        ";
+    std::string raw;
+    const std::uint64_t bytes = 8;
+    appendRaw(raw, &bytes, 1);
+    appendRaw(raw, &t, 1);
+    appendBase64(out, raw);
+    out += "\n      </DataArray>\n";
+  }
+  out += "    </FieldData>\n";
+  out += "    <Piece NumberOfPoints=\"" + std::to_string(n) + "\" NumberOfCells=\"" + std::to_string(n) + "\">\n";
+  out += "      <PointData Scalars=\"density\" Vectors=\"velocity\">\n";
+  dataArray(out, real, "velocity", 3, f.velocity.data(), 3 * n);
+  dataArray(out, real, "density", 1, f.density.data(), n);
+  dataArray(out, real, "pressure", 1, f.pressure.data(), n);
+  dataArray(out, "UInt64", "id", 1, f.id.data(), n);
+  out += "      </PointData>\n";
+  out += "      <Points>\n";
+  dataArray(out, real, "Points", 3, f.position.data(), 3 * n);
+  out += "      </Points>\n";
+  // One VTK_VERTEX cell per particle, so that every filter sees the points.
+  std::vector<std::int64_t> conn(n), offsets(n);
+  std::vector<std::uint8_t> types(n, 1);
+  for (std::size_t i = 0; i < n; ++i) conn[i] = static_cast<std::int64_t>(i), offsets[i] = static_cast<std::int64_t>(i + 1);
+  out += "      <Cells>\n";
+  dataArray(out, "Int64", "connectivity", 1, conn.data(), n);
+  dataArray(out, "Int64", "offsets", 1, offsets.data(), n);
+  dataArray(out, "UInt8", "types", 1, types.data(), n);
+  out += "      </Cells>\n";
+  out += "    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
+  return out;
+}
+
+std::string encodePly(const FrameData& f) {
+  const std::size_t n = f.size();
+  const char* real = kDoubleReal ? "double" : "float";
+  std::ostringstream h;
+  h << "ply\nformat binary_little_endian 1.0\ncomment sphkit particles, t = " << f.time << " s, dimension "
+    << f.dimension << "\nelement vertex " << n << "\n";
+  for (const char* name : {"x", "y", "z", "vx", "vy", "vz", "density", "pressure"})
+    h << "property " << real << " " << name << "\n";
+  h << "property uint id\nend_header\n";
+  std::string out = h.str();
+  out.reserve(out.size() + n * (8 * sizeof(Real) + 4));
+  for (std::size_t i = 0; i < n; ++i) {
+    appendRaw(out, &f.position[3 * i], 3);
+    appendRaw(out, &f.velocity[3 * i], 3);
+    appendRaw(out, &f.density[i], 1);
+    appendRaw(out, &f.pressure[i], 1);
+    const auto id = static_cast<std::uint32_t>(f.id[i]);
+    appendRaw(out, &id, 1);
+  }
+  return out;
+}
+
+std::string encodeCsv(const FrameData& f) {
+  const int D = f.dimension;
+  std::string out = D == 2 ? "id,x,y,vx,vy,density,pressure\n" : "id,x,y,z,vx,vy,vz,density,pressure\n";
+  char buf[64];
+  const char* g = kDoubleReal ? "%.17g" : "%.9g";  // enough digits to read back the same value
+  auto num = [&](double v) {
+    out += ',';
+    std::snprintf(buf, sizeof buf, g, v);
+    out += buf;
+  };
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    out += std::to_string(f.id[i]);
+    for (int k = 0; k < D; ++k) num(f.position[3 * i + static_cast<std::size_t>(k)]);
+    for (int k = 0; k < D; ++k) num(f.velocity[3 * i + static_cast<std::size_t>(k)]);
+    num(f.density[i]);
+    num(f.pressure[i]);
+    out += '\n';
+  }
+  return out;
+}
+
+std::string encodePvd(const std::vector<std::pair<double, std::string>>& frames) {
+  std::string out = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\" byte_order=\"LittleEndian\">\n  <Collection>\n";
+  char buf[64];
+  for (const auto& [t, file] : frames) {
+    std::snprintf(buf, sizeof buf, "%.9g", t);
+    out += "    <DataSet timestep=\"" + std::string(buf) + "\" part=\"0\" file=\"" + file + "\"/>\n";
+  }
+  out += "  </Collection>\n</VTKFile>\n";
+  return out;
+}
+
+std::string frameFileName(const std::string& format, std::uint64_t index) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "frame_%06llu.", static_cast<unsigned long long>(index));
+  return buf + (format == "vtk" ? std::string("vtu") : format);
+}
+
+FrameWriter::FrameWriter(std::filesystem::path folder, std::vector<std::string> formats, std::string sceneName, double fps)
+    : folder_(std::move(folder)), formats_(std::move(formats)), name_(std::move(sceneName)), fps_(fps) {}
+
+void FrameWriter::write(std::uint64_t index, const FrameData& frame) {
+  if (formats_.empty()) return;
+  for (const auto& fmt : formats_) {
+    const auto path = folder_ / frameFileName(fmt, index);
+    if (fmt == "vtk") writeFileAtomic(path, encodeVtu(frame));
+    else if (fmt == "ply") writeFileAtomic(path, encodePly(frame));
+    else if (fmt == "csv") writeFileAtomic(path, encodeCsv(frame));
+  }
+  ++written_;
+  if (std::find(formats_.begin(), formats_.end(), "vtk") == formats_.end()) return;
+  // The series lists every frame up to this one; after a resume the earlier ones are still
+  // on disk, at index / fps.
+  while (!pvd_.empty() && pvd_.size() > index) pvd_.pop_back();
+  for (std::uint64_t k = pvd_.size(); k < index; ++k) {
+    std::error_code ec;
+    if (fps_ > 0 && std::filesystem::exists(folder_ / frameFileName("vtk", k), ec))
+      pvd_.emplace_back(static_cast<double>(k) / fps_, frameFileName("vtk", k));
+  }
+  pvd_.emplace_back(frame.time, frameFileName("vtk", index));
+  writeFileAtomic(folder_ / (name_ + ".pvd"), encodePvd(pvd_));
+}
+
+}  // namespace sph
