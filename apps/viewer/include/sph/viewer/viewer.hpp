@@ -1,0 +1,52 @@
+#pragma once
+// The sphkit viewer's entry points: a live window (`sphkit view`) and offscreen rendering to
+// PNG frames (`sphkit render`). Both return a process exit code and never call exit():
+//   0 success, 1 runtime failure (scene, OpenGL, shader or file error; message on stderr),
+//   2 no display (message suggests `sphkit render` under Xvfb).
+#include <filesystem>
+#include <string>
+
+namespace sph::viewer {
+
+/// Which particle quantity the colour map shows.
+enum class ColorField { Speed, Density, Pressure, Id };
+
+/// Parses "speed", "density", "pressure", "id"; false if unknown.
+bool parseColorField(const std::string& name, ColorField& out);
+const char* colorFieldName(ColorField f);
+
+struct ViewerOptions {
+  std::filesystem::path scene;        ///< scene file; empty: the built-in default scene
+  int width = 1280, height = 800;     ///< window size, screen pixels
+  ColorField colorBy = ColorField::Speed;
+  int stepsPerFrame = 1;              ///< whole solver steps between two frames
+  bool startPaused = false;
+  std::filesystem::path shaderDir;    ///< empty: SPHKIT_SHADER_DIR or the built-in shaders folder
+  std::string builtin;                ///< instead of a scene: "dam-break-3d" (built in code)
+  std::size_t builtinParticles = 20000;  ///< particle count of the built-in scene
+  int maxFrames = 0;                  ///< > 0: close after this many frames (benchmarks, tests)
+  bool printStats = false;            ///< print frames per second and the sim/draw split at exit
+};
+
+struct RenderOptions {
+  std::filesystem::path scene;        ///< scene file; empty: the built-in default scene
+  std::filesystem::path outDir;       ///< PNGs are written here as frame_00000.png, ...
+  int width = 1280, height = 720;     ///< image size, pixels
+  double fps = 30;                    ///< frames per simulated second
+  double endTime = 1;                 ///< s, simulated time of the last frame
+  ColorField colorBy = ColorField::Speed;
+  bool video = true;                  ///< also write DIR/video.mp4 when ffmpeg is on the PATH
+  bool quiet = false;                 ///< no progress line
+  std::filesystem::path shaderDir;
+  std::string builtin;                ///< as in ViewerOptions
+  std::size_t builtinParticles = 20000;
+};
+
+/// Opens a window on the scene and runs until it is closed.
+int runViewer(const ViewerOptions& options);
+
+/// Renders the scene without a visible window: one PNG per 1/fps simulated seconds, from t = 0
+/// to endTime inclusive.
+int renderOffscreen(const RenderOptions& options);
+
+}  // namespace sph::viewer

@@ -1,0 +1,55 @@
+// sphkit-view: the viewer on its own (the same code as `sphkit view` and `sphkit render`).
+//   sphkit-view [SCENE] [--builtin dam-break-3d --particles N] [--width W --height H] ...
+//   sphkit-view render [SCENE] --out DIR [--width W --height H --fps F --end-time T]
+#include <CLI/CLI.hpp>
+
+#include "sph/viewer/viewer.hpp"
+
+int main(int argc, char** argv) {
+  using namespace sph::viewer;
+  CLI::App app{"sphkit-view: watch and steer an SPH simulation live, or render it to PNG frames"};
+  app.require_subcommand(0, 1);
+  ViewerOptions v;
+  RenderOptions r;
+  std::string colorV = "speed", colorR = "speed";
+  auto checkField = [](const std::string& s) {
+    ColorField f;
+    return parseColorField(s, f) ? std::string() : "unknown field '" + s + "' (speed, density, pressure, id)";
+  };
+
+  auto* view = app.add_subcommand("view", "open a window on the scene (the default)");
+  for (CLI::App* a : {&app, view}) {
+    a->add_option("scene", v.scene, "scene file (default: the built-in 2D dam break)");
+    a->add_option("--builtin", v.builtin, "built-in scene instead of a file: dam-break-2d, dam-break-3d");
+    a->add_option("--particles", v.builtinParticles, "particles of the built-in 3D dam break");
+    a->add_option("--width", v.width, "window width, pixels");
+    a->add_option("--height", v.height, "window height, pixels");
+    a->add_option("--color-by", colorV, "speed, density, pressure or id")->check(checkField);
+    a->add_option("--steps-per-frame", v.stepsPerFrame, "solver steps between frames")->check(CLI::PositiveNumber);
+    a->add_flag("--paused", v.startPaused, "start paused");
+    a->add_option("--frames", v.maxFrames, "close after N frames");
+    a->add_flag("--stats", v.printStats, "print frames per second and the sim/draw split at exit");
+    a->add_option("--shaders", v.shaderDir, "folder with particle.vert/.frag and line.vert/.frag");
+  }
+  auto* render = app.add_subcommand("render", "render the scene offscreen to PNG frames (and an MP4 with ffmpeg)");
+  render->add_option("scene", r.scene, "scene file (default: the built-in 2D dam break)");
+  render->add_option("--builtin", r.builtin, "built-in scene instead of a file: dam-break-2d, dam-break-3d");
+  render->add_option("--particles", r.builtinParticles, "particles of the built-in 3D dam break");
+  render->add_option("--out", r.outDir, "output folder")->required();
+  render->add_option("--width", r.width, "image width, pixels");
+  render->add_option("--height", r.height, "image height, pixels");
+  render->add_option("--fps", r.fps, "frames per simulated second")->check(CLI::PositiveNumber);
+  render->add_option("--end-time", r.endTime, "simulated time of the last frame, s")->check(CLI::NonNegativeNumber);
+  render->add_option("--color-by", colorR, "speed, density, pressure or id")->check(checkField);
+  render->add_flag("--no-video", [&r](std::int64_t) { r.video = false; }, "no MP4 even when ffmpeg is present");
+  render->add_flag("--quiet", r.quiet, "no progress line");
+  render->add_option("--shaders", r.shaderDir, "shader folder");
+  CLI11_PARSE(app, argc, argv);
+
+  if (render->parsed()) {
+    parseColorField(colorR, r.colorBy);
+    return renderOffscreen(r);
+  }
+  parseColorField(colorV, v.colorBy);
+  return runViewer(v);
+}

@@ -1,0 +1,112 @@
+#include "camera.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace sph::viewer {
+
+void Camera::updateVectors() {
+  pitch = std::clamp(pitch, -89.0f, 89.0f);
+  const float y = glm::radians(yaw), p = glm::radians(pitch);
+  front = glm::normalize(glm::vec3(std::cos(p) * std::cos(y), std::cos(p) * std::sin(y), std::sin(p)));
+  const glm::vec3 right = glm::normalize(glm::cross(front, worldUp));
+  up = glm::normalize(glm::cross(right, front));
+}
+
+void Camera::move(Move m, float dt, bool fast) {
+  const float d = speed * dt * (fast ? fastFactor : 1.0f);
+  if (orthographic) {
+    const float pan = d * orthoHalfHeight;
+    switch (m) {
+      case Move::Forward: orthoCenter.y += pan; break;
+      case Move::Backward: orthoCenter.y -= pan; break;
+      case Move::Left: orthoCenter.x -= pan; break;
+      case Move::Right: orthoCenter.x += pan; break;
+      case Move::Up: orthoHalfHeight *= std::exp(-d); break;   // E: zoom in
+      case Move::Down: orthoHalfHeight *= std::exp(d); break;  // Q: zoom out
+    }
+    return;
+  }
+  const glm::vec3 right = glm::normalize(glm::cross(front, worldUp));
+  switch (m) {
+    case Move::Forward: position += front * d; break;
+    case Move::Backward: position -= front * d; break;
+    case Move::Left: position -= right * d; break;
+    case Move::Right: position += right * d; break;
+    case Move::Up: position += worldUp * d; break;
+    case Move::Down: position -= worldUp * d; break;
+  }
+}
+
+void Camera::look(float dx, float dy, float viewportHeight) {
+  if (orthographic) {
+    const float metresPerPixel = 2 * orthoHalfHeight / std::max(1.0f, viewportHeight);
+    orthoCenter.x -= dx * metresPerPixel;
+    orthoCenter.y += dy * metresPerPixel;
+    return;
+  }
+  yaw -= dx * sensitivity;
+  pitch -= dy * sensitivity;
+  updateVectors();
+}
+
+void Camera::zoom(float scrollY) {
+  if (orthographic) {
+    orthoHalfHeight *= std::exp(-0.1f * scrollY);
+    return;
+  }
+  fov = std::clamp(fov - 2.0f * scrollY, 5.0f, 90.0f);
+}
+
+void Camera::frameBox(const glm::vec3& lo, const glm::vec3& hi, float aspect) {
+  const glm::vec3 c = 0.5f * (lo + hi), size = hi - lo;
+  if (orthographic) {
+    orthoCenter = glm::vec2(c);
+    orthoHalfHeight = 0.55f * std::max(size.y, size.x / std::max(aspect, 1e-3f));
+    speed = 1;
+    return;
+  }
+  // Look at the box from the -y side, a little from above.
+  yaw = 90;
+  pitch = -20;
+  fov = 45;
+  updateVectors();
+  const float radius = 0.5f * glm::length(size);
+  const float halfFov = glm::radians(fov) * 0.5f * std::min(1.0f, aspect);
+  const float dist = radius / std::sin(halfFov);
+  position = c - front * dist;
+  speed = std::max(0.1f, radius);
+  nearPlane = std::max(1e-4f, dist * 0.01f);
+  farPlane = dist * 10 + radius * 4;
+}
+
+glm::mat4 Camera::view() const {
+  if (orthographic) {
+    const glm::vec3 eye(orthoCenter, 1.0f);
+    return glm::lookAt(eye, glm::vec3(orthoCenter, 0.0f), glm::vec3(0, 1, 0));
+  }
+  return glm::lookAt(position, position + front, up);
+}
+
+glm::mat4 Camera::projection(float aspect) const {
+  if (orthographic) {
+    const float h = orthoHalfHeight, w = h * aspect;
+    return glm::ortho(-w, w, -h, h, 0.01f, 10.0f);
+  }
+  return glm::perspective(glm::radians(fov), aspect, nearPlane, farPlane);
+}
+
+Ray Camera::rayThrough(float ndcX, float ndcY, float aspect) const {
+  const glm::mat4 inv = glm::inverse(projection(aspect) * view());
+  glm::vec4 a = inv * glm::vec4(ndcX, ndcY, -1, 1), b = inv * glm::vec4(ndcX, ndcY, 1, 1);
+  a /= a.w;
+  b /= b.w;
+  Ray r;
+  r.origin = glm::vec3(a);
+  r.direction = glm::normalize(glm::vec3(b - a));
+  return r;
+}
+
+}  // namespace sph::viewer

@@ -1,0 +1,120 @@
+#include "particle_renderer.hpp"
+
+#include <cstddef>
+
+namespace sph::viewer {
+
+ParticleRenderer::ParticleRenderer(const std::filesystem::path& shaderDir, int dimension, int sectors, int stacks)
+    : dimension_(dimension),
+      sectors_(sectors),
+      stacks_(stacks),
+      particleShader_(shaderDir / "particle.vert", shaderDir / "particle.frag"),
+      lineShader_(shaderDir / "line.vert", shaderDir / "line.frag") {
+  glGenVertexArrays(1, &vao_);
+  glGenBuffers(1, &vbo_);
+  glGenBuffers(1, &ebo_);
+  glGenBuffers(1, &instanceVbo_);
+  glBindVertexArray(vao_);
+  // Mesh attributes: position (0) and colour (1), the seed's vertex structure.
+  glBindBuffer(GL_ARRAY_BUFFER, vbo_);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<void*>(offsetof(Vertex, position)));
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<void*>(offsetof(Vertex, color)));
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ebo_);
+  // Per-instance attributes: centre (2) and RGBA8 colour (3), advanced once per instance.
+  glBindBuffer(GL_ARRAY_BUFFER, instanceVbo_);
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, sizeof(Instance), reinterpret_cast<void*>(offsetof(Instance, position)));
+  glVertexAttribDivisor(2, 1);
+  glEnableVertexAttribArray(3);
+  glVertexAttribPointer(3, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(Instance), reinterpret_cast<void*>(offsetof(Instance, color)));
+  glVertexAttribDivisor(3, 1);
+  glBindVertexArray(0);
+  buildMesh();
+
+  glGenVertexArrays(1, &boxVao_);
+  glGenBuffers(1, &boxVbo_);
+  glGenBuffers(1, &boxEbo_);
+  glBindVertexArray(boxVao_);
+  glBindBuffer(GL_ARRAY_BUFFER, boxVbo_);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<void*>(offsetof(Vertex, position)));
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<void*>(offsetof(Vertex, color)));
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, boxEbo_);
+  glBindVertexArray(0);
+}
+
+ParticleRenderer::~ParticleRenderer() {
+  const GLuint buffers[] = {vbo_, ebo_, instanceVbo_, boxVbo_, boxEbo_};
+  glDeleteBuffers(5, buffers);
+  const GLuint arrays[] = {vao_, boxVao_};
+  glDeleteVertexArrays(2, arrays);
+}
+
+void ParticleRenderer::buildMesh() {
+  const Mesh mesh = dimension_ == 2 ? makeDisc(1.0f, sectors_) : makeSphere(1.0f, sectors_, stacks_);
+  glBindVertexArray(vao_);
+  glBindBuffer(GL_ARRAY_BUFFER, vbo_);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.vertices.size() * sizeof(Vertex)), mesh.vertices.data(),
+               GL_STATIC_DRAW);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.indices.size() * sizeof(std::uint32_t)),
+               mesh.indices.data(), GL_STATIC_DRAW);
+  glBindVertexArray(0);
+  indexCount_ = static_cast<GLsizei>(mesh.indices.size());
+}
+
+void ParticleRenderer::setSphereDetail(int sectors, int stacks) {
+  if (sectors == sectors_ && stacks == stacks_) return;
+  sectors_ = sectors;
+  stacks_ = stacks;
+  buildMesh();
+}
+
+void ParticleRenderer::upload(const std::vector<Instance>& instances) {
+  glBindBuffer(GL_ARRAY_BUFFER, instanceVbo_);
+  const auto bytes = static_cast<GLsizeiptr>(instances.size() * sizeof(Instance));
+  glBufferData(GL_ARRAY_BUFFER, bytes, nullptr, GL_STREAM_DRAW);  // orphan the old storage
+  if (bytes) glBufferSubData(GL_ARRAY_BUFFER, 0, bytes, instances.data());
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  instanceCount_ = static_cast<GLsizei>(instances.size());
+}
+
+void ParticleRenderer::setBox(const glm::vec3& lo, const glm::vec3& hi, const glm::vec3& color) {
+  const Mesh box = makeBoxOutline(lo, hi, color);
+  glBindVertexArray(boxVao_);
+  glBindBuffer(GL_ARRAY_BUFFER, boxVbo_);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(box.vertices.size() * sizeof(Vertex)), box.vertices.data(),
+               GL_STATIC_DRAW);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(box.indices.size() * sizeof(std::uint32_t)),
+               box.indices.data(), GL_STATIC_DRAW);
+  glBindVertexArray(0);
+  boxIndexCount_ = static_cast<GLsizei>(box.indices.size());
+}
+
+void ParticleRenderer::draw(const glm::mat4& view, const glm::mat4& projection, float radius) const {
+  drawCalls_ = 0;
+  if (instanceCount_ > 0) {
+    particleShader_.use();
+    particleShader_.set("uView", view);
+    particleShader_.set("uProjection", projection);
+    particleShader_.set("uRadius", radius);
+    particleShader_.set("uLit", dimension_ == 3 ? 1 : 0);
+    particleShader_.set("uLightDir", glm::vec3(0.35f, -0.5f, 0.8f));
+    glBindVertexArray(vao_);
+    glDrawElementsInstanced(GL_TRIANGLES, indexCount_, GL_UNSIGNED_INT, nullptr, instanceCount_);
+    ++drawCalls_;
+  }
+  if (boxIndexCount_ > 0) {
+    lineShader_.use();
+    lineShader_.set("uView", view);
+    lineShader_.set("uProjection", projection);
+    glBindVertexArray(boxVao_);
+    glDrawElements(GL_LINES, boxIndexCount_, GL_UNSIGNED_INT, nullptr);
+    ++drawCalls_;
+  }
+  glBindVertexArray(0);
+}
+
+}  // namespace sph::viewer

@@ -1,0 +1,154 @@
+// The ImGui panel and the colour legend.
+#include <algorithm>
+#include <cstdio>
+
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include "viewer_app.hpp"
+
+namespace sph::viewer {
+
+namespace {
+const char* unitOf(ColorField f) {
+  switch (f) {
+    case ColorField::Speed: return "m/s";
+    case ColorField::Density: return "kg/m^3";
+    case ColorField::Pressure: return "Pa";
+    case ColorField::Id: return "";
+  }
+  return "";
+}
+
+ImU32 toImU32(const glm::vec3& c) { return ImGui::ColorConvertFloat4ToU32(ImVec4(c.x, c.y, c.z, 1.0f)); }
+
+void drawLegend(const ViewState& s, float displayHeight) {
+  const float barW = 240, barH = 14;
+  ImGui::SetNextWindowPos(ImVec2(10, displayHeight - 10), ImGuiCond_Always, ImVec2(0, 1));
+  ImGui::SetNextWindowBgAlpha(0.55f);
+  ImGui::Begin("legend", nullptr,
+               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoInputs |
+                   ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav);
+  const char* unit = unitOf(s.colorBy);
+  ImGui::Text("%s%s%s%s", colorFieldName(s.colorBy), *unit ? " (" : "", unit, *unit ? ")" : "");
+  const ImVec2 p = ImGui::GetCursorScreenPos();
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  constexpr int kSegments = 32;
+  for (int i = 0; i < kSegments; ++i) {
+    const float a = static_cast<float>(i) / kSegments, b = static_cast<float>(i + 1) / kSegments;
+    const ImU32 ca = toImU32(colorMap(s.colorMap, a)), cb = toImU32(colorMap(s.colorMap, b));
+    dl->AddRectFilledMultiColor(ImVec2(p.x + a * barW, p.y), ImVec2(p.x + b * barW, p.y + barH), ca, cb, cb, ca);
+  }
+  ImGui::Dummy(ImVec2(barW, barH));
+  ImGui::Text("%-10.4g", static_cast<double>(s.rangeLo));
+  ImGui::SameLine(barW - ImGui::CalcTextSize("0000000000").x + 8);
+  char hi[32];
+  std::snprintf(hi, sizeof hi, "%10.4g", static_cast<double>(s.rangeHi));
+  ImGui::TextUnformatted(hi);
+  ImGui::End();
+}
+}  // namespace
+
+void ViewerApp::drawUi() {
+  ImGui_ImplOpenGL3_NewFrame();
+  ImGui_ImplGlfw_NewFrame();
+  ImGuiIO& io = ImGui::GetIO();
+  if (fbo_) {  // offscreen: the image is the display
+    io.DisplaySize = ImVec2(static_cast<float>(fbWidth_), static_cast<float>(fbHeight_));
+    io.DisplayFramebufferScale = ImVec2(1, 1);
+  }
+  ImGui::NewFrame();
+  drawLegend(state_, io.DisplaySize.y);
+
+  if (!fbo_) {
+    // Time and particle count, always visible.
+    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 10, 10), ImGuiCond_Always, ImVec2(1, 0));
+    ImGui::SetNextWindowBgAlpha(0.4f);
+    ImGui::Begin("status", nullptr,
+                 ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoInputs |
+                     ImGuiWindowFlags_NoNav);
+    ImGui::Text("t = %.4f s   %zu particles   %.1f fps%s", sim_->time(), sim_->particleCount(), stats_.fps,
+                state_.paused ? "   [paused]" : "");
+    ImGui::End();
+  } else {
+    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 10, 10), ImGuiCond_Always, ImVec2(1, 0));
+    ImGui::SetNextWindowBgAlpha(0.4f);
+    ImGui::Begin("status", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize);
+    ImGui::Text("t = %.3f s   %zu particles", sim_->time(), sim_->particleCount());
+    ImGui::End();
+  }
+
+  if (state_.showPanel && !fbo_) {
+    ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowSize(ImVec2(330, 0), ImGuiCond_FirstUseEver);
+    ImGui::Begin("sphkit");
+    ImGui::Text("%s (%dD)", sim_->name().c_str(), sim_->dimension());
+    ImGui::Text("t = %.5f s, step %llu, %zu particles", sim_->time(),
+                static_cast<unsigned long long>(sim_->stepCount()), sim_->particleCount());
+    ImGui::Text("%.1f fps: sim %.1f ms (%d steps), draw %.1f ms", stats_.fps, 1e3 * stats_.simSeconds,
+                stats_.stepsLastFrame, 1e3 * stats_.drawSeconds);
+    if (ImGui::Button(state_.paused ? "Resume" : "Pause")) state_.paused = !state_.paused;
+    ImGui::SameLine();
+    if (ImGui::Button("Step")) {
+      state_.paused = true;
+      singleStep();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Reset")) resetSimulation();
+    ImGui::SameLine();
+    if (ImGui::Button("View")) resetCamera();
+    ImGui::SliderInt("steps/frame", &state_.stepsPerFrame, 1, 50);
+
+    if (ImGui::CollapsingHeader("Solver parameters", ImGuiTreeNodeFlags_DefaultOpen)) {
+      LiveParams p = sim_->params();
+      bool changed = false;
+      changed |= ImGui::InputFloat("stiffness k (m2/s2)", &p.stiffness, 0, 0, "%.4g", ImGuiInputTextFlags_EnterReturnsTrue);
+      changed |= ImGui::InputFloat("viscosity nu (m2/s)", &p.viscosity, 0, 0, "%.3g", ImGuiInputTextFlags_EnterReturnsTrue);
+      changed |= ImGui::SliderFloat("alpha", &p.alpha, 0.0f, 1.0f, "%.3f");
+      changed |= ImGui::SliderFloat("CFL factor", &p.cflFactor, 0.05f, 1.0f, "%.2f");
+      changed |= ImGui::DragFloat3("gravity (m/s2)", &p.gravity.x, 0.05f, -50.0f, 50.0f, "%.2f");
+      if (changed) {
+        p.stiffness = std::max(p.stiffness, 1e-3f);
+        p.viscosity = std::max(p.viscosity, 0.0f);
+        sim_->setParams(p);
+      }
+    }
+    if (ImGui::CollapsingHeader("Colour", ImGuiTreeNodeFlags_DefaultOpen)) {
+      int field = static_cast<int>(state_.colorBy);
+      if (ImGui::Combo("field", &field, "speed\0density\0pressure\0id\0")) state_.colorBy = static_cast<ColorField>(field);
+      int map = static_cast<int>(state_.colorMap);
+      if (ImGui::Combo("map", &map, "viridis\0turbo\0coolwarm\0")) state_.colorMap = static_cast<ColorMapKind>(map);
+      ImGui::Checkbox("auto range", &state_.autoRange);
+      if (!state_.autoRange) {
+        ImGui::InputFloat("min", &state_.rangeLo, 0, 0, "%.4g");
+        ImGui::InputFloat("max", &state_.rangeHi, 0, 0, "%.4g");
+      }
+      int sectors = renderer_->sectors(), stacks = renderer_->stacks();
+      bool detail = ImGui::SliderInt("sphere sectors", &sectors, 4, 32);
+      detail |= ImGui::SliderInt("sphere stacks", &stacks, 2, 24);
+      if (detail) renderer_->setSphereDetail(sectors, stacks);
+    }
+    if (ImGui::CollapsingHeader("Edit")) {
+      ImGui::SliderInt("block size", &state_.addPerSide, 2, 20);
+      ImGui::DragFloat("remove radius (m)", &state_.removeRadius, 0.001f, 0.001f, 10.0f, "%.3f");
+      ImGui::TextWrapped("Click: add a block of fluid at the cursor. X: remove the particles within the radius.");
+    }
+    if (ImGui::CollapsingHeader("Stage timings")) {
+      const auto& t = sim_->timings();
+      const double total = std::max(t.total(), 1e-12);
+      for (const auto& e : t.entries()) {
+        const double per = e.calls ? 1e3 * e.seconds / static_cast<double>(e.calls) : 0.0;
+        ImGui::Text("%-22s %7.3f ms  %5.1f %%", e.name.c_str(), per, 100 * e.seconds / total);
+      }
+    }
+    if (!state_.message.empty()) ImGui::TextWrapped("%s", state_.message.c_str());
+    ImGui::TextDisabled("WASD/QE move, drag look, scroll zoom, Space pause, N step, R reset, C colour, H panel");
+    ImGui::End();
+  }
+
+  ImGui::Render();
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+}
+
+}  // namespace sph::viewer

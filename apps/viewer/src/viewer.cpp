@@ -1,0 +1,175 @@
+// runViewer and renderOffscreen: the two entry points of the viewer library.
+#include "sph/viewer/viewer.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <sstream>
+#include <string_view>
+
+#include <unistd.h>
+
+#include "viewer_app.hpp"
+
+namespace sph::viewer {
+
+bool parseColorField(const std::string& name, ColorField& out) {
+  for (ColorField f : {ColorField::Speed, ColorField::Density, ColorField::Pressure, ColorField::Id})
+    if (name == colorFieldName(f)) return out = f, true;
+  return false;
+}
+
+const char* colorFieldName(ColorField f) {
+  switch (f) {
+    case ColorField::Speed: return "speed";
+    case ColorField::Density: return "density";
+    case ColorField::Pressure: return "pressure";
+    case ColorField::Id: return "id";
+  }
+  return "speed";
+}
+
+namespace {
+
+std::unique_ptr<SimulationView> openScene(const std::filesystem::path& scene, const std::string& builtin,
+                                          std::size_t particles) {
+  if (builtin.empty()) return loadSimulationView(scene);
+  if (builtin == "dam-break-3d")
+    return makeSolverView<3>([particles] { return makeDamBreak3D(particles); },
+                             "3D dam break (built-in, " + std::to_string(particles) + " particles)");
+  if (builtin == "dam-break-2d") return loadSimulationView({});
+  throw std::runtime_error("unknown built-in scene '" + builtin + "' (known: dam-break-2d, dam-break-3d)");
+}
+
+/// An executable of this name on the PATH.
+bool onPath(std::string_view name) {
+  const char* path = std::getenv("PATH");
+  if (!path) return false;
+  std::stringstream ss(path);
+  std::string dir;
+  while (std::getline(ss, dir, ':')) {
+    std::error_code ec;
+    const auto p = std::filesystem::path(dir.empty() ? "." : dir) / name;
+    if (std::filesystem::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0) return true;
+  }
+  return false;
+}
+
+std::string shellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+}  // namespace
+
+int runViewer(const ViewerOptions& o) {
+  try {
+    auto sim = openScene(o.scene, o.builtin, o.builtinParticles);
+    AppConfig c;
+    c.width = o.width;
+    c.height = o.height;
+    c.colorBy = o.colorBy;
+    c.stepsPerFrame = o.stepsPerFrame;
+    c.paused = o.startPaused;
+    c.shaderDir = o.shaderDir;
+    ViewerApp app(std::move(sim), c);
+    std::cerr << "sphkit view: " << app.simulation().name() << ", " << app.simulation().particleCount()
+              << " particles; OpenGL " << app.window().glVersion() << " on " << app.window().glRenderer() << "\n";
+    int frames = 0;
+    double simTotal = 0, drawTotal = 0, frameTotal = 0;
+    while (!app.shouldClose() && (o.maxFrames <= 0 || frames < o.maxFrames)) {
+      app.frame();
+      ++frames;
+      if (frames > 1) {  // the first frame includes start-up costs
+        simTotal += app.stats().simSeconds;
+        drawTotal += app.stats().drawSeconds;
+        frameTotal += app.stats().frameSeconds;
+      }
+    }
+    if (o.printStats && frames > 1) {
+      const double n = frames - 1;
+      std::printf("frames %d, particles %zu, triangles/particle %zu: %.2f fps, frame %.1f ms = sim %.1f ms "
+                  "(%d steps/frame) + draw %.1f ms + other %.1f ms\n",
+                  frames, app.simulation().particleCount(), app.renderer().trianglesPerParticle(), n / frameTotal,
+                  1e3 * frameTotal / n, 1e3 * simTotal / n, app.state().stepsPerFrame, 1e3 * drawTotal / n,
+                  1e3 * (frameTotal - simTotal - drawTotal) / n);
+    }
+    return 0;
+  } catch (const NoDisplayError& e) {
+    std::cerr << "sphkit view: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "sphkit view: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+int renderOffscreen(const RenderOptions& o) {
+  if (o.outDir.empty()) return std::cerr << "sphkit render: --out DIR is required\n", 1;
+  if (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192) {
+    std::cerr << "sphkit render: --width and --height must be in [16, 8192], got " << o.width << " x " << o.height
+              << "\n";
+    return 1;
+  }
+  if (!(o.fps > 0) || !(o.endTime >= 0) || !std::isfinite(o.endTime)) {
+    std::cerr << "sphkit render: --fps must be > 0 and --end-time >= 0\n";
+    return 1;
+  }
+  try {
+    std::filesystem::create_directories(o.outDir);
+    auto sim = openScene(o.scene, o.builtin, o.builtinParticles);
+    AppConfig c;
+    c.width = o.width;
+    c.height = o.height;
+    c.visible = false;
+    c.panel = false;
+    c.colorBy = o.colorBy;
+    c.shaderDir = o.shaderDir;
+    ViewerApp app(std::move(sim), c);
+    SimulationView& s = app.simulation();
+    const long frames = std::lround(std::floor(o.endTime * o.fps + 1e-9)) + 1;
+    if (!o.quiet)
+      std::cerr << "sphkit render: " << s.name() << ", " << s.particleCount() << " particles, " << frames
+                << " frames of " << o.width << " x " << o.height << " to " << o.outDir.string() << " (OpenGL "
+                << app.window().glVersion() << ", " << app.window().glRenderer() << ")\n";
+    for (long k = 0; k < frames; ++k) {
+      const double t = static_cast<double>(k) / o.fps;
+      while (s.time() < t - 1e-12) s.step(1000, t);
+      app.render();
+      const Image img = app.readPixels();
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%05ld.png", k);
+      writePng(o.outDir / name, img);
+      if (!o.quiet) std::cerr << "\rsphkit render: frame " << k + 1 << "/" << frames << ", t = " << s.time() << " s" << std::flush;
+    }
+    if (!o.quiet) std::cerr << "\n";
+    if (o.video) {
+      if (onPath("ffmpeg")) {
+        const auto mp4 = o.outDir / "video.mp4";
+        const std::string cmd = "ffmpeg -y -loglevel error -framerate " + std::to_string(o.fps) + " -i " +
+                                shellQuote((o.outDir / "frame_%05d.png").string()) +
+                                " -c:v libx264 -pix_fmt yuv420p -vf pad=ceil(iw/2)*2:ceil(ih/2)*2 " +
+                                shellQuote(mp4.string());
+        if (std::system(cmd.c_str()) != 0) {
+          std::cerr << "sphkit render: ffmpeg failed; the PNG frames are in " << o.outDir.string() << "\n";
+          return 1;
+        }
+        if (!o.quiet) std::cerr << "sphkit render: wrote " << mp4.string() << "\n";
+      } else if (!o.quiet) {
+        std::cerr << "sphkit render: ffmpeg not found, no MP4 (the PNG frames are in " << o.outDir.string() << ")\n";
+      }
+    }
+    return 0;
+  } catch (const NoDisplayError&) {
+    std::cerr << "sphkit render: no X display for the hidden OpenGL window (DISPLAY is not set or unreachable).\n"
+                 "  Run it under a virtual X server:  xvfb-run -a sphkit render SCENE --out DIR\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "\nsphkit render: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace sph::viewer
