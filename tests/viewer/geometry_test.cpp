@@ -1,0 +1,122 @@
+// The viewer's math without OpenGL: sphere mesh, camera, colour maps, picking rays.
+#include <cmath>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "camera.hpp"
+#include "color_map.hpp"
+#include "meshes.hpp"
+
+namespace sph::viewer {
+namespace {
+
+TEST(SphereMesh, VerticesOnTheSphereAndClosedSurface) {
+  const int sectors = 10, stacks = 6;
+  const Mesh m = makeSphere(0.5f, sectors, stacks);
+  EXPECT_EQ(m.vertices.size(), static_cast<std::size_t>((sectors + 1) * (stacks + 1)));
+  EXPECT_EQ(m.indices.size(), static_cast<std::size_t>(3 * 2 * sectors * (stacks - 1)));
+  for (const Vertex& v : m.vertices) EXPECT_NEAR(glm::length(v.position), 0.5f, 1e-5f);
+  // Triangles wind outwards: the normal of each face points away from the centre.
+  for (std::size_t t = 0; t < m.indices.size(); t += 3) {
+    const glm::vec3 a = m.vertices[m.indices[t]].position, b = m.vertices[m.indices[t + 1]].position,
+                    c = m.vertices[m.indices[t + 2]].position;
+    const glm::vec3 n = glm::cross(b - a, c - a);
+    ASSERT_GT(glm::length(n), 0.0f) << "degenerate triangle " << t / 3;
+    EXPECT_GT(glm::dot(n, (a + b + c) / 3.0f), 0.0f) << "triangle " << t / 3 << " faces inwards";
+  }
+  EXPECT_THROW(makeSphere(1, 2, 6), std::invalid_argument);
+}
+
+TEST(DiscMesh, FanInTheXyPlane) {
+  const Mesh m = makeDisc(1, 16);
+  EXPECT_EQ(m.vertices.size(), 17u);
+  EXPECT_EQ(m.indices.size(), 48u);
+  for (const Vertex& v : m.vertices) EXPECT_EQ(v.position.z, 0.0f);
+}
+
+TEST(BoxOutline, TwelveEdges) {
+  const Mesh m = makeBoxOutline(glm::vec3(0), glm::vec3(1, 2, 3), glm::vec3(1));
+  EXPECT_EQ(m.indices.size(), 24u);
+  std::set<std::pair<unsigned, unsigned>> edges;
+  for (std::size_t i = 0; i < m.indices.size(); i += 2) {
+    const glm::vec3 d = m.vertices[m.indices[i + 1]].position - m.vertices[m.indices[i]].position;
+    EXPECT_EQ((d.x != 0) + (d.y != 0) + (d.z != 0), 1) << "an edge must run along one axis";
+    edges.insert({m.indices[i], m.indices[i + 1]});
+  }
+  EXPECT_EQ(edges.size(), 12u);
+}
+
+TEST(Camera, MovesAlongItsAxes) {
+  Camera c;
+  c.yaw = 90;  // looking along +y
+  c.pitch = 0;
+  c.updateVectors();
+  EXPECT_NEAR(c.front.y, 1, 1e-6);
+  const glm::vec3 p0 = c.position;
+  c.move(Camera::Move::Forward, 1, false);
+  EXPECT_NEAR(c.position.y - p0.y, c.speed, 1e-5);
+  c.move(Camera::Move::Right, 1, false);  // right of +y with z up is +x
+  EXPECT_NEAR(c.position.x - p0.x, c.speed, 1e-5);
+  const glm::vec3 p1 = c.position;
+  c.move(Camera::Move::Up, 1, true);  // Shift: fastFactor times faster
+  EXPECT_NEAR(c.position.z - p1.z, c.speed * c.fastFactor, 1e-5);
+}
+
+TEST(Camera, MouseLookClampsPitchAndScrollZooms) {
+  Camera c;
+  c.updateVectors();
+  c.look(0, -10000, 600);  // drag far up
+  EXPECT_LE(c.pitch, 89.0f);
+  EXPECT_NEAR(glm::length(c.front), 1, 1e-5);
+  const float fov = c.fov;
+  c.zoom(1);
+  EXPECT_LT(c.fov, fov);
+}
+
+TEST(Camera, FrameBoxPutsTheBoxCentreInTheMiddle) {
+  Camera c;
+  c.frameBox(glm::vec3(0), glm::vec3(2, 1, 1), 1.5f);
+  const glm::vec4 clip = c.projection(1.5f) * c.view() * glm::vec4(1, 0.5f, 0.5f, 1);
+  EXPECT_NEAR(clip.x / clip.w, 0, 1e-4);
+  EXPECT_NEAR(clip.y / clip.w, 0, 1e-4);
+  // Every corner is inside the view.
+  for (int k = 0; k < 8; ++k) {
+    const glm::vec4 q = c.projection(1.5f) * c.view() * glm::vec4((k & 1) * 2, (k >> 1) & 1, (k >> 2) & 1, 1);
+    EXPECT_LT(std::abs(q.x / q.w), 1.0f);
+    EXPECT_LT(std::abs(q.y / q.w), 1.0f);
+  }
+  // The ray through the centre of the screen passes through the box centre.
+  const Ray r = c.rayThrough(0, 0, 1.5f);
+  const glm::vec3 toCentre = glm::vec3(1, 0.5f, 0.5f) - r.origin;
+  EXPECT_NEAR(glm::length(glm::cross(r.direction, toCentre)) / glm::length(toCentre), 0, 1e-4);
+}
+
+TEST(Camera, OrthographicPanAndZoom) {
+  Camera c;
+  c.orthographic = true;
+  c.frameBox(glm::vec3(0), glm::vec3(4, 2, 0), 2);
+  EXPECT_FLOAT_EQ(c.orthoCenter.x, 2);
+  EXPECT_FLOAT_EQ(c.orthoCenter.y, 1);
+  const float h = c.orthoHalfHeight;
+  c.zoom(1);
+  EXPECT_LT(c.orthoHalfHeight, h);
+  c.move(Camera::Move::Right, 1, false);
+  EXPECT_GT(c.orthoCenter.x, 2);
+}
+
+TEST(ColorMap, EndsAndClamping) {
+  for (auto kind : {ColorMapKind::Viridis, ColorMapKind::Turbo, ColorMapKind::CoolWarm}) {
+    EXPECT_EQ(colorMap(kind, -1), colorMap(kind, 0));
+    EXPECT_EQ(colorMap(kind, 2), colorMap(kind, 1));
+    EXPECT_NE(colorMap(kind, 0), colorMap(kind, 1));
+    EXPECT_EQ(colorMap(kind, NAN), colorMap(kind, 0));
+  }
+  // Viridis runs from dark purple to yellow.
+  EXPECT_GT(colorMap(ColorMapKind::Viridis, 0).z, colorMap(ColorMapKind::Viridis, 0).y);
+  EXPECT_GT(colorMap(ColorMapKind::Viridis, 1).x, 0.9f);
+  EXPECT_EQ(colorMapPacked(ColorMapKind::Viridis, 1) >> 24, 255u);
+}
+
+}  // namespace
+}  // namespace sph::viewer

@@ -1,0 +1,77 @@
+// `sphkit render` (renderOffscreen): N PNGs of the requested size that show fluid.
+#include <gtest/gtest.h>
+
+#include "viewer_app.hpp"
+#include "viewer_test_util.hpp"
+
+namespace sph::viewer {
+namespace {
+
+TEST(RenderOffscreen, WritesOnePngPerFrameShowingFluid) {
+  SPH_REQUIRE_DISPLAY();
+  const auto dir = std::filesystem::temp_directory_path() / ("sphkit_render_test_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  RenderOptions o;
+  o.builtin = "dam-break-3d";
+  o.builtinParticles = 3000;
+  o.outDir = dir;
+  o.width = 240;
+  o.height = 160;
+  o.fps = 20;
+  o.endTime = 0.1;  // frames at t = 0, 0.05, 0.1
+  o.quiet = true;
+  o.video = false;
+  ASSERT_EQ(renderOffscreen(o), 0);
+  std::vector<Image> frames;
+  for (int k = 0; k < 3; ++k) {
+    const auto f = dir / ("frame_0000" + std::to_string(k) + ".png");
+    ASSERT_TRUE(std::filesystem::exists(f)) << f;
+    EXPECT_GT(std::filesystem::file_size(f), 1000u);
+    frames.push_back(readPng(f));
+    EXPECT_EQ(frames.back().width, 240);
+    EXPECT_EQ(frames.back().height, 160);
+    const auto s = test::countParticlePixels(frames.back(), 0, 0, 240, 160, true);
+    EXPECT_GT(s.fraction(), 0.02) << "frame " << k << " shows no fluid";
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "frame_00003.png"));
+  EXPECT_NE(frames[0].rgb, frames[2].rgb) << "the fluid moves between frames";
+  // The column starts at the -x wall (left of the picture) and spreads to the right.
+  const auto left0 = test::countParticlePixels(frames[0], 0, 0, 120, 160, true);
+  const auto right0 = test::countParticlePixels(frames[0], 120, 0, 240, 160, true);
+  EXPECT_GT(left0.particle, 4 * right0.particle);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(RenderOffscreen, BadOptionsAreErrors) {
+  RenderOptions o;
+  o.outDir = std::filesystem::temp_directory_path() / "sphkit_render_bad";
+  o.width = 4;
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(renderOffscreen(o), 1);
+  EXPECT_NE(testing::internal::GetCapturedStderr().find("--width"), std::string::npos);
+  o.width = 64;
+  o.fps = 0;
+  EXPECT_EQ(renderOffscreen(o), 1);
+  o.fps = 10;
+  o.outDir.clear();
+  EXPECT_EQ(renderOffscreen(o), 1);
+}
+
+TEST(RenderOffscreen, NoDisplayExitsWithCode2) {
+  const char* d = std::getenv("DISPLAY");
+  const std::string saved = d ? d : "";
+  ::unsetenv("DISPLAY");
+  RenderOptions o;
+  o.outDir = std::filesystem::temp_directory_path() / "sphkit_render_nodisplay";
+  o.endTime = 0;
+  testing::internal::CaptureStderr();
+  const int rc = renderOffscreen(o);
+  const std::string err = testing::internal::GetCapturedStderr();
+  if (!saved.empty()) ::setenv("DISPLAY", saved.c_str(), 1);
+  EXPECT_EQ(rc, 2);
+  EXPECT_NE(err.find("xvfb-run"), std::string::npos) << err;
+  std::filesystem::remove_all(o.outDir);
+}
+
+}  // namespace
+}  // namespace sph::viewer

@@ -1,0 +1,51 @@
+#include "viewer_test_util.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+
+#include "sph/scene/fluid_block.hpp"
+
+namespace sph::viewer::test {
+
+std::unique_ptr<SimulationView> makeCubeScene(float lo, float hi, float dx) {
+  return makeSolverView<3>(
+      [=] {
+        WcsphParams<3> p;
+        p.supportRadius = 2 * dx;
+        BoxBoundaryParams<3> box;
+        box.min = Vec<3>(0);
+        box.max = Vec<3>(1);
+        auto s = std::make_unique<WcsphSolver<3>>(p, box);
+        addFluidBox<3>(s->particles(), Vec<3>(lo), Vec<3>(hi), dx, p.restDensity);
+        return s;
+      },
+      "test cube");
+}
+
+bool isParticlePixel(const std::uint8_t* p) {
+  // Background is (25, 28, 33); the box outline is grey.
+  const int r = p[0], g = p[1], b = p[2];
+  const int dist = std::abs(r - 25) + std::abs(g - 28) + std::abs(b - 33);
+  const bool grey = std::abs(r - g) < 10 && std::abs(g - b) < 10;
+  return dist > 30 && !grey;
+}
+
+PixelStats countParticlePixels(const Image& img, int x0, int y0, int x1, int y1, bool inside) {
+  PixelStats s;
+  double sx = 0, sy = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const bool in = x >= x0 && x < x1 && y >= y0 && y < y1;
+      if (in != inside) continue;
+      ++s.total;
+      if (isParticlePixel(img.at(x, y))) {
+        ++s.particle;
+        sx += x;
+        sy += y;
+      }
+    }
+  if (s.particle) s.meanX = sx / static_cast<double>(s.particle), s.meanY = sy / static_cast<double>(s.particle);
+  return s;
+}
+
+}  // namespace sph::viewer::test
