@@ -1,3 +1,10 @@
-add_executable(sphkit main.cpp)
-target_link_libraries(sphkit PRIVATE sph::core sph_warnings)
+find_package(CLI11 REQUIRED)
+add_executable(sphkit
+  main.cpp
+  cmd_run.cpp
+  cmd_info.cpp
+  scene_input.cpp
+)
+find_package(nlohmann_json REQUIRED)
+target_link_libraries(sphkit PRIVATE sph::io CLI11::CLI11 nlohmann_json::nlohmann_json sph_warnings)
 target_compile_definitions(sphkit PRIVATE SPH_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,105 @@
+// sphkit info SCENE: what a scene would run (particles, h, masses, time step, memory) and
+// whether it is valid; runs nothing.
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "commands.hpp"
+#include "scene_input.hpp"
+#include "sph/math/vec.hpp"
+#include "sph/scene/scene_loader.hpp"
+#include "sph/scene/simulation.hpp"
+
+namespace sphkit {
+
+namespace {
+
+struct InfoOptions {
+  std::string scene;
+  std::vector<std::string> sets;
+};
+
+int info(const InfoOptions& o) {
+  auto scene = loadScene(o.scene, o.sets);
+  if (!scene) {
+    std::printf("validation            FAILED (see the problems above)\n");
+    return kBadInput;
+  }
+  const auto& s = *scene;
+  const int D = s.dimension;
+  std::printf("scene                 %s (%dD)%s%s\n", s.name.c_str(), D, s.description.empty() ? "" : ": ",
+              s.description.c_str());
+  std::printf("domain                [");
+  for (int k = 0; k < D; ++k) std::printf("%s%g", k ? ", " : "", s.domainMin[static_cast<std::size_t>(k)]);
+  std::printf("] .. [");
+  for (int k = 0; k < D; ++k) std::printf("%s%g", k ? ", " : "", s.domainMax[static_cast<std::size_t>(k)]);
+  std::printf("] m\n");
+  const auto counts = sph::countBlockParticles(s);
+  double total = 0;
+  for (std::size_t i = 0; i < s.fluids.size(); ++i) {
+    const auto& b = s.fluids[i];
+    const double mass = b.restDensity * std::pow(b.spacing, D);
+    std::printf("fluid %-3zu             %zu particles (%s, spacing %g m, particle mass %.6g kg%s)\n", i, counts[i],
+                b.shape == sph::FluidBlockDesc::Shape::Box ? "box" : (D == 2 ? "disc" : "sphere"), b.spacing, mass,
+                D == 2 ? " per m of depth" : "");
+    total += static_cast<double>(counts[i]);
+  }
+  double emitted = 0;
+  for (std::size_t i = 0; i < s.emitters.size(); ++i) {
+    const auto& e = s.emitters[i];
+    const auto layer = sph::emitterLayerSize(s, e);
+    const auto all = sph::emitterTotalParticles(s, e);
+    const double rate = e.rate > 0 ? e.rate : static_cast<double>(layer) * e.speed / s.particleSpacing;
+    std::printf("emitter %-3zu           %zu particles per layer, %.6g particles/s, up to %zu particles from t = %g to %g s\n", i,
+                layer, rate, all, e.start, std::min(e.stop, s.endTime));
+    emitted += static_cast<double>(all);
+  }
+  std::printf("sinks                 %zu\n", s.sinks.size());
+  std::printf("particles             %.0f at the start, at most %.0f\n", total, total + emitted);
+  std::printf("support radius h      %g m (%.3g x spacing)\n", s.supportRadius, s.supportRadius / s.particleSpacing);
+
+  // Time step the solver would take at the start (builds the particles; steps nothing).
+  const double need = sph::estimateMemoryBytes(D, total + emitted), avail = sph::availableMemoryBytes();
+  std::printf("estimated memory      %.3g MB (available %.3g MB)\n", need / 1e6, avail / 1e6);
+  if (need > avail) {
+    std::printf("validation            FAILED: the particles would not fit in memory\n");
+    return kBadInput;
+  }
+  try {
+    auto any = sph::makeSimulation(s);
+    std::visit(
+        [&](auto& sim) {
+          auto& w = sim->wcsph();
+          w.initialize();
+          const double dt = s.fixedTimeStep > 0 ? s.fixedTimeStep : static_cast<double>(w.stableTimeStep());
+          std::printf("speed of sound c0     %.4g m/s (stiffness %.4g m^2/s^2%s)\n", w.soundSpeed(), w.stiffness(),
+                      s.stiffness > 0 ? "" : ", automatic");
+          std::printf("time step             %.4g s%s, about %.0f steps to t = %g s\n", dt,
+                      s.fixedTimeStep > 0 ? " (fixed)" : " (estimated at the start)", std::ceil(s.endTime / dt), s.endTime);
+        },
+        any);
+  } catch (const std::exception& e) {
+    std::printf("validation            FAILED: %s\n", e.what());
+    return kBadInput;
+  }
+  std::printf("output                %g fps", s.fps);
+  for (const auto& f : s.formats) std::printf(" %s", f.c_str());
+  std::printf("%s -> %s\n", s.formats.empty() ? " (no files)" : "",
+              (s.outputFolder.empty() ? "out/" + s.name : s.outputFolder).c_str());
+  std::printf("validation            ok\n");
+  return kOk;
+}
+
+}  // namespace
+
+Command addInfoCommand(CLI::App& app) {
+  auto o = std::make_shared<InfoOptions>();
+  auto* sub = app.add_subcommand("info", "Describe a scene and validate it; runs nothing");
+  sub->add_option("scene", o->scene, "Scene file (JSON); default: the built-in 2D dam break");
+  sub->add_option("--set", o->sets, "Override a scene key, e.g. --set wcsph.stiffness=2e5 (repeatable)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  return {sub, [o] { return info(*o); }};
+}
+
+}  // namespace sphkit

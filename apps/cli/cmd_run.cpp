@@ -1,0 +1,354 @@
+// sphkit run [SCENE]: runs a scene headless, writes frames and checkpoints, prints a summary.
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "scene_input.hpp"
+#include "sph/io/atomic_file.hpp"
+#include "sph/io/checkpoint.hpp"
+#include "sph/io/frame_writers.hpp"
+#include "sph/parallel/parallel_for.hpp"
+#include "sph/scene/scene_loader.hpp"
+#include "sph/scene/simulation.hpp"
+
+namespace fs = std::filesystem;
+
+namespace sphkit {
+
+namespace {
+
+struct RunOptions {
+  std::string scene, out, format, resume;
+  double endTime = 0, fps = -1, checkpointEvery = 0;
+  int threads = 0;
+  std::vector<std::string> sets;
+  bool json = false, quiet = false, force = false;
+};
+
+std::atomic<bool> gInterrupted{false};
+extern "C" void onSigint(int) {
+  gInterrupted = true;
+  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C stops at once
+}
+
+constexpr const char* kMarker = "sphkit_run.json";
+
+std::string num(double v, const char* f = "%.6g") {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+/// True for the files a run writes (so that only those are ever deleted).
+bool isRunFile(const std::string& n) {
+  auto ends = [&](const char* s) { return n.size() >= std::strlen(s) && n.compare(n.size() - std::strlen(s), std::string::npos, s) == 0; };
+  if (n == kMarker || n == "interrupted.sphc") return true;
+  if (n.rfind("frame_", 0) == 0 && (ends(".vtu") || ends(".ply") || ends(".csv"))) return true;
+  if (n.rfind("checkpoint_", 0) == 0 && ends(".sphc")) return true;
+  if (ends(".pvd")) return true;
+  return n.find(".tmp.") != std::string::npos && (n.rfind("frame_", 0) == 0 || n.rfind("checkpoint_", 0) == 0);
+}
+
+/// Makes `dir` ready for this run. Returns an exit code (0: ready).
+int prepareFolder(const fs::path& dir, const std::string& scene, bool force, bool isDefault, bool resuming) {
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
+    error("output folder " + dir.string() + " exists and is not a folder");
+    return kBadInput;
+  }
+  if (!fs::exists(dir, ec)) {
+    fs::create_directories(dir, ec);
+    if (ec) {
+      error("cannot create the output folder " + dir.string() + ": " + ec.message());
+      return kError;
+    }
+  }
+  std::vector<fs::path> ours;
+  std::size_t others = 0;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (isRunFile(e.path().filename().string()) && e.is_regular_file()) ours.push_back(e.path());
+    else ++others;
+  }
+  std::string markerScene;
+  if (fs::exists(dir / kMarker, ec)) {
+    try {
+      markerScene = nlohmann::json::parse(sph::readFile(dir / kMarker)).value("scene", "");
+    } catch (const std::exception&) {
+    }
+  }
+  if (ours.empty() && others == 0) return kOk;
+  const bool sameRun = others == 0 && markerScene == scene;
+  if (!force && !(sameRun && (isDefault || resuming))) {
+    std::string what = !markerScene.empty() ? "a run of scene \"" + markerScene + "\"" : "files sphkit did not write";
+    if (others > 0 && !markerScene.empty()) what += " and " + std::to_string(others) + " other entries";
+    error("output folder " + dir.string() + " is not empty (it holds " + what +
+          "); pass --force to overwrite its sphkit files, or choose another --out");
+    return kBadInput;
+  }
+  if (!resuming)
+    for (const auto& p : ours) fs::remove(p, ec);  // only files this program writes
+  return kOk;
+}
+
+class Progress {
+ public:
+  Progress(bool quiet, double start, double end) : quiet_(quiet), tty_(::isatty(2) != 0), start_(start), end_(end) {}
+  void update(double t, std::uint64_t steps, std::size_t particles, double wall, bool force = false) {
+    if (quiet_) return;
+    const double frac = std::clamp((t - start_) / std::max(end_ - start_, 1e-300), 0.0, 1.0);
+    const double rate = wall > 0 ? static_cast<double>(steps) / wall : 0;
+    const double eta = frac > 0 ? wall * (1 - frac) / frac : 0;
+    if (tty_) {
+      if (!force && wall - last_ < 0.2) return;
+      last_ = wall;
+      const int width = 30, fill = static_cast<int>(frac * width);
+      std::string bar(static_cast<std::size_t>(fill), '=');
+      if (fill < width) bar += '>' + std::string(static_cast<std::size_t>(width - fill - 1), ' ');
+      std::fprintf(stderr, "\r[%s] %5.1f %%  t = %.4f s  %.0f steps/s  ETA %.0f s  %zu particles   ", bar.c_str(),
+                   100 * frac, t, rate, eta, particles);
+      std::fflush(stderr);
+      drawn_ = true;
+    } else {
+      // Plain lines at every 10 % when stderr is a file or a pipe.
+      const int decile = static_cast<int>(std::floor(frac * 10 + 1e-9));
+      if (decile <= lastDecile_ && !force) return;
+      lastDecile_ = decile;
+      std::fprintf(stderr, "  t = %.4f s (%5.1f %%)  steps %llu  %.0f steps/s  ETA %.0f s  %zu particles\n", t, 100 * frac,
+                   static_cast<unsigned long long>(steps), rate, eta, particles);
+    }
+  }
+  void done() {
+    if (drawn_) std::fprintf(stderr, "\n");
+    drawn_ = false;
+  }
+
+ private:
+  bool quiet_, tty_;
+  double start_, end_;
+  double last_ = -1;
+  int lastDecile_ = 0;
+  bool drawn_ = false;
+};
+
+template <int D>
+int runLoop(sph::Simulation<D>& sim, sph::AnySimulation& any, const RunOptions& o, const std::string& sceneArg,
+            sph::RunProgress progress, const fs::path& outDir, bool outputNeeded) {
+  const auto& scene = sim.scene();
+  const double end = sim.endTime(), fps = scene.fps;
+  const double tol = 1e-9 * std::max(1.0, end);
+  // Frames at k / fps up to the end time, plus one at the end when it is not on that grid;
+  // with fps 0, only the end. The frame times also cap the steps, with or without output, so
+  // the trajectory does not depend on the formats.
+  const std::uint64_t gridFrames = fps > 0 ? static_cast<std::uint64_t>(std::floor(end * fps + 1e-9)) + 1 : 0;
+  const bool extraEnd = fps <= 0 || static_cast<double>(gridFrames - 1) / fps < end - tol;
+  const std::uint64_t frameCount = gridFrames + (extraEnd ? 1 : 0);
+  auto frameTime = [&](std::uint64_t k) { return k < gridFrames ? static_cast<double>(k) / fps : end; };
+
+  sph::FrameWriter writer(outDir, scene.formats, scene.name, fps);
+  std::uint64_t framesThisRun = 0;
+  auto writeDueFrames = [&] {
+    while (progress.nextFrame < frameCount && sim.time() >= frameTime(progress.nextFrame) - tol) {
+      if (writer.enabled()) {
+        writer.write(progress.nextFrame, sph::frameOf(sim.solver().particles(), sim.time()));
+        ++framesThisRun;
+      }
+      ++progress.nextFrame;
+    }
+  };
+  auto checkpointPath = [&](std::uint64_t k) {
+    char b[40];
+    std::snprintf(b, sizeof b, "checkpoint_%06llu.sphc", static_cast<unsigned long long>(k));
+    return outDir / b;
+  };
+
+  if (!o.quiet) {
+    std::cerr << "sphkit: " << scene.name << " (" << D << "D), " << sim.particleCount() << " particles, h = "
+              << scene.supportRadius << " m, " << sph::numThreads() << " threads, t = " << num(sim.time()) << " -> "
+              << num(end) << " s, output: " << (outputNeeded ? outDir.string() : std::string("none")) << "\n";
+  }
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  const double t0 = sim.time();
+  const std::uint64_t steps0 = sim.stepCount();
+  double particleSteps = 0;
+  Progress bar(o.quiet, t0, end);
+  gInterrupted = false;
+  auto previous = std::signal(SIGINT, onSigint);
+  struct Restore {
+    decltype(previous) p;
+    ~Restore() { std::signal(SIGINT, p); }
+  } restore{previous};
+
+  try {
+    writeDueFrames();
+    while (!sim.finished()) {
+      double cap = end - sim.time();
+      if (progress.nextFrame < frameCount) cap = std::min(cap, frameTime(progress.nextFrame) - sim.time());
+      particleSteps += static_cast<double>(sim.particleCount());
+      const sph::StepInfo info = sim.step(std::max(cap, tol));
+      const double c0 = sim.wcsph().soundSpeed();
+      if (!(info.maxSpeed <= 20 * c0)) {
+        bar.done();
+        error("simulation diverged at t = " + num(sim.time()) + " s, step " + std::to_string(sim.stepCount()) +
+              ": particles flung out (max speed " + num(info.maxSpeed) + " m/s > 20 c0 = " + num(20 * c0) + " m/s)");
+        if (framesThisRun) error("the " + std::to_string(framesThisRun) + " frames written so far in " + outDir.string() + " are intact");
+        return kDiverged;
+      }
+      writeDueFrames();
+      if (o.checkpointEvery > 0) {
+        const auto due = static_cast<std::uint64_t>(std::floor(sim.time() / o.checkpointEvery + 1e-9));
+        if (due > progress.checkpointsWritten && !sim.finished()) {
+          progress.checkpointsWritten = due;
+          sph::writeCheckpoint(checkpointPath(due), any, progress);
+        }
+      }
+      if (gInterrupted) {
+        bar.done();
+        std::error_code ec;
+        fs::create_directories(outDir, ec);
+        const fs::path cp = outDir / "interrupted.sphc";
+        sph::writeCheckpoint(cp, any, progress);
+        error("interrupted at t = " + num(sim.time()) + " s, step " + std::to_string(sim.stepCount()) +
+              "; checkpoint written to " + cp.string() + "\n  continue with: sphkit run " +
+              (sceneArg.empty() ? std::string() : sceneArg + " ") + "--resume " + cp.string());
+        return kInterrupted;
+      }
+      bar.update(sim.time(), sim.stepCount() - steps0, sim.particleCount(),
+                 std::chrono::duration<double>(Clock::now() - start).count());
+    }
+  } catch (const sph::DivergenceError& e) {
+    bar.done();
+    error("simulation diverged at t = " + num(e.time) + " s, step " + std::to_string(e.step) + ": " + e.what());
+    if (framesThisRun) error("the " + std::to_string(framesThisRun) + " frames written so far in " + outDir.string() + " are intact");
+    return kDiverged;
+  }
+  if (o.checkpointEvery > 0) sph::writeCheckpoint(outDir / "checkpoint_final.sphc", any, progress);
+  const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+  bar.update(sim.time(), sim.stepCount() - steps0, sim.particleCount(), wall, true);
+  bar.done();
+
+  const std::uint64_t steps = sim.stepCount() - steps0;
+  const double maxPct = 100 * sim.counters().maxCompression;
+  const double rate = wall > 0 ? particleSteps / wall : 0;
+  if (o.json) {
+    nlohmann::json j;
+    j["scene"] = scene.name;
+    j["dimension"] = D;
+    j["particles"] = sim.particleCount();
+    j["steps"] = steps;
+    j["total_steps"] = sim.stepCount();
+    j["sim_time"] = sim.time();
+    j["wall_time_s"] = wall;
+    j["particle_steps_per_s"] = rate;
+    j["max_density_error_pct"] = maxPct;
+    j["output_dir"] = outputNeeded ? nlohmann::json(outDir.string()) : nlohmann::json(nullptr);
+    j["frames"] = framesThisRun;
+    j["formats"] = scene.formats;
+    j["threads"] = sph::numThreads();
+    j["particles_emitted"] = sim.counters().particlesEmitted;
+    j["particles_removed"] = sim.counters().particlesRemoved;
+    std::cout << j.dump() << "\n";
+  } else {
+    std::printf("scene                 %s (%dD)\n", scene.name.c_str(), D);
+    std::printf("particles             %zu\n", sim.particleCount());
+    if (!scene.emitters.empty() || !scene.sinks.empty())
+      std::printf("emitted / removed     %llu / %llu\n", static_cast<unsigned long long>(sim.counters().particlesEmitted),
+                  static_cast<unsigned long long>(sim.counters().particlesRemoved));
+    std::printf("steps                 %llu\n", static_cast<unsigned long long>(steps));
+    std::printf("simulated time        %.4f s\n", sim.time());
+    std::printf("wall time             %.3f s\n", wall);
+    std::printf("particle-steps/s      %.4g\n", rate);
+    std::printf("max compression       %.3f %%  (max (rho - rho0)/rho0 over the run)\n", maxPct);
+    std::printf("threads               %d\n", sph::numThreads());
+    if (outputNeeded) {
+      std::string fm;
+      for (const auto& f : scene.formats) fm += (fm.empty() ? "" : ",") + f;
+      std::printf("output                %s (%llu frames%s%s)\n", outDir.string().c_str(),
+                  static_cast<unsigned long long>(framesThisRun), fm.empty() ? "" : ", ", fm.c_str());
+    } else {
+      std::printf("output                none\n");
+    }
+  }
+  return kOk;
+}
+
+int runScene(const RunOptions& o) {
+  std::vector<std::string> overrides = o.sets;
+  if (o.endTime > 0) overrides.push_back("time.end=" + num(o.endTime, "%.17g"));
+  if (o.fps >= 0) overrides.push_back("output.fps=" + num(o.fps, "%.17g"));
+  if (!o.format.empty()) {
+    nlohmann::json list = nlohmann::json::array();
+    std::stringstream ss(o.format);
+    std::string item;
+    while (std::getline(ss, item, ','))
+      if (item != "none") list.push_back(item);
+    overrides.push_back("output.formats=" + list.dump());
+  }
+  auto scene = loadScene(o.scene, overrides);
+  if (!scene) return kBadInput;
+  try {
+    sph::checkMemory(*scene);
+  } catch (const sph::SceneError& e) {
+    error(e.what());
+    return kBadInput;
+  }
+  if (o.threads > 0) sph::setNumThreads(o.threads);
+
+  sph::AnySimulation any = sph::makeSimulation(*scene);
+  sph::RunProgress progress;
+  if (!o.resume.empty()) {
+    try {
+      progress = sph::readCheckpoint(o.resume, any);
+    } catch (const sph::CheckpointError& e) {
+      error(std::string("cannot resume: ") + e.what());
+      return kBadInput;
+    }
+  }
+  const bool isDefault = o.out.empty() && scene->outputFolder.empty();
+  const fs::path outDir = !o.out.empty() ? fs::path(o.out) : !scene->outputFolder.empty() ? fs::path(scene->outputFolder)
+                                                                                           : fs::path("out") / scene->name;
+  const bool outputNeeded = !scene->formats.empty() || o.checkpointEvery > 0;
+  if (outputNeeded) {
+    if (int rc = prepareFolder(outDir, scene->name, o.force, isDefault, !o.resume.empty())) return rc;
+    nlohmann::json marker = {{"scene", scene->name}, {"sphkit", SPH_VERSION}, {"scene_file", o.scene}};
+    sph::writeFileAtomic(outDir / kMarker, marker.dump(2) + "\n");
+  }
+  return std::visit([&](auto& sim) { return runLoop(*sim, any, o, o.scene, progress, outDir, outputNeeded); }, any);
+}
+
+}  // namespace
+
+Command addRunCommand(CLI::App& app) {
+  auto o = std::make_shared<RunOptions>();
+  auto* sub = app.add_subcommand("run", "Run a scene headless: write frames, print a summary");
+  sub->add_option("scene", o->scene, "Scene file (JSON, docs/scene-format.md); default: the built-in 2D dam break (= scenes/dam_break_2d.json)");
+  sub->add_option("--out", o->out, "Output folder (default: the scene's output.folder, else out/<scene name>)");
+  sub->add_option("--end-time", o->endTime, "Simulated time to stop at, s (sets time.end)")->check(CLI::PositiveNumber);
+  sub->add_option("--fps", o->fps, "Frames per simulated second (sets output.fps; 0: only the last frame)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--format", o->format, "Comma-separated frame formats: vtk, ply, csv, or none (sets output.formats)");
+  sub->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::PositiveNumber);
+  sub->add_option("--set", o->sets, "Override a scene key, e.g. --set wcsph.stiffness=2e5 (repeatable)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  sub->add_option("--checkpoint-every", o->checkpointEvery, "Write a checkpoint every T simulated seconds (and at the end)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--resume", o->resume, "Continue from a checkpoint written with the same scene and --set values");
+  sub->add_flag("--force", o->force, "Overwrite the sphkit files in a non-empty output folder");
+  sub->add_flag("--json", o->json, "Print the summary as one JSON object");
+  sub->add_flag("--quiet", o->quiet, "No progress on stderr");
+  return {sub, [o] { return runScene(*o); }};
+}
+
+}  // namespace sphkit

@@ -1,0 +1,34 @@
+#pragma once
+// The sphkit subcommands. Each lives in its own cmd_<name>.cpp and has one line in the table
+// in main.cpp. To add one (say `bench`): write cmd_bench.cpp with
+//   sphkit::Command addBenchCommand(CLI::App& app) { auto* sub = app.add_subcommand("bench", "...");
+//     auto opts = std::make_shared<...>(); sub->add_option(...); return {sub, [opts] { return ...; }}; }
+// declare it below, list it in kCommands in main.cpp and in apps/cli/CMakeLists.txt.
+#include <functional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace sphkit {
+
+/// Exit codes (documented in README.md).
+enum Exit : int {
+  kOk = 0,
+  kError = 1,         ///< anything else (IO failure, internal error)
+  kBadInput = 2,      ///< usage, scene or checkpoint
+  kDiverged = 3,      ///< NaN/infinity or particles flung out
+  kInterrupted = 130  ///< Ctrl-C: checkpoint written
+};
+
+struct Command {
+  CLI::App* app;               ///< the subcommand, with its options bound
+  std::function<int()> run;    ///< runs it after parsing; returns the exit code
+};
+
+Command addRunCommand(CLI::App& app);
+Command addInfoCommand(CLI::App& app);
+
+/// "sphkit: <msg>" on stderr.
+void error(const std::string& msg);
+
+}  // namespace sphkit
