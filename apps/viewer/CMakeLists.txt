@@ -85,7 +85,7 @@ add_library(sph_viewer
 )
 add_library(sph::viewer ALIAS sph_viewer)
 target_include_directories(sph_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sph_viewer PUBLIC sph::core PRIVATE sph_glad sph_imgui glfw OpenGL::GL PNG::PNG sph_warnings)
+target_link_libraries(sph_viewer PUBLIC sph::core PRIVATE sph::io sph_glad sph_imgui glfw OpenGL::GL PNG::PNG sph_warnings)
 target_compile_definitions(sph_viewer PRIVATE SPH_VIEWER_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/shaders")
 # The tests drive the window class directly (internal headers under src/).
 target_include_directories(sph_viewer INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)

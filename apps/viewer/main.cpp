@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   auto* view = app.add_subcommand("view", "open a window on the scene (the default)");
   for (CLI::App* a : {&app, view}) {
     a->add_option("scene", v.scene, "scene file (default: the built-in 2D dam break)");
+    a->add_option("--set", v.overrides, "override a scene value, key.path=value (repeatable)");
     a->add_option("--builtin", v.builtin, "built-in scene instead of a file: dam-break-2d, dam-break-3d");
     a->add_option("--particles", v.builtinParticles, "particles of the built-in 3D dam break");
     a->add_option("--width", v.width, "window width, pixels");
@@ -33,6 +34,7 @@ int main(int argc, char** argv) {
   }
   auto* render = app.add_subcommand("render", "render the scene offscreen to PNG frames (and an MP4 with ffmpeg)");
   render->add_option("scene", r.scene, "scene file (default: the built-in 2D dam break)");
+  render->add_option("--set", r.overrides, "override a scene value, key.path=value (repeatable)");
   render->add_option("--builtin", r.builtin, "built-in scene instead of a file: dam-break-2d, dam-break-3d");
   render->add_option("--particles", r.builtinParticles, "particles of the built-in 3D dam break");
   render->add_option("--out", r.outDir, "output folder")->required();

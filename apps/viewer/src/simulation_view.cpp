@@ -4,8 +4,11 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
+#include <variant>
 
 #include "sph/scene/builtin_scenes.hpp"
+#include "sph/scene/simulation.hpp"
 
 namespace sph::viewer {
 
@@ -63,8 +66,8 @@ class SimulationViewImpl final : public SimulationView {
     s().initialize();
     // Spacing of the initial lattice, for drawing and for blocks added later.
     const auto& p = s().particles();
-    Real spacing = s().params().particleSpacing;
-    if (!(spacing > 0) && !p.empty()) {
+    Real spacing = 0;  // from the mean mass: m = rho0 dx^D
+    if (!p.empty()) {
       double m = 0;
       for (Real mi : p.mass) m += mi;
       m /= static_cast<double>(p.size());
@@ -187,10 +190,26 @@ std::unique_ptr<WcsphSolver<3>> makeDamBreak3D(std::size_t particles) {
   return solver;
 }
 
-std::unique_ptr<SimulationView> loadSimulationView(const std::filesystem::path& scene) {
-  if (scene.empty())
-    return makeSolverView<2>([] { return makeDamBreak2D(); }, "2D dam break (built-in)");
-  throw std::runtime_error(scene.string() + ": scene files are not supported by this build yet");
+std::unique_ptr<SimulationView> loadSimulationView(const std::filesystem::path& scene,
+                                                   const std::vector<std::string>& overrides) {
+  // Load once now, so a bad scene is reported before any window opens; reset() builds it again
+  // from the scene description.
+  AnySimulation first = scene.empty() ? defaultSimulation(overrides) : loadSimulation(scene, overrides);
+  return std::visit(
+      [&](auto& sim) -> std::unique_ptr<SimulationView> {
+        using Sim = typename std::decay_t<decltype(sim)>::element_type;
+        constexpr int D = std::is_same_v<Sim, Simulation<2>> ? 2 : 3;
+        const SceneDesc desc = sim->scene();
+        auto pending = std::make_shared<std::unique_ptr<Sim>>(std::move(sim));
+        auto factory = [desc, pending]() -> std::unique_ptr<Sim> {
+          if (*pending) return std::move(*pending);  // the first build, already made
+          return std::make_unique<Sim>(desc);
+        };
+        std::string name = desc.name.empty() ? std::string("scene") : desc.name;
+        if (scene.empty()) name += " (built-in default)";
+        return std::make_unique<SimulationViewImpl<D, Sim>>(factory, name);
+      },
+      first);
 }
 
 }  // namespace sph::viewer

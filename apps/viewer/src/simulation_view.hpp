@@ -57,8 +57,10 @@ class SimulationView {
   virtual std::size_t removeSphere(const glm::vec3& center, float radius) = 0;
 };
 
-/// The scene file (empty: the built-in default scene). Throws on a bad scene.
-std::unique_ptr<SimulationView> loadSimulationView(const std::filesystem::path& scene);
+/// The scene file through sph::loadSimulation (empty: the built-in default scene), with
+/// `key.path=value` overrides. Throws SceneError on a bad scene.
+std::unique_ptr<SimulationView> loadSimulationView(const std::filesystem::path& scene,
+                                                   const std::vector<std::string>& overrides = {});
 
 /// A bare WCSPH solver rebuilt by `factory` on reset (for code-built scenes and tests).
 template <int D>

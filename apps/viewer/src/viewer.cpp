@@ -32,9 +32,9 @@ const char* colorFieldName(ColorField f) {
 
 namespace {
 
-std::unique_ptr<SimulationView> openScene(const std::filesystem::path& scene, const std::string& builtin,
-                                          std::size_t particles) {
-  if (builtin.empty()) return loadSimulationView(scene);
+std::unique_ptr<SimulationView> openScene(const std::filesystem::path& scene, const std::vector<std::string>& overrides,
+                                          const std::string& builtin, std::size_t particles) {
+  if (builtin.empty()) return loadSimulationView(scene, overrides);
   if (builtin == "dam-break-3d")
     return makeSolverView<3>([particles] { return makeDamBreak3D(particles); },
                              "3D dam break (built-in, " + std::to_string(particles) + " particles)");
@@ -66,7 +66,7 @@ std::string shellQuote(const std::string& s) {
 
 int runViewer(const ViewerOptions& o) {
   try {
-    auto sim = openScene(o.scene, o.builtin, o.builtinParticles);
+    auto sim = openScene(o.scene, o.overrides, o.builtin, o.builtinParticles);
     AppConfig c;
     c.width = o.width;
     c.height = o.height;
@@ -119,7 +119,7 @@ int renderOffscreen(const RenderOptions& o) {
   }
   try {
     std::filesystem::create_directories(o.outDir);
-    auto sim = openScene(o.scene, o.builtin, o.builtinParticles);
+    auto sim = openScene(o.scene, o.overrides, o.builtin, o.builtinParticles);
     AppConfig c;
     c.width = o.width;
     c.height = o.height;

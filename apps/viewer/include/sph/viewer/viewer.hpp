@@ -5,6 +5,7 @@
 //   2 no display (message suggests `sphkit render` under Xvfb).
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace sph::viewer {
 
@@ -17,6 +18,7 @@ const char* colorFieldName(ColorField f);
 
 struct ViewerOptions {
   std::filesystem::path scene;        ///< scene file; empty: the built-in default scene
+  std::vector<std::string> overrides; ///< `key.path=value` scene overrides (as --set takes them)
   int width = 1280, height = 800;     ///< window size, screen pixels
   ColorField colorBy = ColorField::Speed;
   int stepsPerFrame = 1;              ///< whole solver steps between two frames
@@ -30,6 +32,7 @@ struct ViewerOptions {
 
 struct RenderOptions {
   std::filesystem::path scene;        ///< scene file; empty: the built-in default scene
+  std::vector<std::string> overrides; ///< `key.path=value` scene overrides
   std::filesystem::path outDir;       ///< PNGs are written here as frame_00000.png, ...
   int width = 1280, height = 720;     ///< image size, pixels
   double fps = 30;                    ///< frames per simulated second
