@@ -2,7 +2,6 @@ find_package(glm REQUIRED)
 find_package(OpenMP)
 
 add_library(sph_core
-  src/box_boundary.cpp
   src/builtin_scenes.cpp
   src/parallel.cpp
   src/uniform_grid.cpp

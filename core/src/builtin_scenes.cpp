@@ -15,6 +15,7 @@ std::unique_ptr<WcsphSolver<2>> makeDamBreak2D(const DamBreak2DOptions& o) {
   box.max = Vec<2>(r(o.tankLength * a), r(o.tankHeight * a));
   auto solver = std::make_unique<WcsphSolver<2>>(p, box);
   addFluidBox<2>(solver->particles(), Vec<2>(0, 0), Vec<2>(r(a), r(2 * a)), r(dx), p.restDensity);
+  solver->normalizeLatticeMass(r(dx));
   return solver;
 }
 
@@ -30,6 +31,7 @@ std::unique_ptr<WcsphSolver<D>> makeHydrostaticColumn(Real width, Real height, R
   Vec<D> hi(width);
   hi[D - 1] = height;
   addFluidBox<D>(solver->particles(), Vec<D>(0), hi, spacing, p.restDensity);
+  solver->normalizeLatticeMass(spacing);
   solver->applyHydrostaticInitialState(height);
   return solver;
 }

@@ -40,7 +40,7 @@ const std::array<IVec<D>, UniformGrid<D>::kNeighborCells>& UniformGrid<D>::offse
 template <int D>
   requires SupportedDim<D>
 std::size_t UniformGrid<D>::maxCells(std::size_t n) {
-  return std::max<std::size_t>(std::size_t{1} << 21, 8 * n);
+  return std::max<std::size_t>(1024, 8 * n);
 }
 
 template <int D>

@@ -67,8 +67,6 @@ std::vector<std::string> WcsphParams<D>::validate() const {
   require(e, finite(cflFactor) && cflFactor > 0 && cflFactor <= 1, "cflFactor", "in (0, 1]", cflFactor);
   require(e, finite(fixedTimeStep) && fixedTimeStep >= 0, "fixedTimeStep", ">= 0 (0: adaptive)", fixedTimeStep);
   require(e, finite(maxTimeStep) && maxTimeStep > 0, "maxTimeStep", "> 0", maxTimeStep);
-  require(e, finite(particleSpacing) && particleSpacing >= 0, "particleSpacing", ">= 0 (0: from the particle mass)",
-          particleSpacing);
   require(e, reorderInterval >= 0, "reorderInterval", ">= 0", reorderInterval);
   return e;
 }
@@ -107,6 +105,13 @@ template <int D>
 void WcsphSolver<D>::initialize() {
   std::vector<std::string> problems = params_.validate();
   for (auto& s : validateBox(boundary_.params())) problems.push_back(std::move(s));
+  if (boundary_.params().ghostWalls && params_.supportRadius > 0)
+    for (int k = 0; k < D; ++k) {
+      const Real width = boundary_.params().max[k] - boundary_.params().min[k];
+      if (width < 2 * params_.supportRadius)
+        problems.push_back("box: must be at least 2 supportRadius wide on axis " + std::to_string(k) + " for ghost walls, got " +
+                           formatValue(width));
+    }
   const auto& P = particles_;
   for (std::size_t i = 0; i < P.size() && problems.size() < 20; ++i) {
     const std::string who = "particle " + std::to_string(i) + " (id " + std::to_string(P.id[i]) + ")";
@@ -121,15 +126,6 @@ void WcsphSolver<D>::initialize() {
   }
 
   kernel_.setSupportRadius(params_.supportRadius);
-  Real spacing = params_.particleSpacing;
-  if (!(spacing > 0)) {
-    // dx from the mean particle volume m / rho0 = dx^D (the lattice the fluid was made on)
-    double meanMass = 0;
-    for (Real m : P.mass) meanMass += m;
-    spacing = P.empty() ? params_.supportRadius / 2
-                        : static_cast<Real>(std::pow(meanMass / static_cast<double>(P.size()) / params_.restDensity, 1.0 / D));
-  }
-  boundary_.prepare(kernel_, spacing);
 
   if (params_.stiffness > 0) {
     stiffness_ = params_.stiffness;
@@ -177,6 +173,46 @@ Real WcsphSolver<D>::pressureOf(Real rho) const {
 
 template <int D>
   requires SupportedDim<D>
+Real WcsphSolver<D>::ghostFactor(const Mirror<D>& m, const Vec<D>& xj) const {
+  // rho_ghost / rho_j = 1 + dp / (k rho_j) with dp = rho_j g.(R x_j - x_j): the hydrostatic
+  // pressure step to the image point, through the linearised equation of state.
+  return Real(1) + dot<D>(params_.gravity, m.image(xj) - xj) / stiffness_;
+}
+
+template <int D>
+  requires SupportedDim<D>
+Real WcsphSolver<D>::densityForPressure(Real p) const {
+  const Real rho0 = params_.restDensity;
+  if (params_.equationOfState == EquationOfState::Linear) return rho0 + p / stiffness_;
+  const Real gamma = params_.taitExponent;
+  const Real B = rho0 * stiffness_ / gamma;
+  return rho0 * std::pow(Real(1) + p / B, Real(1) / gamma);
+}
+
+template <int D>
+  requires SupportedDim<D>
+void WcsphSolver<D>::normalizeLatticeMass(Real spacing) {
+  const Real f = latticeDensitySum<D>(CubicSplineKernel<D>(params_.supportRadius), spacing);
+  for (Real& m : particles_.mass) m /= f;
+}
+
+template <int D>
+  requires SupportedDim<D>
+void WcsphSolver<D>::applyHydrostaticInitialState(Real surface) {
+  initialize();
+  const Real g = glm::length(params_.gravity);
+  if (!(g > 0)) return;
+  const Vec<D> up = -params_.gravity / g;
+  const Real rho0 = params_.restDensity;
+  auto& P = particles_;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const Real depth = std::max(Real(0), surface - dot<D>(P.position[i], up));
+    P.mass[i] *= densityForPressure(rho0 * g * depth) / rho0;
+  }
+}
+
+template <int D>
+  requires SupportedDim<D>
 void WcsphSolver<D>::checkFinite(std::size_t stage, const char* field, const std::vector<Real>* s,
                                  const std::vector<Vec<D>>* v) const {
   if (!params_.checkFinite) return;
@@ -215,13 +251,20 @@ void WcsphSolver<D>::densityAndPressure() {
   const std::size_t n = P.size();
   const std::span<const Vec<D>> x = P.position;
   const Real rho0 = params_.restDensity;
+  const Real h = params_.supportRadius;
   pOverRho2_.resize(n);
   parallelFor(n, [&](std::size_t i) {
     Real rho = 0;
     grid_.forEachNeighbor(x[i], x, [&](const NeighborInfo<D>& nb) {
       rho += P.mass[nb.particleIndex] * kernel_.value(nb.distance);  // seed eq. 3
     });
-    rho += rho0 * boundary_.wallVolume(x[i]);
+    // ghosts beyond the walls: |x_i - R x_j| = |R x_i - x_j|
+    boundary_.forEachMirror(x[i], h, [&](const Mirror<D>& m) {
+      grid_.forEachNeighbor(m.image(x[i]), x, [&](const NeighborInfo<D>& nb) {
+        const auto j = static_cast<std::size_t>(nb.particleIndex);
+        rho += P.mass[j] * ghostFactor(m, x[j]) * kernel_.value(nb.distance);
+      });
+    });
     P.density[i] = rho;
     P.pressure[i] = pressureOf(rho);
     pOverRho2_[i] = P.pressure[i] / (rho * rho);
@@ -247,26 +290,38 @@ void WcsphSolver<D>::viscosityAcceleration() {
     Vec<D> acc(0);
     const Vec<D> vi = P.velocity[i];
     const Real rhoi = P.density[i];
-    grid_.forEachNeighbor(x[i], x, [&](const NeighborInfo<D>& nb) {
-      const auto j = static_cast<std::size_t>(nb.particleIndex);
-      if (j == i || nb.distance <= 0) return;
-      const Vec<D> gradW = kernel_.gradient(nb.radiusVector, nb.distance);
-      const Vec<D> vij = vi - P.velocity[j];
-      const Real vr = dot<D>(vij, nb.radiusVector);
-      const Real mj = P.mass[j];
-      const Real rhoj = P.density[j];
+    // Pair term for neighbour j (or a ghost) of mass mj, density rhoj, velocity vj, with
+    // radius vector r = x_i - x_j.
+    auto pair = [&](Real mj, Real rhoj, const Vec<D>& r, Real dist, Real dist2, const Vec<D>& vj) {
+      const Vec<D> gradW = kernel_.gradient(r, dist);
+      const Vec<D> vij = vi - vj;
+      const Real vr = dot<D>(vij, r);
       const Real rhoBar = Real(0.5) * (rhoi + rhoj);
       // Physical viscosity: the SPH Laplacian of Monaghan (2005, Rep. Prog. Phys. 68, sec. 6.2)
       // and Morris et al. (1997), nu lap(v)_i = 2(d+2) nu sum_j m_j/rho_j (v_ij.r_ij)/(r^2 + 0.01h^2) gradW_ij,
       // with rho_j replaced by the pair mean rhoBar so that the pair forces are equal and opposite
       // (linear momentum is conserved exactly). It replaces the seed's garbled eq. 7, keeping its intent.
-      acc += (laplacianFactor * mj / rhoBar * vr / (nb.distanceSquared + Real(0.01) * h2)) * gradW;
+      acc += (laplacianFactor * mj / rhoBar * vr / (dist2 + Real(0.01) * h2)) * gradW;
       // Monaghan (1992) artificial viscosity, seed eq. 11: only for approaching particles.
       if (vr < 0 && alpha + beta > 0) {
-        const Real mu = h * vr / (nb.distanceSquared + eps * h2);
+        const Real mu = h * vr / (dist2 + eps * h2);
         const Real pi = (-alpha * cbar * mu + beta * mu * mu) / rhoBar;
         acc -= (mj * pi) * gradW;
       }
+    };
+    grid_.forEachNeighbor(x[i], x, [&](const NeighborInfo<D>& nb) {
+      const auto j = static_cast<std::size_t>(nb.particleIndex);
+      if (j == i || nb.distance <= 0) return;
+      pair(P.mass[j], P.density[j], nb.radiusVector, nb.distance, nb.distanceSquared, P.velocity[j]);
+    });
+    boundary_.forEachMirror(x[i], h, [&](const Mirror<D>& m) {
+      grid_.forEachNeighbor(m.image(x[i]), x, [&](const NeighborInfo<D>& nb) {
+        if (nb.distance <= 0) return;  // i on the wall: its own image coincides with it
+        const auto j = static_cast<std::size_t>(nb.particleIndex);
+        const Real f = ghostFactor(m, x[j]);
+        pair(P.mass[j] * f, P.density[j] * f, m.linear(nb.radiusVector), nb.distance, nb.distanceSquared,
+             m.linear(P.velocity[j]));
+      });
     });
     P.acceleration[i] += acc;
   });
@@ -278,7 +333,8 @@ template <int D>
 void WcsphSolver<D>::pressureAcceleration() {
   auto& P = particles_;
   const std::span<const Vec<D>> x = P.position;
-  const Real rho0 = params_.restDensity;
+  const Real h = params_.supportRadius;
+  const bool clamp = params_.clampNegativePressure;
   parallelFor(P.size(), [&](std::size_t i) {
     Vec<D> acc(0);
     const Real pi = pOverRho2_[i];
@@ -288,8 +344,21 @@ void WcsphSolver<D>::pressureAcceleration() {
       // Symmetric pressure gradient, seed eq. 6 (Monaghan 1992): conserves linear momentum.
       acc -= (P.mass[j] * (pi + pOverRho2_[j])) * kernel_.gradient(nb.radiusVector, nb.distance);
     });
-    // Walls as rest-density fluid with mirrored pressure (see box_boundary.hpp).
-    acc += (Real(2) * rho0 * pi) * boundary_.wallSlabNormal(x[i]);
+    boundary_.forEachMirror(x[i], h, [&](const Mirror<D>& m) {
+      grid_.forEachNeighbor(m.image(x[i]), x, [&](const NeighborInfo<D>& nb) {
+        if (nb.distance <= 0) return;
+        const auto j = static_cast<std::size_t>(nb.particleIndex);
+        // Ghost pressure continued hydrostatically to the image point (Adami et al. 2012,
+        // eq. 27); its density and mass follow from the linearised equation of state.
+        const Real f = ghostFactor(m, x[j]);
+        const Real rhoj = P.density[j];
+        Real pg = P.pressure[j] + rhoj * (f - 1) * stiffness_;
+        if (clamp) pg = std::max(pg, Real(0));
+        const Real rhog = rhoj * f;
+        const Vec<D> r = m.linear(nb.radiusVector);
+        acc -= (P.mass[j] * f * (pi + pg / (rhog * rhog))) * kernel_.gradient(r, nb.distance);
+      });
+    });
     P.acceleration[i] += acc;
   });
   checkFinite(kPressure, "acceleration", nullptr, &P.acceleration);

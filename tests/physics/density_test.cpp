@@ -25,7 +25,7 @@ TYPED_TEST(DensityTest, RegularInteriorLatticeGivesRestDensity) {
   BoxBoundaryParams<D> box;
   box.min = Vec<D>(-1);
   box.max = Vec<D>(1);
-  box.wallDensity = false;
+  box.ghostWalls = false;
   WcsphSolver<D> s(p, box);
   const int n = D == 2 ? 30 : 12;
   addFluidBox<D>(s.particles(), Vec<D>(0), Vec<D>(n * dx), dx, rho0);
@@ -44,10 +44,10 @@ TYPED_TEST(DensityTest, RegularInteriorLatticeGivesRestDensity) {
   EXPECT_GT(interior, 10);
 }
 
-TYPED_TEST(DensityTest, WallModelRestoresDensityAtWalls) {
+TYPED_TEST(DensityTest, GhostWallsRestoreDensityAtWallsEdgesAndCorners) {
   constexpr int D = TestFixture::D;
-  // A box filled to the lid: with the wall integrals, the layer touching a face (away from
-  // edges and corners) sees rest density too; without them it sees about 85 %.
+  // A box filled to the lid: with ghost walls every particle, faces, edges and corners
+  // included, sees rest density; without them the layer touching a wall sees about 85 %.
   const Real dx = 0.01f, rho0 = 1000;
   const int n = D == 2 ? 20 : 10;
   for (bool walls : {true, false}) {
@@ -57,26 +57,24 @@ TYPED_TEST(DensityTest, WallModelRestoresDensityAtWalls) {
     BoxBoundaryParams<D> box;
     box.min = Vec<D>(0);
     box.max = Vec<D>(n * dx);
-    box.wallDensity = walls;
+    box.ghostWalls = walls;
     WcsphSolver<D> s(p, box);
     addFluidBox<D>(s.particles(), box.min, box.max, dx, rho0);
     s.initialize();
     s.gridSearch();
     s.densityAndPressure();
     const auto& P = s.particles();
-    int checked = 0;
+    int touching = 0;
     for (std::size_t i = 0; i < P.size(); ++i) {
       int nearWalls = 0;
-      for (int k = 0; k < D; ++k)
-        nearWalls += (P.position[i][k] < dx || P.position[i][k] > (n - 1) * dx) ? 1 : 0;
-      if (nearWalls != 1) continue;
-      ++checked;
+      for (int k = 0; k < D; ++k) nearWalls += (P.position[i][k] < dx || P.position[i][k] > (n - 1) * dx) ? 1 : 0;
+      touching += nearWalls > 0;
       if (walls)
-        EXPECT_NEAR(P.density[i], rho0, 0.01 * rho0) << "particle " << i;
-      else
-        EXPECT_LT(P.density[i], 0.97 * rho0);
+        EXPECT_NEAR(P.density[i], rho0, 0.01 * rho0) << "particle " << i << " next to " << nearWalls << " walls";
+      else if (nearWalls > 0)
+        EXPECT_LT(P.density[i], 0.9 * rho0);
     }
-    EXPECT_GT(checked, 10);
+    EXPECT_GT(touching, 10);
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "../unit/test_util.hpp"
 #include "sph/scene/builtin_scenes.hpp"
@@ -20,35 +21,47 @@ TYPED_TEST_SUITE(HydrostaticTest, test::Dims);
 // gH/c0^2 = 0.5 % compression (c0 = 10 sqrt(2gH)), and nothing leaves the box.
 TYPED_TEST(HydrostaticTest, ColumnSettlesToHydrostaticPressure) {
   constexpr int D = TestFixture::D;
-  const Real H = 0.2f, dx = 0.01f, rho0 = 1000, g = 9.81f;
+  const Real H = D == 2 ? 0.2f : 0.1f, dx = 0.01f, rho0 = 1000, g = 9.81f;
   auto s = makeHydrostaticColumn<D>(D == 2 ? 0.2f : 0.1f, H, dx);
-  while (s->time() < 1.5) s->step();
+  while (s->time() < 1.0) s->step();
   const auto& P = s->particles();
-  double maxCompression = 0, bottomP = 0, bottomExpected = 0;
-  double interiorErr = 0;
-  int bottom = 0;
+  std::vector<double> layerP(2, 0), layerY(2, 0);
+  std::vector<int> layerN(2, 0);
+  double maxCompression = 0;
   for (std::size_t i = 0; i < P.size(); ++i) {
     EXPECT_TRUE(s->boundary().contains(P.position[i])) << "particle " << i;
     maxCompression = std::max(maxCompression, static_cast<double>(P.density[i] - rho0) / rho0);
     const double y = P.position[i][D - 1];
-    if (y < dx) {
-      bottomP += P.pressure[i];
-      bottomExpected += rho0 * g * (H - y);
-      ++bottom;
-    }
-    if (y > 2 * dx && y < H - 4 * dx)
-      interiorErr = std::max(interiorErr, std::abs(P.pressure[i] - rho0 * g * (H - y)) / (rho0 * g * H));
+    const int b = y < dx ? 0 : 1;
+    layerP[b] += P.pressure[i];
+    layerY[b] += y;
+    ++layerN[b];
   }
-  ASSERT_GT(bottom, 0);
   this->RecordProperty("max_compression", std::to_string(maxCompression));
   EXPECT_LT(maxCompression, 0.01);
   EXPECT_GT(maxCompression, 0.0);
-  EXPECT_NEAR(bottomP / bottomExpected, 1.0, 0.05) << "bottom pressure " << bottomP / bottom;
-  EXPECT_LT(interiorErr, 0.05);
-  double kinetic = 0;
-  for (std::size_t i = 0; i < P.size(); ++i) kinetic += 0.5 * P.mass[i] * glm::dot(P.velocity[i], P.velocity[i]);
-  double potentialScale = 0;
-  for (std::size_t i = 0; i < P.size(); ++i) potentialScale += P.mass[i] * g * H;
+  // bottom layer: mean pressure against rho0 g (H - y) at the layer's mean height
+  ASSERT_GT(layerN[0], 0);
+  const double bottom = layerP[0] / layerN[0], bottomY = layerY[0] / layerN[0];
+  EXPECT_NEAR(bottom / (rho0 * g * (H - bottomY)), 1.0, 0.05) << "bottom pressure " << bottom << " Pa";
+  // the profile: a least-squares line through the particles below the free-surface layers
+  // has slope -rho0 g and meets p = 0 at the surface, each within 5 %
+  double sy = 0, sp = 0, syy = 0, syp = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const double y = P.position[i][D - 1];
+    if (y > H - 3 * dx) continue;
+    sy += y, sp += P.pressure[i], syy += y * y, syp += y * P.pressure[i], ++n;
+  }
+  const double slope = (n * syp - sy * sp) / (n * syy - sy * sy);
+  const double intercept = (sp - slope * sy) / n;
+  EXPECT_NEAR(slope / (-rho0 * g), 1.0, 0.05) << "dp/dy = " << slope;
+  EXPECT_NEAR(intercept / (rho0 * g * H), 1.0, 0.05) << "p(0) = " << intercept;
+  double kinetic = 0, potentialScale = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    kinetic += 0.5 * P.mass[i] * glm::dot(P.velocity[i], P.velocity[i]);
+    potentialScale += P.mass[i] * g * H;
+  }
   EXPECT_LT(kinetic, 1e-3 * potentialScale);
 }
 

@@ -85,7 +85,7 @@ TYPED_TEST(MotionTest, InternalForcesConserveMomentum) {
   BoxBoundaryParams<D> box;
   box.min = Vec<D>(-10);
   box.max = Vec<D>(10);
-  box.wallDensity = false;
+  box.ghostWalls = false;
   WcsphSolver<D> s(p, box);
   std::mt19937 rng(9);
   std::uniform_real_distribution<Real> mass(0.5f, 2.0f);

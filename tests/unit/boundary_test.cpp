@@ -2,7 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
+#include <random>
+#include <vector>
 
 #include "test_util.hpp"
 
@@ -16,57 +17,61 @@ class BoundaryTest : public ::testing::Test {
 };
 TYPED_TEST_SUITE(BoundaryTest, test::Dims);
 
-// V(d) by brute force: mirror layers at -(d + (k + 1/2) dx) beyond the wall, each a fine
-// lattice of points (step dx/50) in the plane, summed with weight dx * delta^(D-1).
 template <int D>
-double mirrorLayerVolume(const CubicSplineKernel<D>& W, double d, double dx) {
-  const double h = W.supportRadius();
-  const int n = D == 2 ? 400 : 120;
-  const double delta = 2 * h / n;
-  const int m = D == 2 ? n : n * n;
-  double sum = 0;
-  for (int layer = 0; d + (layer + 0.5) * dx < h; ++layer) {
-    for (int k = 0; k < m; ++k) {
-      int rest = k;
-      Vec<D> x;
-      x[0] = static_cast<Real>(-(d + (layer + 0.5) * dx));
-      for (int c = 1; c < D; ++c) {
-        x[c] = static_cast<Real>(-h + (rest % n + 0.5) * delta);
-        rest /= n;
-      }
-      sum += W.value(glm::length(x));
+BoxBoundary<D> unitBox() {
+  BoxBoundaryParams<D> p;
+  p.min = Vec<D>(0);
+  p.max = Vec<D>(1);
+  return BoxBoundary<D>(p);
+}
+
+TYPED_TEST(BoundaryTest, MirrorsCoverEveryCombinationOfNearbyWalls) {
+  constexpr int D = TestFixture::D;
+  const auto box = unitBox<D>();
+  const Real h = 0.1f;
+  auto images = [&](const Vec<D>& x) {
+    std::vector<Vec<D>> out;
+    box.forEachMirror(x, h, [&](const Mirror<D>& m) { out.push_back(m.image(x)); });
+    return out;
+  };
+  EXPECT_TRUE(images(Vec<D>(0.5f)).empty());
+  Vec<D> nearFloor(0.5f);
+  nearFloor[D - 1] = 0.03f;
+  auto one = images(nearFloor);
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_NEAR(one[0][D - 1], -0.03f, 1e-6f);
+  EXPECT_EQ(one[0][0], 0.5f);
+  // in a corner: 2^D - 1 images, all distinct, each at the mirrored coordinates
+  Vec<D> corner(0.02f);
+  corner[0] = 0.97f;  // near the max wall on axis 0
+  auto all = images(corner);
+  ASSERT_EQ(all.size(), (1u << D) - 1);
+  for (std::size_t a = 0; a < all.size(); ++a) {
+    for (int k = 0; k < D; ++k) {
+      const bool flipped = all[a][k] != corner[k];
+      if (flipped) EXPECT_NEAR(all[a][k], k == 0 ? 1.03f : -0.02f, 1e-6f);
     }
+    for (std::size_t b = a + 1; b < all.size(); ++b) EXPECT_NE(all[a], all[b]);
   }
-  return sum * dx * std::pow(delta, D - 1);
+  BoxBoundaryParams<D> off = box.params();
+  off.ghostWalls = false;
+  int n = 0;
+  BoxBoundary<D>(off).forEachMirror(corner, h, [&](const Mirror<D>&) { ++n; });
+  EXPECT_EQ(n, 0);
 }
 
-TYPED_TEST(BoundaryTest, WallVolumeMatchesBruteForceIntegral) {
+TYPED_TEST(BoundaryTest, MirrorIsAnIsometry) {
   constexpr int D = TestFixture::D;
-  const CubicSplineKernel<D> W(0.1f);
-  WallIntegralTable<D> table;
-  table.build(W, 0.05f);
-  // the exact half-space integral at the wall is 1/2; the layered form is close to it
-  EXPECT_NEAR(table.volume(0), 0.5, 0.05);
-  EXPECT_EQ(table.volume(0.1f), 0);
-  EXPECT_EQ(table.volume(0.2f), 0);
-  for (double q : {0.05, 0.25, 0.5, 0.75}) {
-    const double d = q * 0.1;
-    EXPECT_NEAR(table.volume(static_cast<Real>(d)), mirrorLayerVolume<D>(W, d, 0.05), 2e-3) << "d/h = " << q;
-  }
-}
-
-TYPED_TEST(BoundaryTest, SlabIsMinusDerivativeOfVolume) {
-  constexpr int D = TestFixture::D;
-  const CubicSplineKernel<D> W(0.1f);
-  WallIntegralTable<D> table;
-  table.build(W, 0.05f);
-  for (double q = 0.05; q < 0.95; q += 0.1) {
-    const Real d = static_cast<Real>(q * 0.1), e = 1e-3f;
-    const double fd = -(table.volume(d + e) - table.volume(d - e)) / (2 * e);
-    EXPECT_NEAR(table.slab(d), fd, 1e-2 * table.slab(0)) << "d/h = " << q;
-    // the last mirror layer (at d + dx/2) leaves the support at d = h - dx/2
-    if (d < 0.1f - 0.025f - e) EXPECT_GT(table.slab(d), 0) << "d/h = " << q;
-    EXPECT_GE(table.slab(d), 0);
+  const auto box = unitBox<D>();
+  std::mt19937 rng(4);
+  for (int t = 0; t < 200; ++t) {
+    const Vec<D> xi = test::randomVec<D>(rng, 0, 0.08f), xj = test::randomVec<D>(rng, 0, 0.2f);
+    box.forEachMirror(xi, 0.1f, [&](const Mirror<D>& m) {
+      // |x_i - R x_j| = |R x_i - x_j| and R(R x_i - x_j) = x_i - R x_j
+      EXPECT_NEAR(glm::length(xi - m.image(xj)), glm::length(m.image(xi) - xj), 1e-6f);
+      const Vec<D> a = m.linear(m.image(xi) - xj), b = xi - m.image(xj);
+      for (int k = 0; k < D; ++k) EXPECT_NEAR(a[k], b[k], 1e-6f);
+    });
   }
 }
 
@@ -92,26 +97,6 @@ TYPED_TEST(BoundaryTest, ReflectPutsParticleBackAndReversesNormalVelocity) {
   EXPECT_FALSE(box.reflect(inside, w));
   EXPECT_EQ(w[0], 3.0f);
   EXPECT_TRUE(box.contains(inside));
-}
-
-TYPED_TEST(BoundaryTest, WallTermsVanishAwayFromWallsAndPointInward) {
-  constexpr int D = TestFixture::D;
-  BoxBoundaryParams<D> p;
-  p.min = Vec<D>(0);
-  p.max = Vec<D>(1);
-  BoxBoundary<D> box(p);
-  box.prepare(CubicSplineKernel<D>(0.1f), 0.05f);
-  EXPECT_EQ(box.wallVolume(Vec<D>(0.5f)), 0);
-  Vec<D> nearFloor(0.5f);
-  nearFloor[D - 1] = 0.02f;
-  EXPECT_GT(box.wallVolume(nearFloor), 0.1f);
-  const Vec<D> g = box.wallSlabNormal(nearFloor);
-  EXPECT_GT(g[D - 1], 0);  // inward normal of the floor is +up
-  EXPECT_EQ(g[0], 0);
-  p.wallDensity = false;
-  BoxBoundary<D> off(p);
-  off.prepare(CubicSplineKernel<D>(0.1f), 0.05f);
-  EXPECT_EQ(off.wallVolume(nearFloor), 0);
 }
 
 }  // namespace

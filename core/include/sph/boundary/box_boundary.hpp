@@ -1,30 +1,21 @@
 #pragma once
-// The simulation box: reflective walls (seed eq. 8) plus a continuous wall model.
+// The simulation box: reflective walls (seed eq. 8) plus mirror ghost particles.
 //
-// Reflection alone leaves particles near a wall with half a kernel of neighbours, so their
-// density sum falls short of rho0 and the fluid piles up against the wall until it is
-// compressed enough to balance. The wall model instead treats the space beyond each wall as
-// rest-density fluid and adds its integral analytically, as the density maps of Koschier &
-// Bender (2017, "Density maps for improved SPH boundary handling") do for arbitrary walls; for
-// a plane the map depends only on the distance d to the wall:
+// Reflection alone leaves particles near a wall with half a kernel of neighbours: their density
+// sums fall short of rho0, and the fluid piles up against the wall until it is compressed enough
+// to balance. Instead, each wall within h of a particle is treated as a mirror: the fluid is
+// continued beyond it by the mirror images of the real particles (ghost particles; Libersky et
+// al. 1993, Randles & Libersky 1996, Colagrossi & Landrini 2003). A ghost j' of particle j has
+// j's mass, velocity with the wall-normal component reversed (free slip), and j's pressure
+// continued hydrostatically to the image point, P_j' = P_j + rho_j g.(x_j' - x_j) (Adami, Hu &
+// Adams 2012, eq. 27), so a resting column feels the pressure gradient continue through the
+// wall. Near an edge or corner, images across every combination of the nearby walls are used,
+// so the fluid sees a full neighbourhood there too.
 //
-//   V(d) = sum_k dx * P(d + (k + 1/2) dx)                        (dimensionless)
-//   rho_i += rho0 * V(d_i)                                        (density, seed eq. 3)
-//   a_i   += 2 rho0 P_i / rho_i^2 * S(d_i) * n                    (pressure, seed eq. 6)
-//
-// where P(x) is the kernel integrated over the plane at distance x, S(d) = -dV/dd, and n the
-// wall's inward normal. V is the half-space integral of W taken with the midpoint rule in the
-// wall-normal direction at the particle spacing dx, i.e. the wall is filled with the lattice
-// planes a resting fluid would continue with (mirror layers), integrated exactly within each
-// plane. With h = 2 dx the exact half-space integral would overshoot by 3.5 % at the first
-// layer (the lattice sum is not the integral at this resolution); the midpoint form gives rest
-// density there to 0.1 %. The pressure term is eq. 6 with the wall's pressure mirrored from the particle
-// (P_b = P_i, rho_b = rho_i; Akinci et al. 2012 use the same mirroring). Each wall is treated
-// on its own; within h of an edge or corner the overlapping region is counted once per wall.
+// Ghosts are never stored: because a reflection R is an isometry, |x_i - R x_j| = |R x_i - x_j|,
+// so the ghosts around particle i are found by querying the neighbour grid at R x_i.
 #include <array>
-#include <vector>
 
-#include "sph/kernels/cubic_spline.hpp"
 #include "sph/math/vec.hpp"
 
 namespace sph {
@@ -35,24 +26,23 @@ struct BoxBoundaryParams {
   Vec<D> min{0};           ///< m, lower corner of the fluid domain
   Vec<D> max{1};           ///< m, upper corner
   Real restitution = 0.5;  ///< [0, 1], share of the normal speed kept when a particle is reflected
-  bool wallDensity = true; ///< add the walls' density and pressure integrals (see above)
+  bool ghostWalls = true;  ///< walls act as mirrors for density and forces (see above)
 };
 
-/// Tabulated V(d) and S(d) of one kernel, d in [0, h].
+/// One reflection across a set of walls (at most one per axis).
 template <int D>
-class WallIntegralTable {
- public:
-  /// Tables for this kernel and a particle spacing dx (> 0).
-  void build(const CubicSplineKernel<D>& kernel, Real spacing, int samples = 512);
-  /// V(d): wall volume fraction seen by a particle at distance d (about 0.5 at d = 0, 0 for d >= h).
-  Real volume(Real d) const { return lookup(volume_, d); }
-  /// S(d) = -dV/dd >= 0, in 1/m.
-  Real slab(Real d) const { return lookup(slab_, d); }
-
- private:
-  Real lookup(const std::vector<Real>& t, Real d) const;
-  Real h_ = 1;
-  std::vector<Real> volume_, slab_;
+struct Mirror {
+  Vec<D> sign{1};  ///< -1 on reflected axes, +1 elsewhere: the linear part of R
+  Vec<D> wall{0};  ///< wall coordinate on reflected axes
+  /// R x: the image of a point.
+  Vec<D> image(const Vec<D>& x) const {
+    Vec<D> r = x;
+    for (int k = 0; k < D; ++k)
+      if (sign[k] < 0) r[k] = 2 * wall[k] - x[k];
+    return r;
+  }
+  /// R applied to a vector (velocities, radius vectors).
+  Vec<D> linear(const Vec<D>& v) const { return sign * v; }
 };
 
 template <int D>
@@ -62,34 +52,33 @@ class BoxBoundary {
   explicit BoxBoundary(const BoxBoundaryParams<D>& p) : params_(p) {}
 
   const BoxBoundaryParams<D>& params() const { return params_; }
-  BoxBoundaryParams<D>& params() { return params_; }
 
-  /// Builds the wall tables for this kernel and particle spacing.
-  void prepare(const CubicSplineKernel<D>& kernel, Real spacing) {
-    h_ = kernel.supportRadius();
-    table_.build(kernel, spacing);
-  }
-
-  /// Sum of V over the walls closer than h to x (0 when the wall model is off).
-  Real wallVolume(const Vec<D>& x) const {
-    if (!params_.wallDensity) return 0;
-    Real v = 0;
+  /// Calls f(mirror) for every non-empty combination of the walls closer than h to x (nothing
+  /// when ghost walls are off or x is farther than h from every wall). Per axis only the nearer
+  /// wall counts, so the box must be at least 2h wide.
+  template <class F>
+  void forEachMirror(const Vec<D>& x, Real h, F&& f) const {
+    if (!params_.ghostWalls) return;
+    std::array<int, D> axes{};
+    std::array<Real, D> walls{};
+    int count = 0;
     for (int k = 0; k < D; ++k) {
-      v += table_.volume(std::max(Real(0), x[k] - params_.min[k]));
-      v += table_.volume(std::max(Real(0), params_.max[k] - x[k]));
+      const Real dLo = x[k] - params_.min[k], dHi = params_.max[k] - x[k];
+      if (dLo < h && dLo <= dHi) {
+        axes[count] = k, walls[count++] = params_.min[k];
+      } else if (dHi < h) {
+        axes[count] = k, walls[count++] = params_.max[k];
+      }
     }
-    return v;
-  }
-
-  /// Sum over the walls of S(d) * n (inward normals), in 1/m.
-  Vec<D> wallSlabNormal(const Vec<D>& x) const {
-    Vec<D> g(0);
-    if (!params_.wallDensity) return g;
-    for (int k = 0; k < D; ++k) {
-      g[k] += table_.slab(std::max(Real(0), x[k] - params_.min[k]));
-      g[k] -= table_.slab(std::max(Real(0), params_.max[k] - x[k]));
+    for (int subset = 1; subset < (1 << count); ++subset) {
+      Mirror<D> m;
+      for (int b = 0; b < count; ++b)
+        if (subset & (1 << b)) {
+          m.sign[axes[b]] = -1;
+          m.wall[axes[b]] = walls[b];
+        }
+      f(m);
     }
-    return g;
   }
 
   /// Puts a particle that left the box back on the wall and reverses its outward normal
@@ -119,11 +108,6 @@ class BoxBoundary {
 
  private:
   BoxBoundaryParams<D> params_{};
-  Real h_ = 0;
-  WallIntegralTable<D> table_;
 };
-
-extern template class WallIntegralTable<2>;
-extern template class WallIntegralTable<3>;
 
 }  // namespace sph

@@ -28,7 +28,6 @@ template <int D>
 struct WcsphParams {
   Real restDensity = 1000;     ///< rho0, kg/m^3
   Real supportRadius = 0;      ///< h, m: kernel support and grid cell size (usually 2 x spacing)
-  Real particleSpacing = 0;    ///< dx, m, for the wall model; 0: (mean mass / rho0)^(1/D)
   EquationOfState equationOfState = EquationOfState::Linear;
   Real stiffness = 0;          ///< k, m^2/s^2 (= c0^2). 0: chosen at initialize() so that
                                ///< c0 = 10 sqrt(2 |g| H), H the fluid's height (Mach ~0.1, ~1 % compression)
@@ -84,6 +83,17 @@ class WcsphSolver final : public Solver<D> {
   Real soundSpeed() const { return soundSpeed_; }
   /// The stiffness in use (resolves the automatic choice; valid after initialize()).
   Real stiffness() const { return stiffness_; }
+  /// Divides every particle's mass by latticeDensitySum(kernel, spacing), so that a particle
+  /// inside a block made on a lattice of this spacing sums to exactly rho0 at the start.
+  void normalizeLatticeMass(Real spacing);
+  /// Density at which the equation of state gives pressure p (inverse of the EOS), kg/m^3.
+  Real densityForPressure(Real p) const;
+  /// Starts the fluid at hydrostatic rest: scales each particle's mass by rho(P)/rho0 with
+  /// P = rho0 |g| (surface - height), so density summation gives the compressed density the
+  /// equation of state needs to hold the weight above, and the column does not ring with the
+  /// acoustic wave a release from uniform density would start. `surface` is the free surface's
+  /// height along -g (m). Calls initialize().
+  void applyHydrostaticInitialState(Real surface);
   /// The adaptive time step the current state allows, s.
   Real stableTimeStep() const;
   /// For checkpoints: restores the clock.
@@ -104,6 +114,8 @@ class WcsphSolver final : public Solver<D> {
   void checkFinite(std::size_t stage, const char* field, const std::vector<Real>* s,
                    const std::vector<Vec<D>>* v) const;
   Real pressureOf(Real rho) const;
+  /// Density (and mass) ratio of the ghost R x_j to particle j, see box_boundary.hpp.
+  Real ghostFactor(const Mirror<D>& m, const Vec<D>& xj) const;
 
   Params params_;
   BoxBoundary<D> boundary_;
