@@ -33,6 +33,7 @@ struct RunOptions {
   std::string scene, out, format, resume;
   double endTime = 0, fps = -1, checkpointEvery = 0;
   int threads = 0;
+  std::uint64_t maxSteps = 0;
   std::vector<std::string> sets;
   bool json = false, quiet = false, force = false;
 };
@@ -123,7 +124,7 @@ class Progress {
     } else {
       // Plain lines at every 10 % when stderr is a file or a pipe.
       const int decile = static_cast<int>(std::floor(frac * 10 + 1e-9));
-      if (decile <= lastDecile_ && !force) return;
+      if (decile <= lastDecile_) return;  // the final forced update too: no repeated line
       lastDecile_ = decile;
       std::fprintf(stderr, "  t = %.4f s (%5.1f %%)  steps %llu  %.0f steps/s  ETA %.0f s  %zu particles\n", t, 100 * frac,
                    static_cast<unsigned long long>(steps), rate, eta, particles);
@@ -227,6 +228,7 @@ int runLoop(sph::Simulation<D>& sim, sph::AnySimulation& any, const RunOptions& 
       }
       bar.update(sim.time(), sim.stepCount() - steps0, sim.particleCount(),
                  std::chrono::duration<double>(Clock::now() - start).count());
+      if (o.maxSteps > 0 && sim.stepCount() - steps0 >= o.maxSteps) break;
     }
   } catch (const sph::DivergenceError& e) {
     bar.done();
@@ -345,6 +347,7 @@ Command addRunCommand(CLI::App& app) {
   sub->add_option("--checkpoint-every", o->checkpointEvery, "Write a checkpoint every T simulated seconds (and at the end)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--resume", o->resume, "Continue from a checkpoint written with the same scene and --set values");
+  sub->add_option("--max-steps", o->maxSteps, "Stop after this many steps (before the end time; for quick checks)");
   sub->add_flag("--force", o->force, "Overwrite the sphkit files in a non-empty output folder");
   sub->add_flag("--json", o->json, "Print the summary as one JSON object");
   sub->add_flag("--quiet", o->quiet, "No progress on stderr");

@@ -365,6 +365,7 @@ SceneDesc parseScene(std::string_view text, const std::string& source, const std
       s.sinks.push_back(k);
     });
 
+    s.hydrostaticStart = root.string("initial_pressure", "none", {"none", "hydrostatic"}) == "hydrostatic";
     s.solver = root.string("solver", "wcsph", {"wcsph"});
     const bool is3 = dim == 3;
     const WcsphParams<2> d2{};
@@ -536,6 +537,7 @@ SceneDesc parseScene(std::string_view text, const std::string& source, const std
   }
   r["sinks"] = json::array();
   for (const auto& k : s.sinks) r["sinks"].push_back({{"min", vecJson(k.min, dim)}, {"max", vecJson(k.max, dim)}});
+  r["initial_pressure"] = s.hydrostaticStart ? "hydrostatic" : "none";
   r["solver"] = s.solver;
   r["wcsph"] = {{"equation_of_state", s.taitEquation ? "tait" : "linear"},
                 {"stiffness", s.stiffness},

@@ -63,11 +63,28 @@ Simulation<D>::Simulation(SceneDesc scene) : scene_(std::move(scene)) {
   std::size_t total = 0;
   for (auto c : countBlockParticles(scene_)) total += c;
   P.reserve(total);
+  const CubicSplineKernel<D> kernel(params.supportRadius);
   for (const auto& b : scene_.fluids) {
+    const std::size_t first = P.size();
     if (b.shape == FluidBlockDesc::Shape::Box)
       addFluidBox<D>(P, toVec<D>(b.min), toVec<D>(b.max), r(b.spacing), params.restDensity, toVec<D>(b.velocity));
     else
       addFluidSphere<D>(P, toVec<D>(b.center), r(b.radius), r(b.spacing), params.restDensity, toVec<D>(b.velocity));
+    // As WcsphSolver::normalizeLatticeMass: a particle inside the block sums to exactly rho0.
+    const Real f = latticeDensitySum<D>(kernel, r(b.spacing));
+    for (std::size_t i = first; i < P.size(); ++i) P.mass[i] /= f;
+  }
+  emitMass_ = params.restDensity * cellVolume<D>(r(scene_.particleSpacing)) / latticeDensitySum<D>(kernel, r(scene_.particleSpacing));
+  if (scene_.hydrostaticStart && !P.empty()) {
+    // the free surface: the top of the highest block along -g
+    const Vec<D> g = params.gravity;
+    const Real gl = glm::length(g);
+    if (gl > 0) {
+      const Vec<D> up = -g / gl;
+      Real top = -std::numeric_limits<Real>::infinity();
+      for (const auto& x : P.position) top = std::max(top, dot<D>(x, up));
+      solver_->applyHydrostaticInitialState(top + r(scene_.particleSpacing) / 2);
+    }
   }
   for (const auto& e : scene_.emitters)
     nozzleOffsets_.push_back(nozzleLattice<D>(toVec<D>(e.direction), r(e.radius), r(scene_.particleSpacing)));
@@ -79,7 +96,7 @@ void Simulation<D>::emit() {
   const double t = time();
   auto& P = solver_->particles();
   const Real rho0 = solver_->restDensity();
-  const Real mass = rho0 * cellVolume<D>(r(scene_.particleSpacing));
+  const Real mass = emitMass_;
   for (std::size_t i = 0; i < scene_.emitters.size(); ++i) {
     const auto& e = scene_.emitters[i];
     const auto& layer = nozzleOffsets_[i];

@@ -59,6 +59,7 @@ struct SceneDesc {
   std::vector<FluidBlockDesc> fluids;
   std::vector<EmitterDesc> emitters;
   std::vector<SinkDesc> sinks;
+  bool hydrostaticStart = false;   ///< start at hydrostatic pressure (WcsphSolver::applyHydrostaticInitialState)
 
   std::string solver = "wcsph";
   // wcsph: maps onto WcsphParams

@@ -64,7 +64,8 @@ class Simulation {
   SceneDesc scene_;
   std::unique_ptr<WcsphSolver<D>> solver_;
   SimulationCounters counters_;
-  std::vector<std::vector<Vec<D>>> nozzleOffsets_;  ///< per emitter: the lattice points of one layer
+  std::vector<std::vector<Vec<D>>> nozzleOffsets_;
+  Real emitMass_ = 0;  ///< kg, mass of an emitted particle  ///< per emitter: the lattice points of one layer
 };
 
 /// Solver parameters and walls of a scene (what Simulation builds its solver from).

@@ -1,0 +1,306 @@
+// Scene files, the Simulation runtime and checkpoints, at the library level (sph::io).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "sph/io/checkpoint.hpp"
+#include "sph/io/frame_writers.hpp"
+#include "sph/scene/builtin_scenes.hpp"
+#include "sph/scene/scene_loader.hpp"
+#include "sph/scene/simulation.hpp"
+
+namespace sph {
+namespace {
+
+const std::filesystem::path kScenes = SPH_SCENES_DIR;
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// The problems of a scene that must fail to load.
+std::vector<std::string> problemsOf(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    parseScene(text, "test", overrides);
+  } catch (const SceneError& e) {
+    return e.problems.empty() ? std::vector<std::string>{e.what()} : e.problems;
+  }
+  ADD_FAILURE() << "scene was accepted: " << text;
+  return {};
+}
+
+bool anyContains(const std::vector<std::string>& v, const std::string& s) {
+  for (const auto& x : v)
+    if (x.find(s) != std::string::npos) return true;
+  return false;
+}
+
+const char* kMinimal2D = R"({"dimension": 2, "domain": {"min": [0, 0], "max": [1, 1]}, "particle_spacing": 0.05,
+  "fluids": [{"min": [0, 0], "max": [0.5, 0.5]}]})";
+
+TEST(SceneDefault, BuiltInTextIsTheSceneFile) {
+  EXPECT_EQ(std::string(defaultSceneText()), slurp(kScenes / "dam_break_2d.json"));
+}
+
+TEST(SceneDefault, SceneFileBuildsTheSameSolverAsMakeDamBreak2D) {
+  Simulation<2> sim(loadSceneFile(kScenes / "dam_break_2d.json"));
+  auto ref = makeDamBreak2D();
+  const auto& a = sim.wcsph();
+  const auto& A = a.particles();
+  const auto& B = ref->particles();
+  ASSERT_EQ(A.size(), B.size());
+  EXPECT_EQ(A.size(), 3200u);  // 40 x 80 (Martin & Moyce column, 40 particles across)
+  for (std::size_t i = 0; i < A.size(); ++i) {
+    ASSERT_EQ(A.position[i], B.position[i]) << i;
+    ASSERT_EQ(A.velocity[i], B.velocity[i]) << i;
+    ASSERT_EQ(A.mass[i], B.mass[i]) << i;
+    ASSERT_EQ(A.id[i], B.id[i]) << i;
+  }
+  const auto& p = a.params();
+  const auto& q = ref->params();
+  EXPECT_EQ(p.restDensity, q.restDensity);
+  EXPECT_EQ(p.supportRadius, q.supportRadius);
+  EXPECT_EQ(p.equationOfState, q.equationOfState);
+  EXPECT_EQ(p.stiffness, q.stiffness);
+  EXPECT_EQ(p.taitExponent, q.taitExponent);
+  EXPECT_EQ(p.clampNegativePressure, q.clampNegativePressure);
+  EXPECT_EQ(p.viscosity, q.viscosity);
+  EXPECT_EQ(p.alpha, q.alpha);
+  EXPECT_EQ(p.beta, q.beta);
+  EXPECT_EQ(p.epsilon, q.epsilon);
+  EXPECT_EQ(p.gravity, q.gravity);
+  EXPECT_EQ(p.cflFactor, q.cflFactor);
+  EXPECT_EQ(p.fixedTimeStep, q.fixedTimeStep);
+  EXPECT_EQ(p.maxTimeStep, q.maxTimeStep);
+  EXPECT_EQ(p.reorderInterval, q.reorderInterval);
+  EXPECT_EQ(p.checkFinite, q.checkFinite);
+  EXPECT_EQ(a.boundary().params().min, ref->boundary().params().min);
+  EXPECT_EQ(a.boundary().params().max, ref->boundary().params().max);
+  EXPECT_EQ(a.boundary().params().restitution, ref->boundary().params().restitution);
+  EXPECT_EQ(a.boundary().params().ghostWalls, ref->boundary().params().ghostWalls);
+  // and it is the same run: a few steps give bitwise the same particles
+  for (int s = 0; s < 5; ++s) {
+    sim.step();
+    ref->step();
+  }
+  for (std::size_t i = 0; i < A.size(); ++i) ASSERT_EQ(A.position[i], B.position[i]) << i;
+  EXPECT_EQ(sim.time(), ref->time());
+}
+
+TEST(SceneLoader, FillsDefaultsAndCountsParticles) {
+  const SceneDesc s = parseScene(kMinimal2D, "test", {}, "minimal");
+  EXPECT_EQ(s.name, "minimal");
+  EXPECT_DOUBLE_EQ(s.supportRadius, 0.1);  // 2 x spacing
+  EXPECT_EQ(s.gravity[1], -9.81);
+  ASSERT_EQ(s.fluids.size(), 1u);
+  EXPECT_EQ(s.fluids[0].spacing, 0.05);
+  EXPECT_EQ(countBlockParticles(s), std::vector<std::size_t>{100});  // 10 x 10
+  EXPECT_EQ(s.formats, std::vector<std::string>{"vtk"});
+}
+
+TEST(SceneLoader, SetOverridesAnyKey) {
+  const SceneDesc s = parseScene(kMinimal2D, "test",
+                                 {"wcsph.stiffness=2e5", "fluids.0.velocity=[1,2]", "time.end=0.25", "name=renamed",
+                                  "output.formats=[\"ply\",\"csv\"]"});
+  EXPECT_EQ(s.stiffness, 2e5);
+  EXPECT_EQ(s.fluids[0].velocity[0], 1);
+  EXPECT_EQ(s.fluids[0].velocity[1], 2);
+  EXPECT_EQ(s.endTime, 0.25);
+  EXPECT_EQ(s.name, "renamed");
+  EXPECT_EQ(s.formats, (std::vector<std::string>{"ply", "csv"}));
+  // an override of a key that does not exist is an unknown key, with its path
+  EXPECT_TRUE(anyContains(problemsOf(kMinimal2D, {"wcsph.stifness=1"}), "/wcsph/stifness: unknown key"));
+  EXPECT_TRUE(anyContains(problemsOf(kMinimal2D, {"fluids.3.spacing=1"}), "not an index"));
+  EXPECT_TRUE(anyContains(problemsOf(kMinimal2D, {"novalue"}), "key.path=value"));
+}
+
+TEST(SceneLoader, ListsEveryProblemWithItsPath) {
+  const char* bad = R"({"dimension": 2, "domain": {"min": [0, 0], "max": [1, 1]}, "particle_spacing": 0.05,
+    "fluids": [{"min": [0, 0], "max": [0.5, 0.5]}, {"min": [0, 0], "max": [0.5, 0.5], "spacing": -0.01}],
+    "wcsph": {"viscosity": "thick", "alpha": -1, "colour": 3}, "time": {"end": 0}, "kernel": {"support_radius": 0.01}})";
+  const auto p = problemsOf(bad);
+  EXPECT_TRUE(anyContains(p, "/fluids/1/spacing: must be > 0, got -0.01"));
+  EXPECT_TRUE(anyContains(p, "/wcsph/viscosity: must be a number, got string \"thick\""));
+  EXPECT_TRUE(anyContains(p, "/wcsph/alpha: must be >= 0, got -1"));
+  EXPECT_TRUE(anyContains(p, "/wcsph/colour: unknown key"));
+  EXPECT_TRUE(anyContains(p, "/time/end: must be > 0, got 0"));
+  EXPECT_TRUE(anyContains(p, "/kernel/support_radius: must be > /particle_spacing"));
+  EXPECT_GE(p.size(), 6u);
+}
+
+TEST(SceneLoader, GeometryProblems) {
+  EXPECT_TRUE(anyContains(problemsOf(kMinimal2D, {"fluids.0.max=[1.5,0.5]"}), "/fluids/0: fluid outside the domain"));
+  EXPECT_TRUE(anyContains(problemsOf(kMinimal2D, {"fluids=[]"}), "no fluid"));
+  EXPECT_TRUE(anyContains(problemsOf(kMinimal2D, {"fluids.0.max=[0.01,0.5]"}), "/fluids/0: empty fluid"));
+  EXPECT_TRUE(anyContains(problemsOf(kMinimal2D, {"domain.max=[0,1]"}), "/domain/max/0: must be > /domain/min/0"));
+  EXPECT_TRUE(anyContains(problemsOf(kMinimal2D, {"fluids.0.max=[0.5]"}), "/fluids/0/max: must be an array of 2 numbers"));
+  EXPECT_TRUE(anyContains(problemsOf(kMinimal2D, {"dimension=4"}), "/dimension: must be 2 or 3"));
+  EXPECT_TRUE(anyContains(problemsOf(kMinimal2D, {"fluids.0.shape=\"sphere\""}), "/fluids/0/shape: must be one of"));
+}
+
+TEST(SceneLoader, ParseErrorGivesLineAndColumn) {
+  const auto p = problemsOf("{\n  \"dimension\": 2,\n  \"domain\": {,\n}");
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_NE(p[0].find("not valid JSON: line 3, column 14"), std::string::npos) << p[0];
+}
+
+TEST(SceneLoader, RefusesWhatDoesNotFitInMemory) {
+  const SceneDesc s = parseScene(kMinimal2D, "test", {"particle_spacing=1e-6", "kernel.support_radius=2e-6"});
+  EXPECT_THROW(checkMemory(s), SceneError);  // 2.5e11 particles
+  try {
+    checkMemory(s, 1e9);
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("too many particles"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(checkMemory(parseScene(kMinimal2D, "test")));
+}
+
+TEST(SceneLoader, SphereBlockMatchesItsVolume) {
+  const SceneDesc s = parseScene(R"({"dimension": 3, "domain": {"min": [0,0,0], "max": [1,1,1]}, "particle_spacing": 0.02,
+    "fluids": [{"shape": "sphere", "center": [0.5,0.5,0.5], "radius": 0.2}]})", "test");
+  const double n = static_cast<double>(countBlockParticles(s)[0]);
+  const double expected = 4.0 / 3.0 * M_PI * std::pow(0.2 / 0.02, 3);  // volume / spacing^3
+  EXPECT_NEAR(n, expected, 0.03 * expected);
+  Simulation<3> sim(s);
+  EXPECT_EQ(sim.particleCount(), countBlockParticles(s)[0]);
+  for (const auto& x : sim.solver().particles().position) EXPECT_LE(glm::length(x - Vec<3>(0.5f)), 0.2f + 1e-5f);
+}
+
+// An emitter without a sink: layer k leaves at t_k = k * spacing / speed (a continuous jet),
+// so after the step starting at t the count is layerSize * (floor(t speed / spacing) + 1).
+TEST(SimulationEmitter, AddsLayersAtTheScheduledRate) {
+  SceneDesc s = loadSceneFile(kScenes / "fountain_3d.json", {"sinks=[]", "emitters.0.stop=0.05"});
+  Simulation<3> sim(s);
+  {
+    // the first layer leaves along the direction at the speed
+    Simulation<3> one(s);
+    one.step();
+    const Vec<3> dir = glm::normalize(Vec<3>(0.5f, 0, 1));
+    ASSERT_EQ(one.particleCount(), 12u);
+    for (const auto& v : one.solver().particles().velocity) EXPECT_NEAR(glm::dot(v, dir), 2.0f, 0.01f);
+  }
+  const auto layer = emitterLayerSize(s, s.emitters[0]);
+  EXPECT_EQ(layer, 12u);  // lattice points of spacing 1 cm within 2 cm of the nozzle centre
+  const double speed = 2.0, dx = 0.01;
+  while (sim.time() < 0.08) {
+    const double t = sim.time();
+    sim.step();
+    const double layers = std::min(std::floor(t * speed / dx + 1e-9) + 1, std::ceil(0.05 * speed / dx - 1e-9));
+    ASSERT_EQ(sim.particleCount(), layer * static_cast<std::size_t>(layers)) << "t = " << t;
+  }
+  EXPECT_EQ(sim.counters().particlesEmitted, sim.particleCount());
+  EXPECT_EQ(sim.particleCount(), 12u * 10u);  // 10 layers at t = 0, 0.005, ..., 0.045
+}
+
+TEST(SimulationSink, RemovesParticlesInside) {
+  SceneDesc s = parseScene(kMinimal2D, "test", {"sinks=[{\"min\":[0,0],\"max\":[0.2,0.2]}]"});
+  Simulation<2> sim(s);
+  EXPECT_EQ(sim.particleCount(), 100u);
+  sim.step();
+  // the 4 x 4 particles at 0.025 + 0.05 k <= 0.2 start inside the sink
+  EXPECT_EQ(sim.counters().particlesRemoved, 16u);
+  EXPECT_EQ(sim.particleCount(), 84u);
+  EXPECT_TRUE(sim.solver().particles().consistent());
+}
+
+template <int D>
+void expectSameState(const Simulation<D>& a, const Simulation<D>& b) {
+  const auto& A = a.solver().particles();
+  const auto& B = b.solver().particles();
+  ASSERT_EQ(A.size(), B.size());
+  EXPECT_EQ(a.time(), b.time());
+  EXPECT_EQ(a.stepCount(), b.stepCount());
+  EXPECT_EQ(0, std::memcmp(A.position.data(), B.position.data(), A.size() * sizeof(Vec<D>)));
+  EXPECT_EQ(0, std::memcmp(A.velocity.data(), B.velocity.data(), A.size() * sizeof(Vec<D>)));
+  EXPECT_EQ(0, std::memcmp(A.density.data(), B.density.data(), A.size() * sizeof(Real)));
+  EXPECT_EQ(A.id, B.id);
+}
+
+TEST(Checkpoint, ResumeIsBitwiseIdenticalWithEmittersAndSinks) {
+  // a sink across the jet's path, so that particles are removed early
+  const SceneDesc s = loadSceneFile(kScenes / "fountain_3d.json",
+                                    {"emitters.0.stop=0.3", R"(sinks=[{"min":[0.2,0,0],"max":[0.6,0.6,0.8]}])"});
+  Simulation<3> ref(s);
+  AnySimulation first = makeSimulation(s);
+  auto& a = *std::get<1>(first);
+  for (int i = 0; i < 150; ++i) ref.step(), a.step();
+  const auto file = std::filesystem::temp_directory_path() / ("sph_ckpt_" + std::to_string(::getpid()) + ".sphc");
+  RunProgress pr;
+  pr.nextFrame = 7;
+  writeCheckpoint(file, first, pr);
+  AnySimulation resumed = makeSimulation(s);
+  EXPECT_EQ(readCheckpoint(file, resumed).nextFrame, 7u);
+  auto& b = *std::get<1>(resumed);
+  expectSameState(a, b);
+  for (int i = 0; i < 450; ++i) ref.step(), b.step();
+  expectSameState(ref, b);
+  EXPECT_GT(ref.counters().particlesRemoved, 0u) << "the run should reach the sink";
+  EXPECT_EQ(ref.counters().particlesEmitted, b.counters().particlesEmitted);
+  EXPECT_EQ(ref.counters().particlesRemoved, b.counters().particlesRemoved);
+  EXPECT_EQ(ref.counters().maxCompression, b.counters().maxCompression);
+  std::filesystem::remove(file);
+}
+
+TEST(Checkpoint, CorruptTruncatedOrForeignFilesAreRefused) {
+  const SceneDesc s = parseScene(kMinimal2D, "test");
+  AnySimulation sim = makeSimulation(s);
+  std::get<0>(sim)->step();
+  const std::string good = encodeCheckpoint(*std::get<0>(sim), {});
+  const auto file = std::filesystem::temp_directory_path() / ("sph_bad_" + std::to_string(::getpid()) + ".sphc");
+  auto expectError = [&](const std::string& data, const std::string& what, const SceneDesc& scene) {
+    { std::ofstream(file, std::ios::binary) << data; }
+    AnySimulation fresh = makeSimulation(scene);
+    try {
+      readCheckpoint(file, fresh);
+      ADD_FAILURE() << "accepted: " << what;
+    } catch (const CheckpointError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  std::string flipped = good;
+  flipped[flipped.size() - 5] ^= 0x40;
+  expectError(flipped, "checksum", s);
+  expectError(good.substr(0, good.size() - 100), "truncated", s);
+  expectError(good.substr(0, 20), "truncated", s);
+  expectError("hello world, not a checkpoint", "bad magic", s);
+  std::string version = good;
+  version[8] = 9;
+  expectError(version, "version 9 is not supported", s);
+  expectError(good, "different scene", parseScene(kMinimal2D, "test", {"wcsph.alpha=0.5"}));
+  const SceneDesc s3 = parseScene(R"({"dimension": 3, "domain": {"min": [0,0,0], "max": [1,1,1]}, "particle_spacing": 0.1,
+    "fluids": [{"min": [0,0,0], "max": [0.5,0.5,0.5]}]})", "test");
+  expectError(good, "2D, the scene 3D", s3);
+  std::filesystem::remove(file);
+  AnySimulation fresh = makeSimulation(s);
+  EXPECT_THROW(readCheckpoint("/nonexistent/x.sphc", fresh), CheckpointError);
+}
+
+TEST(FrameWriters, CsvAndPlyLayout) {
+  ParticleSet<2> P;
+  ParticleInit<2> p;
+  p.position = Vec<2>(0.25f, 0.5f);
+  p.velocity = Vec<2>(1, -2);
+  p.mass = 1;
+  p.density = 1000;
+  P.add(p);
+  P.pressure[0] = 12.5f;
+  const auto f = frameOf(P, 0.5);
+  EXPECT_EQ(encodeCsv(f), "id,x,y,vx,vy,density,pressure\n0,0.25,0.5,1,-2,1000,12.5\n");
+  const std::string ply = encodePly(f);
+  const auto hdr = ply.find("end_header\n") + 11;
+  ASSERT_NE(hdr, std::string::npos);
+  EXPECT_EQ(ply.size() - hdr, 8 * sizeof(Real) + 4);
+  Real z = -1;
+  std::memcpy(&z, ply.data() + hdr + 2 * sizeof(Real), sizeof(Real));
+  EXPECT_EQ(z, 0);  // 2D: z = 0
+  EXPECT_EQ(frameFileName("vtk", 12), "frame_000012.vtu");
+}
+
+}  // namespace
+}  // namespace sph
