@@ -6,6 +6,9 @@ build=${1:-build/release}
 jobs=${JOBS:-$(nproc 2>/dev/null || echo 2)}
 cd "$build"
 args=(--output-on-failure -j "$jobs" --timeout 600)
+# ctest runs several test processes at once, each with its own OpenMP team: waiting threads
+# must sleep, not spin, or they steal the cores the other processes need.
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 if [[ -z "${DISPLAY:-}" ]] && command -v xvfb-run >/dev/null 2>&1; then
   exec xvfb-run -a -s "-screen 0 1280x1024x24" ctest "${args[@]}"
 fi

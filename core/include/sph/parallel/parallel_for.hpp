@@ -22,12 +22,15 @@ void setNumThreads(int n);
 /// Number of hardware threads reported by the runtime.
 int hardwareThreads();
 
+/// Loops shorter than this run on the calling thread: starting a team costs more than they do.
+inline constexpr std::ptrdiff_t kMinParallelCount = 256;
+
 /// Calls f(i) for i in [0, n), split statically over the threads.
 template <class F>
 void parallelFor(std::size_t n, F&& f) {
 #ifdef SPH_HAVE_OPENMP
   const auto count = static_cast<std::ptrdiff_t>(n);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (count >= kMinParallelCount)
   for (std::ptrdiff_t i = 0; i < count; ++i) f(static_cast<std::size_t>(i));
 #else
   for (std::size_t i = 0; i < n; ++i) f(i);
@@ -40,7 +43,7 @@ T parallelMax(std::size_t n, T init, F&& f) {
   T result = init;
 #ifdef SPH_HAVE_OPENMP
   const auto count = static_cast<std::ptrdiff_t>(n);
-#pragma omp parallel
+#pragma omp parallel if (count >= kMinParallelCount)
   {
     T local = init;
 #pragma omp for schedule(static) nowait
