@@ -61,7 +61,10 @@ int info(const InfoOptions& o) {
   // Time step the solver would take at the start (builds the particles; steps nothing).
   const double need = sph::estimateMemoryBytes(D, total + emitted), avail = sph::availableMemoryBytes();
   std::printf("estimated memory      %.3g MB (available %.3g MB)\n", need / 1e6, avail / 1e6);
-  if (need > avail) {
+  try {
+    sph::checkMemory(s, avail);
+  } catch (const sph::SceneError& e) {
+    error(e.what());
     std::printf("validation            FAILED: the particles would not fit in memory\n");
     return kBadInput;
   }

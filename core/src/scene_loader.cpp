@@ -282,12 +282,18 @@ SceneDesc parseScene(std::string_view text, const std::string& source, const std
     const auto pos = what.find("syntax error");
     throw SceneError(source + ": not valid JSON: line " + std::to_string(line) + ", column " + std::to_string(col) + ": " +
                      (pos == std::string::npos ? what : what.substr(pos)));
+  } catch (const json::exception& e) {  // e.g. out_of_range 406: a number too large for a double
+    std::string what = e.what();
+    const auto pos = what.find("] ");
+    throw SceneError(source + ": not valid JSON: " + (pos == std::string::npos ? what : what.substr(pos + 2)));
   }
   Problems p;
   for (const auto& ov : overrides) applyOverride(doc, ov, p);
   if (!p.list.empty()) throw SceneError(source + ": bad --set:", p.list);
 
   SceneDesc s;
+  bool domainOk = true;
+  std::vector<bool> fluidOk;  // the block's own keys were fine: check its geometry
   {
     Obj root(p, &doc, "");
     if (!doc.is_object()) throw SceneError(source + ": invalid scene:", p.list);
@@ -306,6 +312,7 @@ SceneDesc parseScene(std::string_view text, const std::string& source, const std
     {
       const json* dom = root.get("domain");
       if (!dom) p.add("/domain", "is required (an object with min and max)");
+      const std::size_t before = p.list.size();
       Obj o(p, dom, "/domain");
       s.domainMin = o.vec("min", dim, {}, kAny, dom != nullptr);
       s.domainMax = o.vec("max", dim, {}, kAny, dom != nullptr);
@@ -316,6 +323,7 @@ SceneDesc parseScene(std::string_view text, const std::string& source, const std
           p.add("/domain/max/" + std::to_string(k), "must be > /domain/min/" + std::to_string(k) + " (" +
                                                          fmt(s.domainMin[u]) + "), got " + fmt(s.domainMax[u]));
       }
+      domainOk = p.list.size() == before;
     }
     s.particleSpacing = root.number("particle_spacing", 0, kPositive, true);
     {
@@ -326,6 +334,7 @@ SceneDesc parseScene(std::string_view text, const std::string& source, const std
     const double dx = s.particleSpacing > 0 && std::isfinite(s.particleSpacing) ? s.particleSpacing : 0;
 
     root.array("fluids", [&](const json& f, const std::string& fp) {
+      const std::size_t before = p.list.size();
       Obj o(p, &f, fp);
       FluidBlockDesc b;
       const std::string shape = o.string("shape", "box", {"box", dim == 2 ? "disc" : "sphere"});
@@ -341,6 +350,7 @@ SceneDesc parseScene(std::string_view text, const std::string& source, const std
       b.restDensity = o.number("rest_density", 1000, kPositive);
       b.velocity = o.vec("velocity", dim, {}, kAny);
       s.fluids.push_back(b);
+      fluidOk.push_back(p.list.size() == before);
     });
     root.array("emitters", [&](const json& f, const std::string& fp) {
       Obj o(p, &f, fp);
@@ -441,6 +451,7 @@ SceneDesc parseScene(std::string_view text, const std::string& source, const std
   for (std::size_t i = 0; i < s.fluids.size(); ++i) {
     const auto& b = s.fluids[i];
     const std::string fp = "/fluids/" + std::to_string(i);
+    if (!fluidOk[i]) continue;
     if (i == 0) rho0 = b.restDensity;
     else if (b.restDensity != rho0)
       p.add(fp + "/rest_density", "must equal /fluids/0/rest_density (" + fmt(rho0) +
@@ -455,13 +466,13 @@ SceneDesc parseScene(std::string_view text, const std::string& source, const std
                                                       "), got " + fmt(b.max[u]));
         }
       }
-      if (ordered && (!inside(b.min, s, tol) || !inside(b.max, s, tol)))
+      if (ordered && domainOk && (!inside(b.min, s, tol) || !inside(b.max, s, tol)))
         p.add(fp, "fluid outside the domain: box " + vecText(b.min, dim) + " .. " + vecText(b.max, dim) +
                       " is not inside the domain " + vecText(s.domainMin, dim) + " .. " + vecText(s.domainMax, dim));
     } else {
       Vec3d lo = b.center, hi = b.center;
       for (int k = 0; k < dim; ++k) lo[static_cast<std::size_t>(k)] -= b.radius, hi[static_cast<std::size_t>(k)] += b.radius;
-      if (b.radius > 0 && (!inside(lo, s, tol) || !inside(hi, s, tol)))
+      if (b.radius > 0 && domainOk && (!inside(lo, s, tol) || !inside(hi, s, tol)))
         p.add(fp, "fluid outside the domain: " + std::string(dim == 2 ? "disc" : "sphere") + " at " + vecText(b.center, dim) +
                       " of radius " + fmt(b.radius) + " is not inside the domain " + vecText(s.domainMin, dim) + " .. " +
                       vecText(s.domainMax, dim));
@@ -475,7 +486,7 @@ SceneDesc parseScene(std::string_view text, const std::string& source, const std
     len = std::sqrt(len);
     if (!(len > 0) || !std::isfinite(len)) p.add(ep + "/direction", "must be a non-zero vector, got " + vecText(e.direction, dim));
     else for (int k = 0; k < dim; ++k) e.direction[static_cast<std::size_t>(k)] /= len;
-    if (!inside(e.position, s, tol)) p.add(ep + "/position", "must be inside the domain, got " + vecText(e.position, dim));
+    if (domainOk && !inside(e.position, s, tol)) p.add(ep + "/position", "must be inside the domain, got " + vecText(e.position, dim));
     if (std::isfinite(e.start) && !(e.stop > e.start)) p.add(ep + "/stop", "must be > start (" + fmt(e.start) + "), got " + fmt(e.stop));
   }
   for (std::size_t i = 0; i < s.sinks.size(); ++i) {

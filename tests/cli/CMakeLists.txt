@@ -2,3 +2,16 @@
 sph_add_gtest(scene_tests cli scene_test.cpp)
 target_link_libraries(scene_tests PRIVATE sph::io)
 target_compile_definitions(scene_tests PRIVATE SPH_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+
+# End-to-end tests of the sphkit command (tests/cli/cli_test.py), each case one CTest test. They
+# read the output back with independent tools, which cli_setup_tools installs when missing
+# (meshio into .venv; splashsurf with cargo, minutes the first time, hence its long timeout).
+set(SPH_VENV_PYTHON ${PROJECT_SOURCE_DIR}/.venv/bin/python)
+add_test(NAME cli_setup_tools COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/setup_tools.sh)
+set_tests_properties(cli_setup_tools PROPERTIES FIXTURES_SETUP cli_tools LABELS cli TIMEOUT 3600)
+foreach(case VersionHelpUsage BrokenScenes EveryScene RoundTrip Splashsurf ResumeBitwise FountainCount Divergence
+        InterruptAndOutputFolder)
+  add_test(NAME cli.${case}
+           COMMAND ${SPH_VENV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py --sphkit $<TARGET_FILE:sphkit> ${case})
+  set_tests_properties(cli.${case} PROPERTIES FIXTURES_REQUIRED cli_tools LABELS cli TIMEOUT 300 SKIP_RETURN_CODE 77)
+endforeach()

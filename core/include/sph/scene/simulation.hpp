@@ -9,6 +9,7 @@
 //   }, any);
 //
 // The dimension is chosen once, here: AnySimulation holds a Simulation<2> or a Simulation<3>.
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <limits>
@@ -49,7 +50,8 @@ class Simulation {
   double time() const { return solver_->time(); }
   double endTime() const { return scene_.endTime; }
   void setEndTime(double t) { scene_.endTime = t; }
-  bool finished() const { return time() >= endTime() - 1e-12; }
+  /// True once the clock reached the end time (to 1e-9 of it: the steps land on it in float).
+  bool finished() const { return time() >= endTime() - 1e-9 * std::max(1.0, endTime()); }
   std::uint64_t stepCount() const { return solver_->stepCount(); }
   std::size_t particleCount() const { return solver_->particles().size(); }
 

@@ -1,0 +1,395 @@
+#!/usr/bin/env python3
+"""End-to-end tests of the sphkit command and its output files.
+
+Run one test:  cli_test.py --sphkit build/x/apps/cli/sphkit RoundTrip
+The output files are read back with independent readers: meshio (VTU, PLY), Python's csv,
+a checkpoint parser written here from the documented layout, and splashsurf.
+Exit code 77 means skipped (CTest SKIP_RETURN_CODE), always with the reason on stderr.
+"""
+import argparse
+import csv
+import json
+import os
+import shutil
+import signal
+import struct
+import subprocess
+import sys
+import tempfile
+import time
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+SCENES = ROOT / "scenes"
+BROKEN = Path(__file__).resolve().parent / "broken_scenes"
+SKIP = 77
+SPHKIT = None
+
+
+class Failure(Exception):
+    pass
+
+
+def check(cond, msg):
+    if not cond:
+        raise Failure(msg)
+
+
+def sphkit(*args, cwd=None, timeout=300):
+    p = subprocess.run([SPHKIT, *map(str, args)], cwd=cwd, capture_output=True, text=True, timeout=timeout)
+    return p.returncode, p.stdout, p.stderr
+
+
+def run_ok(*args, cwd=None):
+    rc, out, err = sphkit(*args, cwd=cwd)
+    check(rc == 0, f"sphkit {' '.join(map(str, args))} exited {rc}\nstdout:\n{out}\nstderr:\n{err}")
+    return out, err
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    return rows
+
+
+def read_checkpoint(path):
+    """Parses a checkpoint from the layout documented in core/include/sph/io/checkpoint.hpp."""
+    import numpy as np
+
+    data = Path(path).read_bytes()
+    check(data[:8] == b"SPHKCKPT", "checkpoint magic")
+    version, dim, real, _ = struct.unpack_from("<4I", data, 8)
+    payload, _checksum = struct.unpack_from("<2Q", data, 24)
+    check(version == 1 and dim in (2, 3) and real in (4, 8), f"checkpoint header {version} {dim} {real}")
+    check(payload == len(data) - 40, "checkpoint length")
+    pos = 40
+    (scene_len,) = struct.unpack_from("<Q", data, pos)
+    pos += 8
+    scene = json.loads(data[pos:pos + scene_len])
+    pos += scene_len
+    rf = "<f" if real == 4 else "<d"
+    (t,) = struct.unpack_from("<d", data, pos)
+    (steps,) = struct.unpack_from("<Q", data, pos + 8)
+    pos += 16 + real  # time, steps, stiffness
+    next_id, next_frame, ckpts, n_em = struct.unpack_from("<4Q", data, pos)
+    pos += 32 + 8 * n_em + 16 + 8  # layers, emitted, removed, max compression
+    (n,) = struct.unpack_from("<Q", data, pos)
+    pos += 8
+    dt = np.float32 if real == 4 else np.float64
+    fields = {}
+    for name, comps, typ in [("position", dim, dt), ("velocity", dim, dt), ("acceleration", dim, dt), ("density", 1, dt),
+                             ("pressure", 1, dt), ("mass", 1, dt), ("id", 1, np.uint64)]:
+        count = n * comps
+        arr = np.frombuffer(data, dtype=typ, count=count, offset=pos)
+        pos += arr.nbytes
+        fields[name] = arr.reshape(n, comps) if comps > 1 else arr
+    check(pos == len(data), "checkpoint parsed to its end")
+    return {"time": t, "steps": steps, "n": n, "dim": dim, "scene": scene, **fields}
+
+
+# ---------------------------------------------------------------------------------------------
+def test_version_help_usage(tmp):
+    out, _ = run_ok("--version")
+    check(out.strip().startswith("sphkit "), f"--version printed {out!r}")
+    for sub in ("run", "info"):
+        out, _ = run_ok(sub, "--help")
+        check("--set" in out, f"{sub} --help lists --set:\n{out}")
+    out, _ = run_ok("--help")
+    check("run" in out and "info" in out, "--help lists the subcommands")
+    for args, what in [(["frobnicate"], ""), (["run", "--threads", "0"], "threads"), (["run", "--bogus"], "bogus"),
+                       (["run", "--end-time", "abc"], "end-time"), ([], "")]:
+        rc, out, err = sphkit(*args)
+        check(rc == 2, f"sphkit {args} should exit 2 (usage), got {rc}: {err}")
+        check(what in (out + err), f"sphkit {args}: message should name {what!r}: {err}")
+
+
+def test_broken_scenes(tmp):
+    expected = {}
+    for line in (BROKEN / "expected.txt").read_text().splitlines():
+        if line and not line.startswith("#"):
+            name, text = line.split("\t", 1)
+            expected.setdefault(name, []).append(text)
+    files = sorted(p.name for p in BROKEN.glob("*.json"))
+    check(len(files) >= 15, f"at least 15 broken scenes, found {len(files)}")
+    check(set(files) == set(expected), f"every broken scene has an expected message: {set(files) ^ set(expected)}")
+    for name in files:
+        for sub in ("info", "run"):
+            extra = ["--out", tmp / "never"] if sub == "run" else []
+            rc, out, err = sphkit(sub, BROKEN / name, *extra, cwd=tmp)
+            check(rc == 2, f"{sub} {name}: exit {rc} (want 2)\n{err}")
+            for text in expected[name]:
+                check(text in err, f"{sub} {name}: stderr lacks {text!r}:\n{err}")
+    check(not (tmp / "never").exists(), "a refused scene writes nothing")
+    # a missing file and a folder instead of a file
+    for sub in ("info", "run"):
+        rc, _, err = sphkit(sub, tmp / "no_such_scene.json")
+        check(rc == 2 and "no such scene file" in err, f"{sub} missing file: {rc} {err}")
+        rc, _, err = sphkit(sub, tmp)
+        check(rc == 2 and "is a folder" in err, f"{sub} folder: {rc} {err}")
+    # --set problems name the path too
+    rc, _, err = sphkit("run", SCENES / "dam_break_2d.json", "--set", "wcsph.stifness=2e5")
+    check(rc == 2 and "/wcsph/stifness: unknown key" in err, f"--set unknown key: {rc} {err}")
+    rc, _, err = sphkit("run", "--set", "fluids.0.spacing=-0.01")
+    check(rc == 2 and "/fluids/0/spacing: must be > 0, got -0.01" in err, f"--set bad value: {rc} {err}")
+    # an unreadable checkpoint is bad input too
+    (tmp / "garbage.sphc").write_bytes(b"not a checkpoint at all")
+    rc, _, err = sphkit("run", "--resume", tmp / "garbage.sphc", "--format", "none")
+    check(rc == 2 and "not a sphkit checkpoint" in err, f"garbage checkpoint: {rc} {err}")
+
+
+def test_every_scene_runs(tmp):
+    scenes = sorted(SCENES.glob("*.json"))
+    names = {p.stem for p in scenes}
+    want = {"dam_break_2d", "dam_break_3d", "double_dam_break_3d", "drop_into_pool_2d", "drop_into_pool_3d",
+            "hydrostatic_2d", "hydrostatic_3d", "fountain_3d"}
+    check(want <= names, f"scenes/ lacks {want - names}")
+    for p in scenes:
+        out, _ = run_ok("info", p)
+        check("validation            ok" in out, f"info {p.name}:\n{out}")
+        out, _ = run_ok("run", p, "--max-steps", 3, "--format", "none", "--json", "--quiet", cwd=tmp)
+        s = json.loads(out)
+        for key in ("particles", "steps", "sim_time", "wall_time_s", "particle_steps_per_s", "max_density_error_pct",
+                    "output_dir"):
+            check(key in s, f"{p.name}: JSON summary lacks {key}")
+        check(s["steps"] == 3 and s["particles"] > 0 and s["sim_time"] > 0, f"{p.name}: {s}")
+        check(s["output_dir"] is None, f"{p.name}: --format none writes nothing: {s}")
+    check(not (tmp / "out").exists(), "--format none created no folder")
+
+
+def test_round_trip(tmp):
+    import meshio
+    import numpy as np
+
+    out_dir = tmp / "rt"
+    out, _ = run_ok("run", SCENES / "drop_into_pool_3d.json", "--end-time", 0.01, "--fps", 200, "--format", "vtk,ply,csv",
+                    "--checkpoint-every", 1, "--out", out_dir, "--json", "--quiet")
+    s = json.loads(out)
+    n = s["particles"]
+    check(n == 12800 + 925, f"particles {n}")  # the pool's 40 x 40 x 8 lattice + the sphere
+    frames = sorted(out_dir.glob("frame_*.vtu"))
+    check(len(frames) == 3, f"frames at t = 0, 0.005, 0.01: {frames}")
+    # the .pvd series lists them with their times
+    pvd = ET.parse(out_dir / "drop_into_pool_3d.pvd").getroot()
+    sets = pvd.findall("./Collection/DataSet")
+    check([d.get("file") for d in sets] == [f.name for f in frames], "pvd files")
+    check(np.allclose([float(d.get("timestep")) for d in sets], [0, 0.005, 0.01]), "pvd times")
+
+    state = read_checkpoint(out_dir / "checkpoint_final.sphc")  # the simulator's own state at the end
+    check(state["n"] == n and abs(state["time"] - 0.01) < 1e-9, f"checkpoint {state['n']} {state['time']}")
+    last = frames[-1].stem
+    vtu = meshio.read(out_dir / f"{last}.vtu")
+    ply = meshio.read(out_dir / f"{last}.ply")
+    rows = read_csv(out_dir / f"{last}.csv")
+    check(len(vtu.points) == len(ply.points) == len(rows) == n, "counts agree")
+    check(vtu.cells[0].type == "vertex" and len(vtu.cells[0].data) == n, "one vertex cell per particle")
+    ids = state["id"]
+    order = {int(i): k for k, i in enumerate(ids)}
+    f32 = np.float32
+    for name, pts, vel, rho, p, pid in [
+        ("vtu", vtu.points, vtu.point_data["velocity"], vtu.point_data["density"], vtu.point_data["pressure"],
+         vtu.point_data["id"]),
+        ("ply", ply.points, np.stack([ply.point_data[k] for k in ("vx", "vy", "vz")], 1), ply.point_data["density"],
+         ply.point_data["pressure"], ply.point_data["id"]),
+        ("csv", np.array([[f32(r["x"]), f32(r["y"]), f32(r["z"])] for r in rows]),
+         np.array([[f32(r["vx"]), f32(r["vy"]), f32(r["vz"])] for r in rows]),
+         np.array([f32(r["density"]) for r in rows]), np.array([f32(r["pressure"]) for r in rows]),
+         np.array([int(r["id"]) for r in rows])),
+    ]:
+        idx = np.array([order[int(i)] for i in pid])
+        check(len(set(idx)) == n, f"{name}: every id once")
+        # bit-for-bit the simulator's float32 values (CSV has 9 significant digits: exact)
+        check(np.array_equal(np.asarray(pts, f32), state["position"][idx]), f"{name}: positions")
+        check(np.array_equal(np.asarray(vel, f32), state["velocity"][idx]), f"{name}: velocities")
+        check(np.array_equal(np.asarray(rho, f32), state["density"][idx]), f"{name}: densities")
+        check(np.array_equal(np.asarray(p, f32), state["pressure"][idx]), f"{name}: pressures")
+    rho = state["density"]
+    check(np.all(rho > 0) and abs(np.median(rho) - 1000) < 20 and np.all(state["pressure"] >= 0),
+          f"plausible densities ({rho.min()} .. {rho.max()}, median {np.median(rho)}) and pressures")
+
+    # frame 0 holds the initial lattice, computed here independently: the pool's particles at
+    # (k + 1/2) dx on a 40 x 40 x 8 lattice, the sphere's at centre + k dx within the radius
+    v0 = meshio.read(frames[0])
+    dx = f32(0.01)
+    pool = sorted((float((f32(i) + f32(0.5)) * dx), float((f32(j) + f32(0.5)) * dx), float((f32(k) + f32(0.5)) * dx))
+                  for k in range(8) for j in range(40) for i in range(40))
+    ball = sorted((float(f32(0.2) + f32(i) * dx), float(f32(0.2) + f32(j) * dx), float(f32(0.25) + f32(k) * dx))
+                  for i in range(-6, 7) for j in range(-6, 7) for k in range(-6, 7)
+                  if (i * i + j * j + k * k) * 1e-4 <= 0.06 ** 2 * (1 + 1e-5))
+    got = sorted(map(tuple, np.asarray(v0.points, dtype=float)))
+    check(len(got) == len(pool) + len(ball), f"frame 0 count {len(got)} vs {len(pool)} + {len(ball)}")
+    check(np.allclose(sorted(pool + ball), got, atol=1e-6, rtol=0), "frame 0 positions are the lattice")
+    v0v = np.asarray(v0.point_data["velocity"])
+    check(np.sum(np.isclose(v0v[:, 2], -1.0)) == len(ball), "the sphere starts at -1 m/s, the pool at rest")
+
+
+def test_splashsurf(tmp):
+    exe = shutil.which("splashsurf") or str(Path.home() / ".cargo/bin/splashsurf")
+    if not os.access(exe, os.X_OK):
+        if not (shutil.which("cargo") or (Path.home() / ".cargo/bin/cargo").exists()):
+            print("SKIPPED: cargo (Rust) is not installed, so splashsurf could not be installed; install Rust "
+                  "(https://rustup.rs) and run tests/cli/setup_tools.sh", file=sys.stderr)
+        else:
+            print("SKIPPED: splashsurf is not installed although cargo is: tests/cli/setup_tools.sh failed "
+                  "(see the cli_setup_tools test output)", file=sys.stderr)
+        return SKIP
+    out_dir = tmp / "ss"
+    run_ok("run", SCENES / "dam_break_3d.json", "--end-time", 0.001, "--format", "ply", "--fps", 0, "--out", out_dir, "--quiet")
+    plys = sorted(out_dir.glob("frame_*.ply"))
+    check(len(plys) == 1, f"one PLY frame: {plys}")
+    mesh = tmp / "mesh.obj"
+    # particle radius: half the spacing (8 mm)
+    p = subprocess.run([exe, "reconstruct", str(plys[0]), "-r=0.004", "-l=2", "-c=0.5", "-t=0.6", "-o", str(mesh), "-q"],
+                       capture_output=True, text=True, timeout=300)
+    check(p.returncode == 0, f"splashsurf failed ({p.returncode}):\n{p.stdout}\n{p.stderr}")
+    lines = mesh.read_text().splitlines()
+    verts = [l for l in lines if l.startswith("v ")]
+    faces = [l for l in lines if l.startswith("f ")]
+    check(len(verts) > 1000 and len(faces) > 1000, f"mesh has {len(verts)} vertices, {len(faces)} faces")
+    # the surface wraps the water column 0.1 x 0.2 x 0.2 m
+    xs = [float(v.split()[1]) for v in verts]
+    zs = [float(v.split()[3]) for v in verts]
+    check(max(xs) > 0.09 and max(xs) < 0.13 and max(zs) > 0.18 and max(zs) < 0.23, f"mesh extent x {max(xs)}, z {max(zs)}")
+
+
+def test_resume_bitwise(tmp):
+    a, b = tmp / "a", tmp / "b"
+    common = ["--end-time", 0.02, "--fps", 100, "--format", "csv", "--quiet"]
+    run_ok("run", *common, "--checkpoint-every", 0.01, "--out", a)
+    ckpt = a / "checkpoint_000001.sphc"
+    check(ckpt.exists(), f"checkpoint written: {sorted(os.listdir(a))}")
+    mid = read_checkpoint(ckpt)
+    check(0.01 <= mid["time"] < 0.0125 and mid["steps"] > 0, f"checkpoint at t = {mid['time']}")
+    run_ok("run", *common, "--checkpoint-every", 0.01, "--resume", ckpt, "--out", b)
+    for name in ("frame_000002.csv", "checkpoint_final.sphc"):
+        check((a / name).read_bytes() == (b / name).read_bytes(), f"{name}: resumed run differs from the uninterrupted one")
+    check(not (b / "frame_000000.csv").exists(), "a resumed run does not rewrite the frames before its checkpoint")
+    # and the same run without checkpoints at all
+    c = tmp / "c"
+    run_ok("run", *common, "--out", c)
+    check((a / "frame_000002.csv").read_bytes() == (c / "frame_000002.csv").read_bytes(), "checkpoints change nothing")
+    # corrupt and truncated checkpoints are refused with a clear message
+    data = bytearray(ckpt.read_bytes())
+    data[len(data) // 2] ^= 0xFF
+    (tmp / "flipped.sphc").write_bytes(bytes(data))
+    (tmp / "short.sphc").write_bytes(ckpt.read_bytes()[: len(data) // 3])
+    for f, text in [("flipped.sphc", "checksum"), ("short.sphc", "truncated")]:
+        rc, _, err = sphkit("run", *common, "--resume", tmp / f, "--out", tmp / "x")
+        check(rc == 2 and text in err and "cannot resume" in err, f"{f}: {rc} {err}")
+    rc, _, err = sphkit("run", *common, "--resume", ckpt, "--set", "wcsph.alpha=0.3", "--out", tmp / "y")
+    check(rc == 2 and "different scene" in err, f"resume with other physics: {rc} {err}")
+    rc, _, err = sphkit("run", SCENES / "hydrostatic_3d.json", "--resume", ckpt, "--out", tmp / "z")
+    check(rc == 2 and "2D, the scene 3D" in err, f"resume into another dimension: {rc} {err}")
+
+
+def test_fountain_count(tmp):
+    out_dir = tmp / "f"
+    out, _ = run_ok("run", SCENES / "fountain_3d.json", "--set", "emitters.0.stop=0.25", "--end-time", 0.7, "--fps", 20,
+                    "--format", "csv", "--out", out_dir, "--json", "--quiet")
+    s = json.loads(out)
+    frames = [read_csv(out_dir / f"frame_{k:06d}.csv") for k in range(15)]
+    counts = [len(f) for f in frames]
+    # 12 particles a layer, a layer every spacing / speed = 0.005 s while t < 0.25: at a frame
+    # time t = k / 20 the layers t_j = j / 200 < t have left, 120 k particles. Ids are handed out
+    # in order and never reused, so max id + 1 counts every particle emitted so far, whether or
+    # not the drain has removed it since (the newest layer is still at the nozzle).
+    for k in range(1, 7):
+        want = 12 * min(10 * k, 50)
+        emitted = max(int(r["id"]) for r in frames[k]) + 1
+        check(emitted == want, f"frame {k} (t = {k / 20}): {emitted} particles emitted, want {want}")
+        check(counts[k] <= want, f"frame {k}: {counts[k]} particles > {want} emitted")
+    check(counts[:5] == [0, 120, 240, 360, 480], f"nothing reaches the drain before t = 0.2 s: {counts}")
+    check(counts[-1] < max(counts) - 200, f"the drain removes particles after the emitter stops: {counts}")
+    check(all(b <= a for a, b in zip(counts[6:], counts[7:])), f"no particle appears after the stop: {counts}")
+    check(s["particles_emitted"] == 600 and s["particles"] == 600 - s["particles_removed"] == counts[-1],
+          f"summary bookkeeping: {s}, last frame {counts[-1]}")
+
+
+def test_divergence(tmp):
+    out_dir = tmp / "d"
+    rc, out, err = sphkit("run", SCENES / "hydrostatic_2d.json", "--set", "time.fixed_dt=0.01", "--fps", 100, "--out", out_dir,
+                          "--quiet")
+    check(rc == 3, f"a fixed step 50 x too large diverges: exit {rc}\n{err}")
+    check("diverged at t =" in err and "step" in err, f"the message says when: {err}")
+    import meshio
+    frames = sorted(out_dir.glob("frame_*.vtu"))
+    check(len(frames) >= 1, "frames before the blow-up are kept")
+    for f in frames:
+        check(len(meshio.read(f).points) == 1600, f"{f.name} is intact")
+    check(not list(out_dir.glob("*.tmp.*")), "no temporary files left")
+
+
+def test_interrupt_and_output_folder(tmp):
+    # Ctrl-C: finishes the step, writes a checkpoint, exits 130; the checkpoint resumes
+    p = subprocess.Popen([SPHKIT, "run", "--end-time", "5", "--format", "none", "--out", str(tmp / "i"), "--quiet"],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(2.0)
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=60)
+    check(p.returncode == 130, f"Ctrl-C exits 130, got {p.returncode}: {err}")
+    check((tmp / "i" / "interrupted.sphc").exists() and "--resume" in err, f"checkpoint on Ctrl-C: {err}")
+    t = read_checkpoint(tmp / "i" / "interrupted.sphc")["time"]
+    out, _ = run_ok("run", "--end-time", 5, "--format", "none", "--resume", tmp / "i" / "interrupted.sphc", "--max-steps", 3,
+                    "--out", tmp / "i", "--json", "--quiet")
+    check(json.loads(out)["sim_time"] > t, "resumed after the interruption")
+
+    # the default output folder: two default runs in a row both work (make run twice)
+    for _ in range(2):
+        out, _ = run_ok("run", "--end-time", 0.01, "--quiet", cwd=tmp)
+        check("out/dam_break_2d" in out, f"default output folder in the summary: {out}")
+    check(len(list((tmp / "out" / "dam_break_2d").glob("frame_*.vtu"))) == 2, "frames at t = 0 and at the end, 0.01 s")
+    # another scene into that folder, or an explicit --out there, needs --force
+    rc, _, err = sphkit("run", SCENES / "hydrostatic_2d.json", "--max-steps", 1, "--out", tmp / "out" / "dam_break_2d", "--quiet")
+    check(rc == 2 and "not empty" in err and "dam_break_2d" in err, f"foreign run: {rc} {err}")
+    # a folder with someone else's files
+    other = tmp / "other"
+    other.mkdir()
+    (other / "notes.txt").write_text("keep me")
+    rc, _, err = sphkit("run", "--max-steps", 1, "--out", other, "--quiet")
+    check(rc == 2 and "not empty" in err and "--force" in err, f"non-empty folder: {rc} {err}")
+    run_ok("run", "--max-steps", 1, "--out", other, "--force", "--quiet")
+    check((other / "notes.txt").read_text() == "keep me" and (other / "frame_000000.vtu").exists(), "--force keeps others' files")
+    (tmp / "afile").write_text("x")
+    rc, _, err = sphkit("run", "--max-steps", 1, "--out", tmp / "afile", "--quiet")
+    check(rc == 2 and "not a folder" in err, f"--out names a file: {rc} {err}")
+
+
+TESTS = {
+    "VersionHelpUsage": test_version_help_usage,
+    "BrokenScenes": test_broken_scenes,
+    "EveryScene": test_every_scene_runs,
+    "RoundTrip": test_round_trip,
+    "Splashsurf": test_splashsurf,
+    "ResumeBitwise": test_resume_bitwise,
+    "FountainCount": test_fountain_count,
+    "Divergence": test_divergence,
+    "InterruptAndOutputFolder": test_interrupt_and_output_folder,
+}
+
+
+def main():
+    global SPHKIT
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--sphkit", required=True)
+    ap.add_argument("tests", nargs="*", default=list(TESTS))
+    a = ap.parse_args()
+    SPHKIT = str(Path(a.sphkit).resolve())
+    rc = 0
+    for name in a.tests:
+        with tempfile.TemporaryDirectory(prefix=f"sphkit_{name}_") as d:
+            t0 = time.time()
+            try:
+                r = TESTS[name](Path(d))
+                if r == SKIP:
+                    print(f"{name}: SKIPPED", file=sys.stderr)
+                    rc = rc or SKIP
+                    continue
+                print(f"{name}: ok ({time.time() - t0:.1f} s)")
+            except Failure as e:
+                print(f"{name}: FAILED: {e}", file=sys.stderr)
+                rc = 1
+    return rc
+
+
+if __name__ == "__main__":
+    sys.exit(main())
