@@ -60,7 +60,7 @@ fi
 # Python tools used by the build or tests go into a project virtual environment, .venv/ at the
 # repository root (git-ignored), so the system Python is never touched. CMake and the tests use
 # .venv/bin/python. Each feature appends its packages (pinned) here.
-PIP_PKGS=(glad2==2.0.8)
+PIP_PKGS=(glad2==2.0.8 meshio==5.3.5)
 if ((${#PIP_PKGS[@]})); then
   root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
   venv="$root/.venv"
