@@ -23,9 +23,9 @@ std::unique_ptr<SimulationView> makeCubeScene(float lo, float hi, float dx) {
 }
 
 bool isParticlePixel(const std::uint8_t* p) {
-  // Background is (25, 28, 33); the box outline is grey.
+  // The box outline is grey.
   const int r = p[0], g = p[1], b = p[2];
-  const int dist = std::abs(r - 25) + std::abs(g - 28) + std::abs(b - 33);
+  const int dist = std::abs(r - kBgR) + std::abs(g - kBgG) + std::abs(b - kBgB);
   const bool grey = std::abs(r - g) < 10 && std::abs(g - b) < 10;
   return dist > 30 && !grey;
 }

@@ -1,5 +1,6 @@
 #pragma once
 // Helpers for the viewer tests: small scenes and pixel classification.
+#include <cmath>
 #include <cstdlib>
 #include <memory>
 
@@ -7,6 +8,7 @@
 
 #include "image.hpp"
 #include "simulation_view.hpp"
+#include "viewer_app.hpp"
 
 namespace sph::viewer::test {
 
@@ -19,6 +21,11 @@ namespace sph::viewer::test {
 
 /// A resting cube of fluid: the box [0, 1]^3, the fluid [lo, hi]^3 at spacing dx.
 std::unique_ptr<SimulationView> makeCubeScene(float lo = 0.4f, float hi = 0.6f, float dx = 0.02f);
+
+/// The background colour as 8-bit values.
+inline const int kBgR = static_cast<int>(std::lround(kBackground.x * 255));
+inline const int kBgG = static_cast<int>(std::lround(kBackground.y * 255));
+inline const int kBgB = static_cast<int>(std::lround(kBackground.z * 255));
 
 /// A pixel that is a particle: far from the background colour and not grey (the box outline).
 bool isParticlePixel(const std::uint8_t* p);

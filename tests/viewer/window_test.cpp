@@ -45,15 +45,19 @@ Rect projectBox(ViewerApp& app, glm::vec3 lo, glm::vec3 hi) {
   return {static_cast<int>(x0), static_cast<int>(y0), static_cast<int>(std::ceil(x1)), static_cast<int>(std::ceil(y1))};
 }
 
-TEST(ViewerWindow, ParticlesAppearWhereTheCameraMustSeeThem) {
+class ViewerStyles : public testing::TestWithParam<ParticleStyle> {};
+
+TEST_P(ViewerStyles, ParticlesAppearWhereTheCameraMustSeeThem) {
   SPH_REQUIRE_DISPLAY();
   ViewerApp app(makeCubeScene(), testConfig());
+  app.renderer().setStyle(GetParam());
   EXPECT_EQ(app.simulation().particleCount(), 1000u);
   app.render();
   const Image img = app.readPixels();
+  if (const char* dump = std::getenv("SPH_VIEWER_TEST_DUMP")) writePng(std::string(dump) + "/cube.png", img);
   ASSERT_EQ(img.width, kW);
   ASSERT_EQ(img.height, kH);
-  EXPECT_EQ(app.renderer().lastDrawCalls(), 2) << "all particles in one instanced draw (+ the box outline)";
+  EXPECT_EQ(app.renderer().lastDrawCalls(), 2) << "all particles in one draw call (+ the box outline)";
 
   const float r = 0.5f * app.simulation().spacing();
   const Rect b = projectBox(app, glm::vec3(0.4f - r), glm::vec3(0.6f + r));
@@ -68,11 +72,14 @@ TEST(ViewerWindow, ParticlesAppearWhereTheCameraMustSeeThem) {
   // The picture's corners are background.
   for (auto [x, y] : {std::pair{0, 0}, {kW - 1, 0}, {0, kH - 1}, {kW - 1, kH - 1}}) {
     const std::uint8_t* p = img.at(x, y);
-    EXPECT_NEAR(p[0], 25, 2);
-    EXPECT_NEAR(p[1], 28, 2);
-    EXPECT_NEAR(p[2], 33, 2);
+    EXPECT_NEAR(p[0], test::kBgR, 2);
+    EXPECT_NEAR(p[1], test::kBgG, 2);
+    EXPECT_NEAR(p[2], test::kBgB, 2);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Viewer, ViewerStyles, testing::Values(ParticleStyle::Mesh, ParticleStyle::Sprites),
+                         [](const auto& info) { return info.param == ParticleStyle::Mesh ? "Mesh" : "Sprites"; });
 
 TEST(ViewerWindow, KeyMovesTheCameraAndThePictureChanges) {
   SPH_REQUIRE_DISPLAY();
@@ -180,7 +187,7 @@ TEST(ViewerWindow, BrokenShaderIsAnErrorNamingTheFile) {
   SPH_REQUIRE_DISPLAY();
   const auto dir = std::filesystem::temp_directory_path() / ("sphkit_shader_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
-  for (const char* f : {"particle.vert", "particle.frag", "line.vert", "line.frag"})
+  for (const char* f : {"particle.vert", "particle.frag", "sprite.vert", "sprite.frag", "line.vert", "line.frag"})
     std::filesystem::copy_file(defaultShaderDir() / f, dir / f, std::filesystem::copy_options::overwrite_existing);
   std::ofstream(dir / "particle.frag") << "#version 330 core\nout vec4 c;\nvoid main() { c = vec4(1.0) +; }\n";
   AppConfig c = testConfig();

@@ -75,7 +75,8 @@ void Camera::frameBox(const glm::vec3& lo, const glm::vec3& hi, float aspect) {
   updateVectors();
   const float radius = 0.5f * glm::length(size);
   const float halfFov = glm::radians(fov) * 0.5f * std::min(1.0f, aspect);
-  const float dist = radius / std::sin(halfFov);
+  // The bounding sphere is loose for a box; 0.8 of its distance still keeps every corner in view.
+  const float dist = 0.8f * radius / std::sin(halfFov);
   position = c - front * dist;
   speed = std::max(0.1f, radius);
   nearPlane = std::max(1e-4f, dist * 0.01f);

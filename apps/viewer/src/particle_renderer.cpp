@@ -9,6 +9,7 @@ ParticleRenderer::ParticleRenderer(const std::filesystem::path& shaderDir, int d
       sectors_(sectors),
       stacks_(stacks),
       particleShader_(shaderDir / "particle.vert", shaderDir / "particle.frag"),
+      spriteShader_(shaderDir / "sprite.vert", shaderDir / "sprite.frag"),
       lineShader_(shaderDir / "line.vert", shaderDir / "line.frag") {
   glGenVertexArrays(1, &vao_);
   glGenBuffers(1, &vbo_);
@@ -33,6 +34,16 @@ ParticleRenderer::ParticleRenderer(const std::filesystem::path& shaderDir, int d
   glBindVertexArray(0);
   buildMesh();
 
+  // Sprites read the same instance buffer, one vertex per particle.
+  glGenVertexArrays(1, &spriteVao_);
+  glBindVertexArray(spriteVao_);
+  glBindBuffer(GL_ARRAY_BUFFER, instanceVbo_);
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, sizeof(Instance), reinterpret_cast<void*>(offsetof(Instance, position)));
+  glEnableVertexAttribArray(3);
+  glVertexAttribPointer(3, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(Instance), reinterpret_cast<void*>(offsetof(Instance, color)));
+  glBindVertexArray(0);
+
   glGenVertexArrays(1, &boxVao_);
   glGenBuffers(1, &boxVbo_);
   glGenBuffers(1, &boxEbo_);
@@ -49,8 +60,8 @@ ParticleRenderer::ParticleRenderer(const std::filesystem::path& shaderDir, int d
 ParticleRenderer::~ParticleRenderer() {
   const GLuint buffers[] = {vbo_, ebo_, instanceVbo_, boxVbo_, boxEbo_};
   glDeleteBuffers(5, buffers);
-  const GLuint arrays[] = {vao_, boxVao_};
-  glDeleteVertexArrays(2, arrays);
+  const GLuint arrays[] = {vao_, spriteVao_, boxVao_};
+  glDeleteVertexArrays(3, arrays);
 }
 
 void ParticleRenderer::buildMesh() {
@@ -93,15 +104,30 @@ void ParticleRenderer::setBox(const glm::vec3& lo, const glm::vec3& hi, const gl
   boxIndexCount_ = static_cast<GLsizei>(box.indices.size());
 }
 
-void ParticleRenderer::draw(const glm::mat4& view, const glm::mat4& projection, float radius) const {
+void ParticleRenderer::draw(const glm::mat4& view, const glm::mat4& projection, float radius, int viewportHeight,
+                            bool orthographic) const {
   drawCalls_ = 0;
-  if (instanceCount_ > 0) {
+  const glm::vec3 lightWorld(0.35f, -0.5f, 0.8f);
+  if (instanceCount_ > 0 && style_ == ParticleStyle::Sprites) {
+    spriteShader_.use();
+    spriteShader_.set("uView", view);
+    spriteShader_.set("uProjection", projection);
+    spriteShader_.set("uRadius", radius);
+    spriteShader_.set("uViewportHeight", static_cast<float>(viewportHeight));
+    spriteShader_.set("uOrtho", orthographic ? 1 : 0);
+    spriteShader_.set("uLit", dimension_ == 3 ? 1 : 0);
+    spriteShader_.set("uLightDirView", glm::mat3(view) * lightWorld);
+    glEnable(GL_PROGRAM_POINT_SIZE);
+    glBindVertexArray(spriteVao_);
+    glDrawArrays(GL_POINTS, 0, instanceCount_);
+    ++drawCalls_;
+  } else if (instanceCount_ > 0) {
     particleShader_.use();
     particleShader_.set("uView", view);
     particleShader_.set("uProjection", projection);
     particleShader_.set("uRadius", radius);
     particleShader_.set("uLit", dimension_ == 3 ? 1 : 0);
-    particleShader_.set("uLightDir", glm::vec3(0.35f, -0.5f, 0.8f));
+    particleShader_.set("uLightDir", lightWorld);
     glBindVertexArray(vao_);
     glDrawElementsInstanced(GL_TRIANGLES, indexCount_, GL_UNSIGNED_INT, nullptr, instanceCount_);
     ++drawCalls_;

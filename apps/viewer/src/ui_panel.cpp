@@ -124,6 +124,9 @@ void ViewerApp::drawUi() {
         ImGui::InputFloat("min", &state_.rangeLo, 0, 0, "%.4g");
         ImGui::InputFloat("max", &state_.rangeHi, 0, 0, "%.4g");
       }
+      int style = static_cast<int>(renderer_->style());
+      if (ImGui::Combo("draw as", &style, "sphere mesh (instanced)\0point sprites\0"))
+        renderer_->setStyle(static_cast<ParticleStyle>(style));
       int sectors = renderer_->sectors(), stacks = renderer_->stacks();
       bool detail = ImGui::SliderInt("sphere sectors", &sectors, 4, 32);
       detail |= ImGui::SliderInt("sphere stacks", &stacks, 2, 24);

@@ -42,6 +42,13 @@ std::unique_ptr<SimulationView> openScene(const std::filesystem::path& scene, co
   throw std::runtime_error("unknown built-in scene '" + builtin + "' (known: dam-break-2d, dam-break-3d)");
 }
 
+StyleChoice parseStyle(const std::string& s) {
+  if (s == "auto") return StyleChoice::Auto;
+  if (s == "mesh") return StyleChoice::Mesh;
+  if (s == "sprites") return StyleChoice::Sprites;
+  throw std::runtime_error("unknown drawing style '" + s + "' (auto, mesh, sprites)");
+}
+
 /// An executable of this name on the PATH.
 bool onPath(std::string_view name) {
   const char* path = std::getenv("PATH");
@@ -73,6 +80,9 @@ int runViewer(const ViewerOptions& o) {
     c.colorBy = o.colorBy;
     c.stepsPerFrame = o.stepsPerFrame;
     c.paused = o.startPaused;
+    c.sphereSectors = o.sphereSectors;
+    c.sphereStacks = o.sphereStacks;
+    c.style = parseStyle(o.draw);
     c.shaderDir = o.shaderDir;
     ViewerApp app(std::move(sim), c);
     std::cerr << "sphkit view: " << app.simulation().name() << ", " << app.simulation().particleCount()
@@ -127,6 +137,7 @@ int renderOffscreen(const RenderOptions& o) {
     c.panel = false;
     c.colorBy = o.colorBy;
     c.shaderDir = o.shaderDir;
+    c.style = parseStyle(o.draw);
     ViewerApp app(std::move(sim), c);
     SimulationView& s = app.simulation();
     const long frames = std::lround(std::floor(o.endTime * o.fps + 1e-9)) + 1;

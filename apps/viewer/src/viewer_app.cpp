@@ -92,6 +92,8 @@ ViewerApp::ViewerApp(std::unique_ptr<SimulationView> sim, const AppConfig& confi
   renderer_ = std::make_unique<ParticleRenderer>(config.shaderDir.empty() ? defaultShaderDir() : config.shaderDir,
                                                  sim_->dimension(), sectors, stacks);
   renderer_->setBox(sim_->boxMin(), sim_->boxMax(), glm::vec3(0.75f));
+  if (config.style == StyleChoice::Sprites || (config.style == StyleChoice::Auto && n > kSpriteThreshold))
+    renderer_->setStyle(ParticleStyle::Sprites);
 
   if (config.imgui) {
     IMGUI_CHECKVERSION();
@@ -229,12 +231,12 @@ void ViewerApp::render() {
   if (fbo_) glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
   glViewport(0, 0, fbWidth_, fbHeight_);
   glEnable(GL_DEPTH_TEST);
-  glClearColor(0.10f, 0.11f, 0.13f, 1.0f);
+  glClearColor(kBackground.x, kBackground.y, kBackground.z, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   buildInstances();
   renderer_->upload(instances_);
   const float aspect = static_cast<float>(std::max(fbWidth_, 1)) / static_cast<float>(std::max(fbHeight_, 1));
-  renderer_->draw(camera_.view(), camera_.projection(aspect), 0.5f * sim_->spacing());
+  renderer_->draw(camera_.view(), camera_.projection(aspect), 0.5f * sim_->spacing(), fbHeight_, camera_.orthographic);
   if (imguiReady_) drawUi();
   glFinish();  // so drawSeconds is the real cost of the frame, not just the queueing
   stats_.drawSeconds = std::chrono::duration<double>(Clock::now() - t0).count();

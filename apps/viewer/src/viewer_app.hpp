@@ -21,6 +21,13 @@
 
 namespace sph::viewer {
 
+/// Background colour (ParaView's blue-grey: every colour-map colour stands out against it).
+inline constexpr glm::vec3 kBackground(0.32f, 0.34f, 0.43f);
+
+/// Particle drawing: Auto uses the sphere mesh up to kSpriteThreshold particles, sprites above.
+enum class StyleChoice { Auto, Mesh, Sprites };
+inline constexpr std::size_t kSpriteThreshold = 30000;
+
 struct AppConfig {
   int width = 1280, height = 800;  ///< window (and offscreen image) size
   bool visible = true;             ///< false: hidden window + framebuffer object (offscreen)
@@ -31,6 +38,7 @@ struct AppConfig {
   bool paused = false;
   std::filesystem::path shaderDir;  ///< empty: defaultShaderDir()
   int sphereSectors = 0, sphereStacks = 0;  ///< 0: chosen from the particle count
+  StyleChoice style = StyleChoice::Auto;
 };
 
 /// SPHKIT_SHADER_DIR when set, else the shaders folder of the source tree.

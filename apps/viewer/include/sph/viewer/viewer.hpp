@@ -26,6 +26,8 @@ struct ViewerOptions {
   std::filesystem::path shaderDir;    ///< empty: SPHKIT_SHADER_DIR or the built-in shaders folder
   std::string builtin;                ///< instead of a scene: "dam-break-3d" (built in code)
   std::size_t builtinParticles = 20000;  ///< particle count of the built-in scene
+  int sphereSectors = 0, sphereStacks = 0;  ///< sphere mesh detail; 0: chosen from the particle count
+  std::string draw = "auto";          ///< "mesh" (instanced spheres), "sprites" (point sprites), "auto"
   int maxFrames = 0;                  ///< > 0: close after this many frames (benchmarks, tests)
   bool printStats = false;            ///< print frames per second and the sim/draw split at exit
 };
@@ -42,6 +44,7 @@ struct RenderOptions {
   bool quiet = false;                 ///< no progress line
   std::filesystem::path shaderDir;
   std::string builtin;                ///< as in ViewerOptions
+  std::string draw = "auto";          ///< as in ViewerOptions
   std::size_t builtinParticles = 20000;
 };
 
