@@ -27,6 +27,7 @@ if(SPH_NATIVE)
 endif()
 
 add_subdirectory(core)
+add_subdirectory(validation)
 add_subdirectory(apps/cli)
 if(SPH_BUILD_VIEWER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/viewer/CMakeLists.txt)
   add_subdirectory(apps/viewer)

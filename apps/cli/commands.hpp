@@ -27,6 +27,7 @@ struct Command {
 
 Command addRunCommand(CLI::App& app);
 Command addInfoCommand(CLI::App& app);
+Command addValidateCommand(CLI::App& app);
 
 /// "sphkit: <msg>" on stderr.
 void error(const std::string& msg);

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   const Factory kCommands[] = {
       sphkit::addRunCommand,
       sphkit::addInfoCommand,
+      sphkit::addValidateCommand,
   };
   std::vector<sphkit::Command> commands;
   for (Factory f : kCommands) commands.push_back(f(app));

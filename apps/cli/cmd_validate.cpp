@@ -1,0 +1,119 @@
+// sphkit validate [CASE ...]: runs the validation cases (validation/), writes their CSVs and
+// summary.json, and turns them into docs/validation/report.md with validation/report.py.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "commands.hpp"
+#include "sph/parallel/parallel_for.hpp"
+#include "sph/validation/validation.hpp"
+
+namespace fs = std::filesystem;
+
+namespace sphkit {
+
+namespace {
+
+struct ValidateOptions {
+  std::vector<std::string> cases;
+  std::string resolution = "low", out = "out/validation", report;
+  int threads = 0;
+  bool noReport = false, list = false;
+};
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+int runValidate(const ValidateOptions& o) {
+  namespace v = sph::validation;
+  const auto& all = v::cases();
+  if (o.list) {
+    for (const auto& c : all) std::printf("%-16s %s\n", c.name.c_str(), c.title.c_str());
+    return kOk;
+  }
+  std::vector<const v::CaseInfo*> chosen;
+  for (const auto& name : o.cases) {
+    const v::CaseInfo* found = nullptr;
+    for (const auto& c : all)
+      if (c.name == name) found = &c;
+    if (!found) {
+      std::string names;
+      for (const auto& c : all) names += " " + c.name;
+      error("unknown validation case \"" + name + "\" (cases:" + names + ")");
+      return kBadInput;
+    }
+    chosen.push_back(found);
+  }
+  if (chosen.empty())
+    for (const auto& c : all) chosen.push_back(&c);
+  if (o.threads > 0) sph::setNumThreads(o.threads);
+
+  v::Options opts;
+  opts.resolution = o.resolution == "high" ? v::Resolution::High : v::Resolution::Low;
+  opts.outDir = o.out;
+  opts.log = &std::cerr;
+  std::vector<v::CaseResult> results;
+  for (const auto* c : chosen) {
+    std::cerr << c->name << ": " << c->title << " (" << o.resolution << " resolution)" << std::endl;
+    results.push_back(c->run(opts));
+  }
+  std::ostringstream cmd;
+  cmd << "sphkit validate";
+  for (const auto* c : chosen) cmd << " " << c->name;
+  cmd << " --resolution " << o.resolution;
+  v::writeSummary(opts, results, cmd.str());
+
+  for (const auto& c : results) {
+    std::printf("%s: %s\n", c.name.c_str(), c.title.c_str());
+    for (const auto& r : c.runs) {
+      std::printf("  %s  (%zu particles, %llu steps, %.1f s)\n", r.label.c_str(), r.particles,
+                  static_cast<unsigned long long>(r.steps), r.wallSeconds);
+      for (const auto& m : r.metrics) std::printf("    %-28s %12.5g %s\n", m.key.c_str(), m.value, m.unit.c_str());
+    }
+  }
+  std::printf("results: %s\n", (fs::path(o.out) / "summary.json").string().c_str());
+
+  if (o.noReport) return kOk;
+  const fs::path source = fs::path(SPH_SOURCE_DIR);
+  const fs::path script = source / "validation" / "report.py";
+  const fs::path reportDir = o.report.empty() ? source / "docs" / "validation" : fs::path(o.report);
+  std::string python = (source / ".venv" / "bin" / "python").string();
+  if (!fs::exists(python)) python = "python3";
+  const std::string line = quote(python) + " " + quote(script.string()) + " --in " + quote(o.out) + " --out " +
+                           quote(reportDir.string());
+  std::cerr << "report: " << line << std::endl;
+  const int rc = std::system(line.c_str());
+  if (rc != 0) {
+    error("the report script failed (exit " + std::to_string(rc) + "); the results are in " + o.out +
+          " (matplotlib and numpy come from scripts/install-deps.sh)");
+    return kError;
+  }
+  std::printf("report: %s\n", (reportDir / "report.md").string().c_str());
+  return kOk;
+}
+
+}  // namespace
+
+Command addValidateCommand(CLI::App& app) {
+  auto* sub = app.add_subcommand(
+      "validate",
+      "Run the validation cases (experiments and analytic solutions) and write docs/validation/report.md");
+  auto o = std::make_shared<ValidateOptions>();
+  sub->add_option("cases", o->cases, "Cases to run (default: all; --list names them)");
+  sub->add_option("--resolution", o->resolution, "low (minutes) or high (the committed report)")
+      ->check(CLI::IsMember({"low", "high"}));
+  sub->add_option("--out", o->out, "Folder for the CSVs and summary.json")->capture_default_str();
+  sub->add_option("--report", o->report, "Folder for report.md and its plots (default: docs/validation in the source tree)");
+  sub->add_flag("--no-report", o->noReport, "Only run and write the CSVs");
+  sub->add_flag("--list", o->list, "List the cases and exit");
+  sub->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::PositiveNumber);
+  return {sub, [o] { return runValidate(*o); }};
+}
+
+}  // namespace sphkit

@@ -1,0 +1,133 @@
+#pragma once
+// Measuring a run at fixed points, as an experiment's sensors do: pressure at a point, water
+// height along a vertical line (a wave gauge), and the surge front of a dam break. They read
+// only the particle arrays (positions, masses, densities, pressures), so they work with any
+// solver and never touch its neighbour grid; each call is O(N).
+//
+// Pressure probe: the Shepard-normalised SPH interpolation of the particles' pressure at x,
+//   p(x) = sum_j p_j V_j W(x - x_j) / sum_j V_j W(x - x_j),  V_j = m_j / rho_j,
+// (Monaghan 1992; the usual "pressure sensor" of SPH codes, e.g. DualSPHysics' MeasureTool). On a
+// wall the mirror ghosts carry the same pressures as their real particles (box_boundary.hpp), so
+// the real particles alone give the wall value. With no particle within h it is 0 (dry sensor).
+//
+// Water height: the colour function c(y) = sum_j V_j W(x - x_j) along the vertical line through
+// the gauge, scanned upwards from the bed in steps of dx/4; the height is the first y where c
+// drops below 1/2 (the top of the continuous water column over the gauge; spray above it is not
+// counted), measured from the bed. 0 when the bed itself is dry (c < 1/2 there).
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <vector>
+
+#include "sph/kernels/cubic_spline.hpp"
+#include "sph/particles/particle_set.hpp"
+
+namespace sph {
+
+/// p at point x, Pa (see above). h: kernel support radius, m.
+template <int D>
+double probePressure(const ParticleSet<D>& P, const Vec<D>& x, Real h) {
+  const CubicSplineKernel<D> W(h);
+  double num = 0, den = 0;
+  const double h2 = double(h) * double(h);
+  for (std::size_t j = 0; j < P.size(); ++j) {
+    double d2 = 0;
+    for (int k = 0; k < D; ++k) {
+      const double d = double(x[k]) - double(P.position[j][k]);
+      d2 += d * d;
+    }
+    if (d2 >= h2) continue;
+    const double w = double(W.value(static_cast<Real>(std::sqrt(d2)))) * double(P.mass[j]) / double(P.density[j]);
+    num += w * double(P.pressure[j]);
+    den += w;
+  }
+  return den > 0 ? num / den : 0.0;
+}
+
+/// Water height over the bed at the vertical line through `x` (its last coordinate is the bed
+/// height), m. h: support radius, dx: particle spacing, both m.
+template <int D>
+double probeWaterHeight(const ParticleSet<D>& P, const Vec<D>& x, Real h, Real dx) {
+  const CubicSplineKernel<D> W(h);
+  const double h2 = double(h) * double(h);
+  // particles within h of the line, horizontally
+  std::vector<std::size_t> near;
+  double top = -std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < P.size(); ++j) {
+    double d2 = 0;
+    for (int k = 0; k < D - 1; ++k) {
+      const double d = double(x[k]) - double(P.position[j][k]);
+      d2 += d * d;
+    }
+    if (d2 < h2) {
+      near.push_back(j);
+      top = std::max(top, double(P.position[j][D - 1]));
+    }
+  }
+  const double bed = x[D - 1];
+  if (near.empty()) return 0.0;
+  auto colour = [&](double y) {
+    double c = 0;
+    for (std::size_t j : near) {
+      double d2 = 0;
+      for (int k = 0; k < D - 1; ++k) {
+        const double d = double(x[k]) - double(P.position[j][k]);
+        d2 += d * d;
+      }
+      const double dy = y - double(P.position[j][D - 1]);
+      d2 += dy * dy;
+      if (d2 < h2) c += double(W.value(static_cast<Real>(std::sqrt(d2)))) * double(P.mass[j]) / double(P.density[j]);
+    }
+    return c;
+  };
+  // On the bed itself c is about 1/2 (half the kernel lies below it), so the scan starts a
+  // quarter of a support radius above it.
+  const double step = double(dx) / 4;
+  double y = bed + double(h) / 4;
+  if (colour(y) < 0.5) return 0.0;
+  while (y < top + double(h)) {
+    const double next = y + step;
+    const double cy = colour(next);
+    if (cy < 0.5) {
+      // linear interpolation of the crossing between y and next
+      const double c0 = colour(y);
+      const double f = c0 > cy ? (c0 - 0.5) / (c0 - cy) : 0.5;
+      return y + f * step - bed;
+    }
+    y = next;
+  }
+  return y - bed;
+}
+
+/// The surge front of a dam break flowing along +axis 0 on a bed at height `bed`: the largest
+/// x of a particle within h of the bed that has at least `minNeighbours` other particles
+/// within h (the validation data's definition: the furthest particle on the bed that still
+/// has neighbours, not a lone splash droplet), m. -infinity if there is none.
+template <int D>
+double surgeFront(const ParticleSet<D>& P, Real h, double bed, int minNeighbours = 3) {
+  const double h2 = double(h) * double(h);
+  std::vector<std::size_t> band;  // candidates for neighbours: within 2h of the bed
+  for (std::size_t j = 0; j < P.size(); ++j)
+    if (double(P.position[j][D - 1]) - bed < 2 * double(h)) band.push_back(j);
+  // visit from the furthest particle back: the first with enough neighbours is the front
+  std::sort(band.begin(), band.end(), [&](std::size_t a, std::size_t b) {
+    return P.position[a][0] > P.position[b][0] || (P.position[a][0] == P.position[b][0] && a < b);
+  });
+  for (std::size_t i : band) {
+    if (double(P.position[i][D - 1]) - bed >= double(h)) continue;
+    int n = 0;
+    for (std::size_t j : band) {
+      if (j == i) continue;
+      double d2 = 0;
+      for (int k = 0; k < D; ++k) {
+        const double d = double(P.position[i][k]) - double(P.position[j][k]);
+        d2 += d * d;
+      }
+      if (d2 < h2 && ++n >= minNeighbours) return P.position[i][0];
+    }
+  }
+  return -std::numeric_limits<double>::infinity();
+}
+
+}  // namespace sph

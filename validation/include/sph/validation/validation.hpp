@@ -1,0 +1,103 @@
+#pragma once
+// Validation cases: sphkit against experiments and analytic solutions (docs/validation/report.md).
+//
+// Each case loads its scene from validation/scenes/, runs it at one or more resolutions,
+// measures what the reference measured (probes.hpp), writes the time series as CSV and
+// computes error metrics against the reference data in validation/data/ (copies of the
+// published tables, with their provenance headers). `sphkit validate` runs them and
+// validation/report.py turns the CSVs and summary.json into the report and its plots; the
+// tests in tests/validation run the low-resolution versions and check the metrics.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace sph::validation {
+
+/// A reference table: the numeric columns of a CSV whose header block lines start with '#'.
+struct Table {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> columns;  ///< NaN where a cell is empty
+  const std::vector<double>& column(const std::string& name) const;
+  std::size_t rows() const { return columns.empty() ? 0 : columns.front().size(); }
+};
+Table readTable(const std::filesystem::path& csv);
+
+/// Linear interpolation of y(x) at xq (x increasing); clamps outside the range.
+double interpolate(const std::vector<double>& x, const std::vector<double>& y, double xq);
+
+struct Metric {
+  std::string key;    ///< machine name, e.g. "front_rms_dev"
+  double value = 0;
+  std::string unit;   ///< "", "%", "s", ...
+  std::string what;   ///< one line for the report's table
+};
+
+/// One run of a case at one resolution.
+struct RunResult {
+  std::string label;             ///< e.g. "a/dx = 40"
+  double resolution = 0;         ///< particles across the reference length (a, H, ...)
+  double spacing = 0;            ///< m
+  std::size_t particles = 0;
+  std::uint64_t steps = 0;
+  double simTime = 0;            ///< s
+  double wallSeconds = 0;
+  double soundSpeed = 0;         ///< m/s
+  std::vector<std::string> csv;  ///< files written, relative to the case folder
+  std::vector<Metric> metrics;
+  double metric(const std::string& key) const;  ///< NaN if absent
+};
+
+struct CaseResult {
+  std::string name, title;
+  std::vector<RunResult> runs;
+  std::vector<std::string> notes;  ///< findings for the report (one paragraph each)
+};
+
+enum class Resolution { Low, High };
+
+struct Options {
+  Resolution resolution = Resolution::Low;
+  std::filesystem::path validationDir;  ///< holds scenes/ and data/ (default: the source tree's)
+  std::filesystem::path outDir;         ///< CSVs go to outDir/<case>/; empty: no files
+  std::ostream* log = nullptr;          ///< progress lines, or nullptr
+};
+
+/// The folder with scenes/ and data/ compiled in (this source tree's validation/).
+std::filesystem::path defaultValidationDir();
+
+// --- the cases, one function per run so tests can choose a resolution ---
+
+/// Case 1: Martin & Moyce (1952) dam break, n^2 = 2, with a / dx = particlesAcross, run to
+/// endT (in units of T = t sqrt(2g/a)). Metrics: front_rms_dev, front_max_dev (Z = z/a, at the
+/// data's T points up to endT), front_max_rel_T25 (max |Z - Z_exp| / Z_exp for T <= 2.5, %),
+/// front_shift_T (the shift of simulated T that minimises the RMS deviation), height_rms_dev
+/// and height_max_dev (H = h/2a at the data's tau points reached).
+RunResult runMartinMoyce(const Options& o, int particlesAcross, double endT);
+/// Case 2: hydrostatic tank (2D or 3D) with H / dx = layers, run for endTime seconds.
+/// Metrics: pressure_interior_max_rel (max over layers deeper than 2h of |p - rho0 g (H-y)| / (rho0 g (H-y)),
+/// %), pressure_l2 (RMS of p - p_exact over all layers / rho0 g H, %), density_max_dev
+/// (max |rho - rho_EOS(p_exact)| / rho0 in the interior, %), ke_final (kinetic energy / (M g H)),
+/// surface_std (std of the free surface height across the tank / dx), surface_offset
+/// (mean surface height - H, / dx), wall_min_gap (closest approach of a particle to a wall / dx).
+RunResult runHydrostatic(const Options& o, int dimension, int layers, double endTime);
+/// Case 5: Lobovsky et al. (2014) dam break, H = 0.3 m, H / dx = layers, to endT in units of
+/// t sqrt(g/H). Metrics: p1_arrival_T, p1_arrival_dev (simulated - measured arrival at sensor 1),
+/// p1_post_level, p1_post_dev (mean p/(rho g H) over 3 <= T <= 5), gauge_rms_H2..H4.
+RunResult runLobovsky(const Options& o, int layers, double endT);
+
+/// A case: runs its resolutions and collects the results.
+struct CaseInfo {
+  std::string name;   ///< as given to `sphkit validate`
+  std::string title;
+  std::function<CaseResult(const Options&)> run;
+};
+const std::vector<CaseInfo>& cases();
+
+/// Writes summary.json (every case, run and metric) into o.outDir.
+void writeSummary(const Options& o, const std::vector<CaseResult>& results, const std::string& command);
+
+}  // namespace sph::validation

@@ -1,0 +1,271 @@
+#!/usr/bin/env python3
+"""Turns the results of `sphkit validate` (summary.json and the CSVs beside it) into
+docs/validation/report.md with one plot per case.
+
+    .venv/bin/python validation/report.py --in out/validation --out docs/validation
+
+Reference data: validation/data/ (copies of the published tables, provenance in their headers).
+"""
+import argparse
+import datetime
+import json
+import math
+import os
+import subprocess
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+DATA = os.path.join(HERE, "data")
+
+
+def load_csv(path):
+    """Columns of a CSV whose leading lines starting with '#' are comments, as a dict of arrays."""
+    with open(path) as f:
+        lines = [l for l in f if not l.startswith("#") and l.strip()]
+    names = lines[0].strip().split(",")
+    rows = [l.rstrip("\n").split(",") for l in lines[1:]]
+    cols = {}
+    for i, n in enumerate(names):
+        vals = []
+        for r in rows:
+            try:
+                vals.append(float(r[i]) if i < len(r) and r[i] != "" else math.nan)
+            except ValueError:
+                vals.append(r[i])
+        cols[n] = np.array(vals) if all(isinstance(v, float) for v in vals) else vals
+    return cols
+
+
+def fmt(v, unit=""):
+    if v is None or (isinstance(v, float) and math.isnan(v)):
+        return "n/a"
+    a = abs(v)
+    s = f"{v:.3g}" if a >= 1e-3 or a == 0 else f"{v:.2e}"
+    return s + (f" {unit}" if unit and unit not in ("",) else "")
+
+
+def metric_table(case, keys=None):
+    runs = case["runs"]
+    if not runs:
+        return ""
+    keys = keys or [m["key"] for m in runs[0]["metrics"]]
+    head = "| metric | " + " | ".join(r["label"] for r in runs) + " | what |\n"
+    head += "|---|" + "---|" * len(runs) + "---|\n"
+    rows = []
+    for k in keys:
+        cells, what = [], ""
+        for r in runs:
+            m = next((m for m in r["metrics"] if m["key"] == k), None)
+            cells.append(fmt(m["value"], m["unit"]) if m else "")
+            what = what or (m["what"] if m else "")
+        rows.append(f"| `{k}` | " + " | ".join(cells) + f" | {what} |")
+    return head + "\n".join(rows) + "\n"
+
+
+def cost_table(case):
+    s = "| run | particles | dx (m) | c0 (m/s) | steps | wall time (s) |\n|---|---|---|---|---|---|\n"
+    for r in case["runs"]:
+        s += (f"| {r['label']} | {r['particles']} | {r['spacing']:.4g} | {r['sound_speed']:.3g} | {r['steps']} | "
+              f"{r['wall_time_s']:.1f} |\n")
+    return s
+
+
+def metric(case, label_index, key):
+    r = case["runs"][label_index]
+    m = next((m for m in r["metrics"] if m["key"] == key), None)
+    return m["value"] if m else math.nan
+
+
+# ------------------------------------------------------------------------------------------------
+
+
+def plot_dam_break(case, indir, outdir):
+    mm = load_csv(os.path.join(DATA, "martin_moyce_1952_n2eq2_surge_front_table2.csv"))
+    ko = load_csv(os.path.join(DATA, "koshizuka_oka_1996_front_dualsphysics.csv"))
+    h6 = load_csv(os.path.join(DATA, "martin_moyce_1952_n2eq2_residual_height_table6.csv"))
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
+    for r in case["runs"]:
+        d = load_csv(os.path.join(indir, "dam_break", r["csv"][0]))
+        ax[0].plot(d["T"], d["Z"], label=f"sphkit {r['label']}")
+        ax[1].plot(d["tau"], d["H"], label=f"sphkit {r['label']}")
+    ax[0].plot(mm["T"], mm["Z"], "ko", mfc="none", label="Martin & Moyce 1952, Table 2")
+    ax[0].plot(ko["T"], ko["Z"], "k^", mfc="none", ms=5, label="M&M as re-plotted by Koshizuka & Oka 1996")
+    ax[0].set(xlabel=r"$T = t\sqrt{2g/a}$", ylabel=r"$Z = z/a$", title="surge front", xlim=(0, 4), ylim=(1, 5))
+    ax[1].plot(h6["tau"], h6["H"], "ko", mfc="none", label="Martin & Moyce 1952, Table 6")
+    ax[1].set(xlabel=r"$\tau = t\sqrt{g/a}$", ylabel=r"$H = h/2a$", title="residual column height at the back wall",
+              xlim=(0, 5.5), ylim=(0, 1.05))
+    for a in ax:
+        a.grid(alpha=0.3)
+        a.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(outdir, "dam_break.png"), dpi=110)
+    plt.close(fig)
+    return "dam_break.png"
+
+
+def plot_hydrostatic(case, indir, outdir):
+    name = case["name"]
+    fig, ax = plt.subplots(1, 3, figsize=(13, 4.2))
+    last = case["runs"][-1]
+    tag = next(c for c in last["csv"] if c.startswith("particles"))
+    parts = load_csv(os.path.join(indir, name, tag))
+    ax[0].plot(parts["p_over_rho0gH"], parts["y_over_H"], ".", ms=1.5, color="0.6", label=f"particles ({last['label']})")
+    for r in case["runs"]:
+        prof = load_csv(os.path.join(indir, name, next(c for c in r["csv"] if c.startswith("profile"))))
+        ax[0].plot(prof["p_over_rho0gH"], prof["y_over_H"], "-", label=f"layer means {r['label']}")
+        ax[1].plot(100 * (prof["p_over_rho0gH"] - prof["p_exact_over_rho0gH"]), prof["y_over_H"], ".-",
+                   label=r["label"])
+        ts = load_csv(os.path.join(indir, name, next(c for c in r["csv"] if c.startswith("timeseries"))))
+        ax[2].semilogy(ts["t"], np.maximum(ts["ke_over_MgH"], 1e-12), label=r["label"])
+    y = np.linspace(0, 1, 50)
+    ax[0].plot(1 - y, y, "k--", label=r"$\rho_0 g (H - y)$")
+    ax[0].set(xlabel=r"$p / \rho_0 g H$", ylabel=r"$y / H$", title="pressure at the end")
+    ax[1].axvline(0, color="k", lw=0.8)
+    ax[1].set(xlabel=r"$(p - \rho_0 g (H-y)) / \rho_0 g H$  [%]", ylabel=r"$y / H$", title="deviation of the layer means")
+    ax[2].set(xlabel="t (s)", ylabel=r"kinetic energy / $M g H$", title="kinetic energy")
+    for a in ax:
+        a.grid(alpha=0.3)
+        a.legend(fontsize=8)
+    fig.tight_layout()
+    fn = f"{name}.png"
+    fig.savefig(os.path.join(outdir, fn), dpi=110)
+    plt.close(fig)
+    return fn
+
+
+def plot_lobovsky(case, indir, outdir):
+    pe = load_csv(os.path.join(DATA, "lobovsky2014_H300_pressure_event5.csv"))
+    we = load_csv(os.path.join(DATA, "lobovsky2014_H300_water_levels.csv"))
+    fig, ax = plt.subplots(2, 3, figsize=(14, 7))
+    ax = ax.ravel()
+    runs = [(r, load_csv(os.path.join(indir, "lobovsky", r["csv"][0]))) for r in case["runs"]]
+    for k, (col, title) in enumerate([("p_sensor1", "sensor 1 (y = 3 mm)"), ("p_sensor3", "sensor 3 (y = 30 mm)")]):
+        ax[k].plot(pe["T"], pe[col], color="0.5", lw=0.7, label="Lobovsky et al. 2014 (event 5)")
+        for r, d in runs:
+            ax[k].plot(d["T"], d["p1" if k == 0 else "p3"], label=f"sphkit {r['label']}")
+        ax[k].set(xlabel=r"$t\sqrt{g/H}$", ylabel=r"$p / \rho g H$", title="wall pressure, " + title, xlim=(0, 8))
+    gauges = [("h_H1_2", "h1", "H1 (x = 0.300 m)"), ("h_H2_3", "h2", "H2 (x = 0.865 m)"),
+              ("h_H3_3", "h3", "H3 (x = 1.114 m)"), ("h_H4_4", "h4", "H4 (x = 1.3625 m)")]
+    for k, (col, sim, title) in enumerate(gauges):
+        a = ax[2 + k]
+        a.plot(we["T"], we[col], color="0.5", lw=0.9, label="Lobovsky et al. 2014")
+        for r, d in runs:
+            a.plot(d["T"], d[sim], label=f"sphkit {r['label']}")
+        a.set(xlabel=r"$t\sqrt{g/H}$", ylabel=r"$h / H$", title="water height, gauge " + title, xlim=(0, 8))
+    for a in ax:
+        a.grid(alpha=0.3)
+        a.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(outdir, "lobovsky.png"), dpi=110)
+    plt.close(fig)
+    return "lobovsky.png"
+
+
+# ------------------------------------------------------------------------------------------------
+
+INTRO = {
+    "dam_break": """A water column of width a = 0.05715 m and height 2a (n² = 2) collapses at the left wall of a
+dry tank 10a long (`validation/scenes/martin_moyce_2d.json`; the front never reaches the far wall
+in the compared window). The surge front is the furthest particle on the bed (within one
+support radius h of it) that has at least three neighbours within h, plus half a spacing (the
+cell the particle stands for), so Z = 1 at T = 0; the residual height is the water height on
+the line x = h (the first line with a full kernel), by the colour-function gauge of
+`core/include/sph/scene/probes.hpp`. No gate-release time shift is applied to the
+simulation; `front_shift_T` reports the shift that would fit best, as a diagnostic.""",
+    "hydrostatic_2d": """A tank 0.2 m wide filled 0.2 m deep, started at hydrostatic pressure
+(`validation/scenes/hydrostatic_2d.json`) and run for 1 s. At the end the particles are
+binned into layers of height dx; each layer's mean pressure is compared with ρ0 g (H − y) at the
+layer's mean height. Density deviation is measured against the density the equation of state
+needs for the exact pressure. Surface flatness: the top particle of each lattice column.""",
+    "hydrostatic_3d": """The same in 3D: a 0.1 × 0.1 m tank filled 0.1 m deep
+(`validation/scenes/hydrostatic_3d.json`), 1 s.""",
+    "lobovsky": """Lobovsky et al. (2014), H = 0.3 m: tank 1.61 m × 0.6 m, column 0.6 m × 0.3 m at the left wall
+(`validation/scenes/lobovsky_2d.json`). Pressure is the Shepard-interpolated SPH pressure at the
+sensor points on the right wall (`probePressure`), water heights come from the colour-function
+gauges (`probeWaterHeight`), sampled every 0.005 in t√(g/H). Single impact peaks scatter
+strongly between repetitions of the experiment, so the metrics are the arrival time and the
+mean post-impact level (3 ≤ T ≤ 5) at sensor 1, and the RMS deviation of the gauge heights.""",
+}
+
+
+def git_commit():
+    try:
+        return subprocess.check_output(["git", "-C", HERE, "rev-parse", "--short", "HEAD"], text=True).strip()
+    except Exception:
+        return "unknown"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--in", dest="indir", default="out/validation")
+    ap.add_argument("--out", dest="outdir", default=os.path.join(os.path.dirname(HERE), "docs", "validation"))
+    ap.add_argument("--findings", default=os.path.join(HERE, "findings.md"),
+                    help="hand-written findings appended to the report")
+    a = ap.parse_args()
+    with open(os.path.join(a.indir, "summary.json")) as f:
+        summary = json.load(f)
+    os.makedirs(a.outdir, exist_ok=True)
+    plotters = {"dam_break": plot_dam_break, "hydrostatic_2d": plot_hydrostatic, "hydrostatic_3d": plot_hydrostatic,
+                "lobovsky": plot_lobovsky}
+    md = ["# sphkit validation report", ""]
+    md.append(f"Produced by `{summary['command']}` ({summary['threads']} threads) at commit {git_commit()}, "
+              f"{datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%d %H:%M UTC')}; plots and tables by "
+              "`validation/report.py`. Reproduce with `make validate` (high resolution) or "
+              "`sphkit validate [CASE ...] --resolution low|high`.")
+    md.append("")
+    md.append("Solver: WCSPH as in the README (cubic spline, support h = 2 dx, linear equation of state with "
+              "c0 = 10 √(2 g H_fluid), Monaghan artificial viscosity α = 0.02 plus ν = 1e-6 m²/s, mirror ghost "
+              "walls, symplectic Euler, CFL 0.4), with the defaults of the scene files: nothing is tuned per case.")
+    md.append("")
+    md.append("## Summary")
+    md.append("")
+    md.append("| case | finest run | headline |\n|---|---|---|")
+    for c in summary["cases"]:
+        r = c["runs"][-1]
+        m = {x["key"]: x for x in r["metrics"]}
+        if c["name"] == "dam_break":
+            head = (f"front RMS dev {fmt(m['front_rms_dev']['value'])} (Z), max {fmt(m['front_max_rel']['value'], '%')}; "
+                    f"T ≤ 2.5: max {fmt(m['front_max_rel_T25']['value'], '%')}; residual height RMS "
+                    f"{fmt(m['height_rms_dev']['value'])}")
+        elif c["name"].startswith("hydrostatic"):
+            head = (f"interior pressure max error {fmt(m['pressure_interior_max_rel']['value'], '%')}, "
+                    f"L2 {fmt(m['pressure_l2']['value'], '%')}; KE/MgH at end {fmt(m['ke_final']['value'])}; "
+                    f"surface std {fmt(m['surface_std']['value'], 'dx')}")
+        elif c["name"] == "lobovsky":
+            head = (f"sensor 1 arrival {fmt(m['p1_arrival_T']['value'])} (dev {fmt(m['p1_arrival_dev']['value'])}), "
+                    f"post-impact level dev {fmt(m['p1_post_dev']['value'], '%')}")
+        else:
+            head = ""
+        md.append(f"| [{c['title']}](#{c['name']}) | {r['label']} | {head} |")
+    md.append("")
+    for c in summary["cases"]:
+        md.append(f"## {c['title']}")
+        md.append(f'<a id="{c["name"]}"></a>')
+        md.append("")
+        md.append(INTRO.get(c["name"], ""))
+        md.append("")
+        if c["name"] in plotters:
+            fn = plotters[c["name"]](c, a.indir, a.outdir)
+            md.append(f"![{c['title']}]({fn})")
+            md.append("")
+        md.append(metric_table(c))
+        md.append(cost_table(c))
+        for n in c.get("notes", []):
+            md.append(n)
+            md.append("")
+    if os.path.exists(a.findings):
+        with open(a.findings) as f:
+            md.append(f.read())
+    with open(os.path.join(a.outdir, "report.md"), "w") as f:
+        f.write("\n".join(md) + "\n")
+    print(f"wrote {os.path.join(a.outdir, 'report.md')}")
+
+
+if __name__ == "__main__":
+    sys.exit(main())

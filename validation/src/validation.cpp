@@ -1,0 +1,512 @@
+#include "sph/validation/validation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "sph/io/atomic_file.hpp"
+#include "sph/parallel/parallel_for.hpp"
+#include "sph/scene/probes.hpp"
+#include "sph/scene/simulation.hpp"
+
+namespace fs = std::filesystem;
+
+namespace sph::validation {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kG = 9.81;
+constexpr double kRho0 = 1000;
+
+std::string fmt(double v, const char* f = "%.6g") {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+/// A CSV written row by row (9 significant digits) and saved atomically at the end.
+class CsvWriter {
+ public:
+  explicit CsvWriter(std::vector<std::string> header) {
+    for (std::size_t i = 0; i < header.size(); ++i) s_ << (i ? "," : "") << header[i];
+    s_ << "\n";
+  }
+  void row(const std::vector<double>& v) {
+    for (std::size_t i = 0; i < v.size(); ++i) s_ << (i ? "," : "") << fmt(v[i], "%.9g");
+    s_ << "\n";
+  }
+  void comment(const std::string& c) { pre_ += "# " + c + "\n"; }
+  /// Writes to dir/name when dir is set; records name in files.
+  void save(const fs::path& dir, const std::string& name, std::vector<std::string>& files) const {
+    if (dir.empty()) return;
+    fs::create_directories(dir);
+    writeFileAtomic(dir / name, pre_ + s_.str());
+    files.push_back(name);
+  }
+
+ private:
+  std::string pre_;
+  std::ostringstream s_;
+};
+
+fs::path caseDir(const Options& o, const std::string& name) { return o.outDir.empty() ? fs::path() : o.outDir / name; }
+
+void logLine(const Options& o, const std::string& s) {
+  if (o.log) *o.log << s << std::endl;
+}
+
+template <int D>
+std::unique_ptr<Simulation<D>> load(const Options& o, const std::string& scene, const std::vector<std::string>& overrides) {
+  const fs::path dir = o.validationDir.empty() ? defaultValidationDir() : o.validationDir;
+  AnySimulation any = loadSimulation(dir / "scenes" / scene, overrides);
+  auto* p = std::get_if<std::unique_ptr<Simulation<D>>>(&any);
+  if (!p) throw std::runtime_error(scene + ": expected a " + std::to_string(D) + "D scene");
+  return std::move(*p);
+}
+
+std::vector<std::string> resolutionOverrides(double dx, double endTime) {
+  return {"particle_spacing=" + fmt(dx, "%.17g"), "kernel.support_radius=" + fmt(2 * dx, "%.17g"),
+          "time.end=" + fmt(endTime, "%.17g")};
+}
+
+/// Steps `sim` to its end time, calling sample() at the start and after the first step past
+/// each multiple of `interval` seconds (and at the end).
+template <int D, class F>
+void runSampled(Simulation<D>& sim, double interval, RunResult& r, F&& sample) {
+  const auto t0 = std::chrono::steady_clock::now();
+  sample();
+  double next = interval;
+  while (!sim.finished()) {
+    sim.step(sim.endTime() - sim.time());
+    if (sim.time() >= next - 1e-12 || sim.finished()) {
+      sample();
+      while (next <= sim.time() + 1e-12) next += interval;
+    }
+  }
+  r.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.steps = sim.stepCount();
+  r.simTime = sim.time();
+  r.particles = sim.particleCount();
+  r.soundSpeed = sim.wcsph().soundSpeed();
+}
+
+void addMetric(RunResult& r, std::string key, double v, std::string unit, std::string what) {
+  r.metrics.push_back({std::move(key), v, std::move(unit), std::move(what)});
+}
+
+struct Deviation {
+  double rms = kNaN, maxAbs = kNaN, maxRel = kNaN;
+  int points = 0;
+};
+
+/// Deviation of the simulated curve ys(xs) from the reference points (xr, yr) with
+/// xlo < xr <= xhi (rel: |dev| / |yr|).
+Deviation deviation(const std::vector<double>& xs, const std::vector<double>& ys, const std::vector<double>& xr,
+                    const std::vector<double>& yr, double xlo, double xhi, double shift = 0) {
+  Deviation d;
+  double s2 = 0, mx = 0, mr = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < xr.size(); ++i) {
+    if (!(xr[i] > xlo && xr[i] <= xhi) || std::isnan(yr[i])) continue;
+    const double dev = interpolate(xs, ys, xr[i] - shift) - yr[i];
+    s2 += dev * dev;
+    mx = std::max(mx, std::abs(dev));
+    if (yr[i] != 0) mr = std::max(mr, std::abs(dev / yr[i]));
+    ++n;
+  }
+  if (n == 0) return d;
+  d.rms = std::sqrt(s2 / n), d.maxAbs = mx, d.maxRel = mr, d.points = n;
+  return d;
+}
+
+}  // namespace
+
+// ----------------------------------------------------------------------------------------------
+// Tables
+
+const std::vector<double>& Table::column(const std::string& name) const {
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return columns[i];
+  throw std::runtime_error("reference table has no column " + name);
+}
+
+Table readTable(const fs::path& csv) {
+  std::ifstream in(csv);
+  if (!in) throw std::runtime_error("cannot read reference data " + csv.string());
+  Table t;
+  std::string line;
+  auto split = [](const std::string& l) {
+    std::vector<std::string> out;
+    std::string cell;
+    std::istringstream s(l);
+    while (std::getline(s, cell, ',')) out.push_back(cell);
+    if (!l.empty() && l.back() == ',') out.push_back("");
+    return out;
+  };
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    if (t.names.empty()) {
+      t.names = split(line);
+      t.columns.resize(t.names.size());
+      continue;
+    }
+    const auto cells = split(line);
+    for (std::size_t i = 0; i < t.names.size(); ++i) {
+      double v = kNaN;
+      if (i < cells.size() && !cells[i].empty()) {
+        try {
+          v = std::stod(cells[i]);
+        } catch (const std::exception&) {
+          v = kNaN;  // a label column (e.g. "sensor1_y3mm")
+        }
+      }
+      t.columns[i].push_back(v);
+    }
+  }
+  return t;
+}
+
+double interpolate(const std::vector<double>& x, const std::vector<double>& y, double xq) {
+  if (x.empty()) return kNaN;
+  if (xq <= x.front()) return y.front();
+  if (xq >= x.back()) return y.back();
+  const auto it = std::upper_bound(x.begin(), x.end(), xq);
+  const std::size_t i = static_cast<std::size_t>(it - x.begin());
+  const double f = (xq - x[i - 1]) / (x[i] - x[i - 1]);
+  return y[i - 1] + f * (y[i] - y[i - 1]);
+}
+
+double RunResult::metric(const std::string& key) const {
+  for (const auto& m : metrics)
+    if (m.key == key) return m.value;
+  return kNaN;
+}
+
+fs::path defaultValidationDir() { return fs::path(SPH_VALIDATION_DIR); }
+
+// ----------------------------------------------------------------------------------------------
+// Case 1: Martin & Moyce dam break
+
+RunResult runMartinMoyce(const Options& o, int particlesAcross, double endT) {
+  const double a = 0.05715;  // the scene's column width, m
+  const double dx = a / particlesAcross;
+  const double Tscale = std::sqrt(2 * kG / a), tauScale = std::sqrt(kG / a);
+  auto sim = load<2>(o, "martin_moyce_2d.json", resolutionOverrides(dx, endT / Tscale));
+  RunResult r;
+  r.label = "a/dx = " + std::to_string(particlesAcross);
+  r.resolution = particlesAcross;
+  r.spacing = dx;
+  const Real h = static_cast<Real>(2 * dx);
+  std::vector<double> T, Z, tau, H;
+  CsvWriter csv({"t", "T", "Z", "tau", "H"});
+  csv.comment("Martin & Moyce (1952) dam break, sphkit, a = 0.05715 m, a/dx = " + std::to_string(particlesAcross));
+  csv.comment("T = t sqrt(2g/a), Z = surge front / a; tau = t sqrt(g/a), H = water height at the back wall / 2a");
+  runSampled(*sim, 0.01 / Tscale, r, [&] {
+    const auto& P = sim->solver().particles();
+    const double t = sim->time();
+    const double front = surgeFront<2>(P, h, 0.0) + dx / 2;  // the particle stands for a cell of width dx
+    // the residual column, on the line one support radius from the back wall (a full kernel)
+    const double height = probeWaterHeight<2>(P, Vec<2>(static_cast<Real>(h), 0), h, static_cast<Real>(dx));
+    T.push_back(t * Tscale), Z.push_back(front / a), tau.push_back(t * tauScale), H.push_back(height / (2 * a));
+    csv.row({t, T.back(), Z.back(), tau.back(), H.back()});
+  });
+  csv.save(caseDir(o, "dam_break"), "front_n" + std::to_string(particlesAcross) + ".csv", r.csv);
+
+  const fs::path dir = o.validationDir.empty() ? defaultValidationDir() : o.validationDir;
+  const Table front = readTable(dir / "data" / "martin_moyce_1952_n2eq2_surge_front_table2.csv");
+  const Table height = readTable(dir / "data" / "martin_moyce_1952_n2eq2_residual_height_table6.csv");
+  const double Tend = T.back();
+  const Deviation dz = deviation(T, Z, front.column("T"), front.column("Z"), 0, Tend);
+  const Deviation dz25 = deviation(T, Z, front.column("T"), front.column("Z"), 0, std::min(2.5, Tend));
+  addMetric(r, "front_rms_dev", dz.rms, "", "RMS of Z - Z_exp at the " + std::to_string(dz.points) + " data points with T <= " + fmt(Tend, "%.2f"));
+  addMetric(r, "front_max_dev", dz.maxAbs, "", "max |Z - Z_exp| at the same points");
+  addMetric(r, "front_max_rel", 100 * dz.maxRel, "%", "max |Z - Z_exp| / Z_exp at the same points");
+  addMetric(r, "front_max_rel_T25", 100 * dz25.maxRel, "%", "max |Z - Z_exp| / Z_exp for T <= 2.5");
+  // Diagnostic: the delay of the experiment (gate release) that best explains the difference.
+  double bestShift = 0, bestRms = dz.rms;
+  for (double s = -0.5; s <= 0.5 + 1e-9; s += 0.005) {
+    const Deviation ds = deviation(T, Z, front.column("T"), front.column("Z"), 0, Tend, s);
+    if (ds.rms < bestRms) bestRms = ds.rms, bestShift = s;
+  }
+  addMetric(r, "front_shift_T", bestShift, "", "shift of the simulated T that minimises the RMS (positive: the simulation runs ahead of the data)");
+  addMetric(r, "front_rms_dev_shifted", bestRms, "", "RMS of Z - Z_exp after that shift");
+  const double tauEnd = tau.back();
+  const Deviation dh = deviation(tau, H, height.column("tau"), height.column("H"), 0, tauEnd);
+  addMetric(r, "height_rms_dev", dh.rms, "", "RMS of H - H_exp at the " + std::to_string(dh.points) + " data points with tau <= " + fmt(tauEnd, "%.2f"));
+  addMetric(r, "height_max_dev", dh.maxAbs, "", "max |H - H_exp| at the same points");
+  addMetric(r, "max_compression", 100 * sim->counters().maxCompression, "%", "largest (rho - rho0)/rho0 during the run");
+  logLine(o, "  dam_break " + r.label + ": " + std::to_string(r.particles) + " particles, " + std::to_string(r.steps) +
+                 " steps, " + fmt(r.wallSeconds, "%.1f") + " s; front RMS dev " + fmt(dz.rms, "%.3f") + ", max rel (T<=2.5) " +
+                 fmt(100 * dz25.maxRel, "%.1f") + " %");
+  return r;
+}
+
+// ----------------------------------------------------------------------------------------------
+// Case 2: hydrostatic tank
+
+namespace {
+
+template <int D>
+RunResult hydrostatic(const Options& o, int layers, double endTime) {
+  const double Hf = D == 2 ? 0.2 : 0.1;  // the scenes' water depth, m
+  const double dx = Hf / layers;
+  auto sim = load<D>(o, D == 2 ? "hydrostatic_2d.json" : "hydrostatic_3d.json", resolutionOverrides(dx, endTime));
+  const std::string name = D == 2 ? "hydrostatic_2d" : "hydrostatic_3d";
+  RunResult r;
+  r.label = "H/dx = " + std::to_string(layers);
+  r.resolution = layers;
+  r.spacing = dx;
+  const auto& scene = sim->scene();
+  Vec<D> lo, hi;
+  for (int k = 0; k < D; ++k) lo[k] = static_cast<Real>(scene.domainMin[k]), hi[k] = static_cast<Real>(scene.domainMax[k]);
+  double mass = 0;
+  for (Real m : sim->solver().particles().mass) mass += m;
+  const double energyScale = mass * kG * Hf;
+  double wallGap = std::numeric_limits<double>::infinity(), keMaxLate = 0;
+  CsvWriter ts({"t", "ke_over_MgH", "max_speed", "max_compression", "wall_min_gap_over_dx"});
+  ts.comment("hydrostatic tank " + std::to_string(D) + "D, H = " + fmt(Hf) + " m, dx = " + fmt(dx) + " m");
+  runSampled(*sim, 0.01, r, [&] {
+    const auto& P = sim->solver().particles();
+    double ke = 0, vmax = 0, comp = 0, gap = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < P.size(); ++i) {
+      const double v2 = glm::dot(P.velocity[i], P.velocity[i]);
+      ke += 0.5 * P.mass[i] * v2;
+      vmax = std::max(vmax, std::sqrt(v2));
+      comp = std::max(comp, (P.density[i] - kRho0) / kRho0);
+      for (int k = 0; k < D; ++k) {
+        gap = std::min(gap, double(P.position[i][k] - lo[k]));
+        if (k < D - 1) gap = std::min(gap, double(hi[k] - P.position[i][k]));  // the lid is never reached
+      }
+    }
+    wallGap = std::min(wallGap, gap / dx);
+    if (sim->time() >= 0.5 * endTime) keMaxLate = std::max(keMaxLate, ke / energyScale);
+    ts.row({sim->time(), ke / energyScale, vmax, comp, gap / dx});
+  });
+  const fs::path cdir = caseDir(o, name);
+  const std::string tag = "_n" + std::to_string(layers);
+  ts.save(cdir, "timeseries" + tag + ".csv", r.csv);
+
+  // Final state: layer means of the pressure against rho0 g (H - y).
+  const auto& P = sim->solver().particles();
+  const double pScale = kRho0 * kG * Hf;
+  std::vector<double> sumP(static_cast<std::size_t>(layers) + 2, 0), sumY(sumP.size(), 0), cnt(sumP.size(), 0);
+  double densMax = 0, densSum = 0;
+  int densN = 0;
+  const double h = 2 * dx;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const double y = P.position[i][D - 1];
+    const std::size_t b = std::min(sumP.size() - 1, static_cast<std::size_t>(std::max(0.0, std::floor(y / dx))));
+    sumP[b] += P.pressure[i], sumY[b] += y, cnt[b] += 1;
+    const double depth = Hf - y;
+    if (depth > h) {
+      const double rhoEx = sim->wcsph().densityForPressure(static_cast<Real>(kRho0 * kG * depth));
+      const double dev = std::abs(P.density[i] - rhoEx) / kRho0;
+      densMax = std::max(densMax, dev), densSum += dev, ++densN;
+    }
+  }
+  CsvWriter prof({"y_over_H", "p_over_rho0gH", "p_exact_over_rho0gH", "particles"});
+  prof.comment("hydrostatic tank " + std::to_string(D) + "D at t = " + fmt(sim->time()) + " s: mean pressure of each layer of height dx");
+  double interiorMax = 0, l2 = 0;
+  int l2n = 0;
+  for (std::size_t b = 0; b < sumP.size(); ++b) {
+    if (cnt[b] == 0) continue;
+    const double y = sumY[b] / cnt[b], p = sumP[b] / cnt[b], pex = kRho0 * kG * std::max(0.0, Hf - y);
+    prof.row({y / Hf, p / pScale, pex / pScale, cnt[b]});
+    l2 += (p - pex) * (p - pex), ++l2n;
+    if (Hf - y > h) interiorMax = std::max(interiorMax, std::abs(p - pex) / pex);
+  }
+  prof.save(cdir, "profile" + tag + ".csv", r.csv);
+  CsvWriter parts({"y_over_H", "p_over_rho0gH"});
+  for (std::size_t i = 0; i < P.size(); ++i) parts.row({P.position[i][D - 1] / Hf, P.pressure[i] / pScale});
+  parts.save(cdir, "particles" + tag + ".csv", r.csv);
+
+  // Free surface: the top particle of each column of the lattice (+ dx/2, the cell it stands for).
+  const int across = static_cast<int>(std::lround((hi[0] - lo[0]) / dx));
+  const int cols = D == 2 ? across : across * across;
+  std::vector<double> top(static_cast<std::size_t>(cols), -1e30);
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    int c = std::clamp(static_cast<int>((P.position[i][0] - lo[0]) / dx), 0, across - 1);
+    if constexpr (D == 3) c += across * std::clamp(static_cast<int>((P.position[i][1] - lo[1]) / dx), 0, across - 1);
+    top[static_cast<std::size_t>(c)] = std::max(top[static_cast<std::size_t>(c)], double(P.position[i][D - 1]) + dx / 2);
+  }
+  double sm = 0, s2 = 0;
+  int nc = 0;
+  for (double t : top)
+    if (t > -1e29) sm += t, s2 += t * t, ++nc;
+  const double mean = sm / nc, sd = std::sqrt(std::max(0.0, s2 / nc - mean * mean));
+  const double keEnd = [&] {
+    double ke = 0;
+    for (std::size_t i = 0; i < P.size(); ++i) ke += 0.5 * P.mass[i] * glm::dot(P.velocity[i], P.velocity[i]);
+    return ke / energyScale;
+  }();
+
+  addMetric(r, "pressure_interior_max_rel", 100 * interiorMax, "%", "max over layers deeper than h of |p - rho0 g (H - y)| / (rho0 g (H - y)), at the end");
+  addMetric(r, "pressure_l2", 100 * std::sqrt(l2 / std::max(1, l2n)) / pScale, "%", "RMS over all layers of (p - rho0 g (H - y)) / (rho0 g H)");
+  addMetric(r, "density_max_dev", 100 * densMax, "%", "max |rho - rho_EOS(rho0 g (H - y))| / rho0 of the particles deeper than h");
+  addMetric(r, "density_mean_dev", 100 * densSum / std::max(1, densN), "%", "mean of the same");
+  addMetric(r, "ke_final", keEnd, "", "kinetic energy / (M g H) at the end");
+  addMetric(r, "ke_max_late", keMaxLate, "", "largest kinetic energy / (M g H) in the second half of the run");
+  addMetric(r, "surface_std", sd / dx, "dx", "standard deviation of the free-surface height across the tank");
+  addMetric(r, "surface_offset", (mean - Hf) / dx, "dx", "mean free-surface height - H (compression lowers it by about H gH/(2 c0^2))");
+  addMetric(r, "wall_min_gap", wallGap, "dx", "closest approach of a particle to the bottom or a side wall over the run (starts at 0.5)");
+  addMetric(r, "max_compression", 100 * sim->counters().maxCompression, "%", "largest (rho - rho0)/rho0 during the run");
+  logLine(o, "  " + name + " " + r.label + ": " + std::to_string(r.particles) + " particles, " + std::to_string(r.steps) +
+                 " steps, " + fmt(r.wallSeconds, "%.1f") + " s; interior pressure max error " + fmt(100 * interiorMax, "%.2f") + " %");
+  return r;
+}
+
+}  // namespace
+
+RunResult runHydrostatic(const Options& o, int dimension, int layers, double endTime) {
+  return dimension == 2 ? hydrostatic<2>(o, layers, endTime) : hydrostatic<3>(o, layers, endTime);
+}
+
+// ----------------------------------------------------------------------------------------------
+// Case 5: Lobovsky et al. 2014
+
+RunResult runLobovsky(const Options& o, int layers, double endT) {
+  const double H = 0.3, L = 1.61;
+  const double dx = H / layers;
+  const double Tscale = std::sqrt(kG / H);
+  auto sim = load<2>(o, "lobovsky_2d.json", resolutionOverrides(dx, endT / Tscale));
+  RunResult r;
+  r.label = "H/dx = " + std::to_string(layers);
+  r.resolution = layers;
+  r.spacing = dx;
+  const Real h = static_cast<Real>(2 * dx);
+  const double sensorY[] = {0.003, 0.015, 0.030, 0.080};
+  const double gaugeX[] = {0.300, 0.865, 1.114, 1.3625};
+  std::vector<double> T;
+  std::vector<std::vector<double>> p(4), g(4);
+  CsvWriter csv({"t", "T", "p1", "p2", "p3", "p4", "h1", "h2", "h3", "h4"});
+  csv.comment("Lobovsky et al. (2014) dam break H = 0.3 m, sphkit, H/dx = " + std::to_string(layers));
+  csv.comment("T = t sqrt(g/H); pK = pressure at sensor K on the right wall (y = 3, 15, 30, 80 mm) / (rho0 g H); "
+              "hK = water height at gauge K (x = 0.3, 0.865, 1.114, 1.3625 m) / H");
+  runSampled(*sim, 0.005 / Tscale, r, [&] {
+    const auto& P = sim->solver().particles();
+    std::vector<double> row{sim->time(), sim->time() * Tscale};
+    T.push_back(row[1]);
+    for (int k = 0; k < 4; ++k) {
+      p[k].push_back(probePressure<2>(P, Vec<2>(static_cast<Real>(L), static_cast<Real>(sensorY[k])), h) / (kRho0 * kG * H));
+      row.push_back(p[k].back());
+    }
+    for (int k = 0; k < 4; ++k) {
+      g[k].push_back(probeWaterHeight<2>(P, Vec<2>(static_cast<Real>(gaugeX[k]), 0), h, static_cast<Real>(dx)) / H);
+      row.push_back(g[k].back());
+    }
+    csv.row(row);
+  });
+  csv.save(caseDir(o, "lobovsky"), "probes_n" + std::to_string(layers) + ".csv", r.csv);
+
+  const fs::path dir = o.validationDir.empty() ? defaultValidationDir() : o.validationDir;
+  const Table pe = readTable(dir / "data" / "lobovsky2014_H300_pressure_event5.csv");
+  const Table we = readTable(dir / "data" / "lobovsky2014_H300_water_levels.csv");
+  // Arrival: the first time p/(rho g H) reaches 0.3 (the same rule for both; the measured rise
+  // from 0.1 to 0.5 takes 0.001 in T).
+  auto arrival = [](const std::vector<double>& t, const std::vector<double>& v) {
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (v[i] >= 0.3) return t[i];
+    return kNaN;
+  };
+  auto meanOver = [](const std::vector<double>& t, const std::vector<double>& v, double lo, double hi) {
+    double s = 0;
+    int n = 0;
+    for (std::size_t i = 0; i < t.size(); ++i)
+      if (t[i] >= lo && t[i] <= hi && !std::isnan(v[i])) s += v[i], ++n;
+    return n ? s / n : kNaN;
+  };
+  const double arrSim = arrival(T, p[0]), arrExp = arrival(pe.column("T"), pe.column("p_sensor1"));
+  addMetric(r, "p1_arrival_T", arrSim, "", "arrival of the surge at sensor 1 (y = 3 mm): first T with p/(rho g H) >= 0.3 (measured: " + fmt(arrExp, "%.3f") + ")");
+  addMetric(r, "p1_arrival_dev", arrSim - arrExp, "", "simulated - measured arrival, in T = t sqrt(g/H)");
+  const double postSim = meanOver(T, p[0], 3, 5), postExp = meanOver(pe.column("T"), pe.column("p_sensor1"), 3, 5);
+  addMetric(r, "p1_post_level", postSim, "", "mean p/(rho g H) at sensor 1 over 3 <= T <= 5 (measured: " + fmt(postExp, "%.3f") + ")");
+  addMetric(r, "p1_post_dev", 100 * (postSim - postExp) / postExp, "%", "relative deviation of that level");
+  const double peakSim = *std::max_element(p[0].begin(), p[0].end());
+  addMetric(r, "p1_peak", peakSim, "", "largest p/(rho g H) at sensor 1 (measured in event 5: 3.04; impact peaks scatter widely between repetitions)");
+  const char* gaugeCols[] = {"h_H1_2", "h_H2_3", "h_H3_3", "h_H4_4"};
+  for (int k = 0; k < 4; ++k) {
+    const Deviation d = deviation(T, g[k], we.column("T"), we.column(gaugeCols[k]), 0, T.back());
+    addMetric(r, "gauge_rms_H" + std::to_string(k + 1), d.rms, "", std::string("RMS of h/H - measured (") + gaugeCols[k] + ") at gauge H" +
+                                                                       std::to_string(k + 1) + " (x = " + fmt(gaugeX[k]) + " m), T <= " + fmt(T.back(), "%.1f"));
+  }
+  addMetric(r, "max_compression", 100 * sim->counters().maxCompression, "%", "largest (rho - rho0)/rho0 during the run");
+  logLine(o, "  lobovsky " + r.label + ": " + std::to_string(r.particles) + " particles, " + std::to_string(r.steps) + " steps, " +
+                 fmt(r.wallSeconds, "%.1f") + " s; sensor 1 arrival T = " + fmt(arrSim, "%.3f") + " (measured " + fmt(arrExp, "%.3f") + ")");
+  return r;
+}
+
+// ----------------------------------------------------------------------------------------------
+// The case table
+
+namespace {
+
+std::vector<int> pick(const Options& o, std::vector<int> low, std::vector<int> high) {
+  return o.resolution == Resolution::Low ? low : high;
+}
+
+}  // namespace
+
+const std::vector<CaseInfo>& cases() {
+  static const std::vector<CaseInfo> kCases = {
+      {"dam_break", "Dam break 2D against Martin & Moyce (1952), n^2 = 2",
+       [](const Options& o) {
+         CaseResult c{"dam_break", "Dam break 2D against Martin & Moyce (1952), n^2 = 2", {}, {}};
+         for (int n : pick(o, {20, 40}, {20, 40, 80})) c.runs.push_back(runMartinMoyce(o, n, 7.2));
+         return c;
+       }},
+      {"hydrostatic_2d", "Hydrostatic tank 2D",
+       [](const Options& o) {
+         CaseResult c{"hydrostatic_2d", "Hydrostatic tank 2D", {}, {}};
+         for (int n : pick(o, {20, 40}, {20, 40, 80})) c.runs.push_back(runHydrostatic(o, 2, n, 1.0));
+         return c;
+       }},
+      {"hydrostatic_3d", "Hydrostatic tank 3D",
+       [](const Options& o) {
+         CaseResult c{"hydrostatic_3d", "Hydrostatic tank 3D", {}, {}};
+         for (int n : pick(o, {10}, {10, 20})) c.runs.push_back(runHydrostatic(o, 3, n, 1.0));
+         return c;
+       }},
+      {"lobovsky", "Dam break 2D against Lobovsky et al. (2014), H = 0.3 m",
+       [](const Options& o) {
+         CaseResult c{"lobovsky", "Dam break 2D against Lobovsky et al. (2014), H = 0.3 m", {}, {}};
+         for (int n : pick(o, {20}, {20, 40})) c.runs.push_back(runLobovsky(o, n, 8.0));
+         return c;
+       }},
+  };
+  return kCases;
+}
+
+void writeSummary(const Options& o, const std::vector<CaseResult>& results, const std::string& command) {
+  if (o.outDir.empty()) return;
+  nlohmann::json j;
+  j["command"] = command;
+  j["resolution"] = o.resolution == Resolution::Low ? "low" : "high";
+  j["threads"] = numThreads();
+  j["cases"] = nlohmann::json::array();
+  for (const auto& c : results) {
+    nlohmann::json jc{{"name", c.name}, {"title", c.title}, {"notes", c.notes}, {"runs", nlohmann::json::array()}};
+    for (const auto& r : c.runs) {
+      nlohmann::json jr{{"label", r.label},       {"resolution", r.resolution}, {"spacing", r.spacing},
+                        {"particles", r.particles}, {"steps", r.steps},          {"sim_time", r.simTime},
+                        {"wall_time_s", r.wallSeconds}, {"sound_speed", r.soundSpeed}, {"csv", r.csv}};
+      jr["metrics"] = nlohmann::json::array();
+      for (const auto& m : r.metrics)
+        jr["metrics"].push_back({{"key", m.key}, {"value", std::isfinite(m.value) ? nlohmann::json(m.value) : nlohmann::json()},
+                                 {"unit", m.unit}, {"what", m.what}});
+      jc["runs"].push_back(jr);
+    }
+    j["cases"].push_back(jc);
+  }
+  fs::create_directories(o.outDir);
+  writeFileAtomic(o.outDir / "summary.json", j.dump(2) + "\n");
+}
+
+}  // namespace sph::validation
