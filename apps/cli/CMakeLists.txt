@@ -4,6 +4,7 @@ add_executable(sphkit
   cmd_run.cpp
   cmd_info.cpp
   cmd_validate.cpp
+  cmd_bench.cpp
   scene_input.cpp
 )
 find_package(nlohmann_json REQUIRED)

@@ -28,6 +28,7 @@ struct Command {
 Command addRunCommand(CLI::App& app);
 Command addInfoCommand(CLI::App& app);
 Command addValidateCommand(CLI::App& app);
+Command addBenchCommand(CLI::App& app);
 
 /// "sphkit: <msg>" on stderr.
 void error(const std::string& msg);

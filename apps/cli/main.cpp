@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
       sphkit::addRunCommand,
       sphkit::addInfoCommand,
       sphkit::addValidateCommand,
+      sphkit::addBenchCommand,
   };
   std::vector<sphkit::Command> commands;
   for (Factory f : kCommands) commands.push_back(f(app));

@@ -1,5 +1,8 @@
 #include "sph/scene/builtin_scenes.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "sph/scene/fluid_block.hpp"
 
 namespace sph {
@@ -38,5 +41,42 @@ std::unique_ptr<WcsphSolver<D>> makeHydrostaticColumn(Real width, Real height, R
 
 template std::unique_ptr<WcsphSolver<2>> makeHydrostaticColumn<2>(Real, Real, Real);
 template std::unique_ptr<WcsphSolver<3>> makeHydrostaticColumn<3>(Real, Real, Real);
+
+}  // namespace sph
+
+namespace sph {
+
+template <int D>
+std::unique_ptr<WcsphSolver<D>> makeBenchDamBreak(std::size_t particles) {
+  const double n = std::max<double>(1.0, static_cast<double>(particles));
+  const Real dx = static_cast<Real>(1.0 / std::round(std::pow(n, 1.0 / D)));
+  WcsphParams<D> p;
+  p.supportRadius = 2 * dx;
+  p.equationOfState = EquationOfState::Tait;
+  p.taitExponent = 7;
+  p.stiffness = 7 * 50000.0f / p.restDensity;  // B = rho0 k / gamma = 50,000 Pa
+  p.viscosity = 1e-6f;
+  p.fixedTimeStep = 5e-4f;
+  BoxBoundaryParams<D> box;
+  Vec<D> lo(0), hi(1);
+  if constexpr (D == 2) {
+    box.min = Vec<2>(-2, 0);
+    box.max = Vec<2>(2, 3);
+    lo = Vec<2>(-1.95f, 0.05f);
+    hi = Vec<2>(-0.95f, 1.05f);
+  } else {
+    box.min = Vec<3>(-2, 0, -0.75f);
+    box.max = Vec<3>(2, 3, 0.75f);
+    lo = Vec<3>(-1.95f, 0.05f, -0.5f);
+    hi = Vec<3>(-0.95f, 1.05f, 0.5f);
+  }
+  auto solver = std::make_unique<WcsphSolver<D>>(p, box);
+  addFluidBox<D>(solver->particles(), lo, hi, dx, p.restDensity);
+  solver->normalizeLatticeMass(dx);
+  return solver;
+}
+
+template std::unique_ptr<WcsphSolver<2>> makeBenchDamBreak<2>(std::size_t);
+template std::unique_ptr<WcsphSolver<3>> makeBenchDamBreak<3>(std::size_t);
 
 }  // namespace sph

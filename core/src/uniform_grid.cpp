@@ -22,23 +22,6 @@ double cellOf(Real x, double invH) {
 
 template <int D>
   requires SupportedDim<D>
-const std::array<IVec<D>, UniformGrid<D>::kNeighborCells>& UniformGrid<D>::offsets() {
-  static const std::array<IVec<D>, kNeighborCells> table = [] {
-    std::array<IVec<D>, kNeighborCells> t{};
-    for (int n = 0; n < kNeighborCells; ++n) {
-      int rest = n;
-      for (int k = 0; k < D; ++k) {
-        t[n][k] = rest % 3 - 1;
-        rest /= 3;
-      }
-    }
-    return t;
-  }();
-  return table;
-}
-
-template <int D>
-  requires SupportedDim<D>
 std::size_t UniformGrid<D>::maxCells(std::size_t n) {
   return std::max<std::size_t>(1024, 8 * n);
 }

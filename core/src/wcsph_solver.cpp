@@ -242,6 +242,7 @@ void WcsphSolver<D>::gridSearch() {
     particles_.reorder(order);
     grid_.build(particles_.position, h);
   }
+  neighbors_.build(grid_, particles_.position);
 }
 
 template <int D>
@@ -254,10 +255,10 @@ void WcsphSolver<D>::densityAndPressure() {
   const Real h = params_.supportRadius;
   pOverRho2_.resize(n);
   parallelFor(n, [&](std::size_t i) {
-    Real rho = 0;
-    grid_.forEachNeighbor(x[i], x, [&](const NeighborInfo<D>& nb) {
-      rho += P.mass[nb.particleIndex] * kernel_.value(nb.distance);  // seed eq. 3
-    });
+    // seed eq. 3, the particle itself included
+    Real rho = P.mass[i] * kernel_.selfValue();
+    const Vec<D> xi = x[i];
+    for (const std::uint32_t j : neighbors_.of(i)) rho += P.mass[j] * kernel_.value(glm::length(xi - x[j]));
     // ghosts beyond the walls: |x_i - R x_j| = |R x_i - x_j|
     boundary_.forEachMirror(x[i], h, [&](const Mirror<D>& m) {
       grid_.forEachNeighbor(m.image(x[i]), x, [&](const NeighborInfo<D>& nb) {
@@ -309,11 +310,13 @@ void WcsphSolver<D>::viscosityAcceleration() {
         acc -= (mj * pi) * gradW;
       }
     };
-    grid_.forEachNeighbor(x[i], x, [&](const NeighborInfo<D>& nb) {
-      const auto j = static_cast<std::size_t>(nb.particleIndex);
-      if (j == i || nb.distance <= 0) return;
-      pair(P.mass[j], P.density[j], nb.radiusVector, nb.distance, nb.distanceSquared, P.velocity[j]);
-    });
+    const Vec<D> xi = x[i];
+    for (const std::uint32_t j : neighbors_.of(i)) {
+      const Vec<D> r = xi - x[j];
+      const Real d2 = dot<D>(r, r);
+      if (d2 <= 0) continue;  // coincident particles exert no force (grad W(0) = 0)
+      pair(P.mass[j], P.density[j], r, std::sqrt(d2), d2, P.velocity[j]);
+    }
     boundary_.forEachMirror(x[i], h, [&](const Mirror<D>& m) {
       grid_.forEachNeighbor(m.image(x[i]), x, [&](const NeighborInfo<D>& nb) {
         if (nb.distance <= 0) return;  // i on the wall: its own image coincides with it
@@ -338,12 +341,14 @@ void WcsphSolver<D>::pressureAcceleration() {
   parallelFor(P.size(), [&](std::size_t i) {
     Vec<D> acc(0);
     const Real pi = pOverRho2_[i];
-    grid_.forEachNeighbor(x[i], x, [&](const NeighborInfo<D>& nb) {
-      const auto j = static_cast<std::size_t>(nb.particleIndex);
-      if (j == i || nb.distance <= 0) return;
+    const Vec<D> xi = x[i];
+    for (const std::uint32_t j : neighbors_.of(i)) {
+      const Vec<D> r = xi - x[j];
+      const Real d2 = dot<D>(r, r);
+      if (d2 <= 0) continue;
       // Symmetric pressure gradient, seed eq. 6 (Monaghan 1992): conserves linear momentum.
-      acc -= (P.mass[j] * (pi + pOverRho2_[j])) * kernel_.gradient(nb.radiusVector, nb.distance);
-    });
+      acc -= (P.mass[j] * (pi + pOverRho2_[j])) * kernel_.gradient(r, std::sqrt(d2));
+    }
     boundary_.forEachMirror(x[i], h, [&](const Mirror<D>& m) {
       grid_.forEachNeighbor(m.image(x[i]), x, [&](const NeighborInfo<D>& nb) {
         if (nb.distance <= 0) return;

@@ -54,21 +54,35 @@ class UniformGrid {
   /// is a particle position. `positions` must be the array the grid was built from.
   template <class F>
   void forEachNeighbor(const Vec<D>& x, std::span<const Vec<D>> positions, F&& f) const {
-    const IVec<D> c = cellCoord(x);
     const Real h2 = h_ * h_;
-    for (const IVec<D>& off : offsets()) {
-      IVec<D> nc = c + off;
-      bool inside = true;
-      for (int k = 0; k < D; ++k) inside = inside && nc[k] >= 0 && nc[k] < dims_[k];
-      if (!inside) continue;
-      const std::uint32_t key = linearKey(nc);
-      const std::uint32_t end = cellStart_[key + 1];
-      for (std::uint32_t s = cellStart_[key]; s < end; ++s) {
-        const std::uint32_t j = entries_[s];
-        const Vec<D> r = x - positions[j];
-        const Real d2 = dot<D>(r, r);
-        if (d2 < h2) f(NeighborInfo<D>{static_cast<int>(j), std::sqrt(d2), d2, r});
+    forEachCandidate(x, [&](std::uint32_t j) {
+      const Vec<D> r = x - positions[j];
+      const Real d2 = dot<D>(r, r);
+      if (d2 < h2) f(NeighborInfo<D>{static_cast<int>(j), std::sqrt(d2), d2, r});
+    });
+  }
+
+  /// Calls f(j) for every particle j in the 3^D cells around x's cell (a superset of the
+  /// neighbours). Cells are keyed x-fastest, so the three cells of a row along x are one
+  /// contiguous run of sortedIndices(): 3^(D-1) runs per query instead of 3^D cells.
+  template <class F>
+  void forEachCandidate(const Vec<D>& x, F&& f) const {
+    const IVec<D> c = cellCoord(x);
+    const int x0 = c[0] > 0 ? c[0] - 1 : 0;
+    const int x1 = c[0] + 1 < dims_[0] ? c[0] + 1 : dims_[0] - 1;
+    constexpr int kRows = D == 2 ? 3 : 9;
+    for (int row = 0; row < kRows; ++row) {
+      IVec<D> nc = c;
+      nc[1] = c[1] + row % 3 - 1;
+      if (nc[1] < 0 || nc[1] >= dims_[1]) continue;
+      if constexpr (D == 3) {
+        nc[2] = c[2] + row / 3 - 1;
+        if (nc[2] < 0 || nc[2] >= dims_[2]) continue;
       }
+      nc[0] = x0;
+      const std::uint32_t first = linearKey(nc);
+      const std::uint32_t begin = cellStart_[first], end = cellStart_[first + static_cast<std::uint32_t>(x1 - x0) + 1];
+      for (std::uint32_t s = begin; s < end; ++s) f(entries_[s]);
     }
   }
 
@@ -80,7 +94,6 @@ class UniformGrid {
   }
 
  private:
-  static const std::array<IVec<D>, kNeighborCells>& offsets();
   std::uint32_t linearKey(const IVec<D>& c) const {
     // c is relative to min_ here (0 <= c < dims_)
     std::uint32_t key = static_cast<std::uint32_t>(c[D - 1]);

@@ -29,3 +29,14 @@ template <int D>
 std::unique_ptr<WcsphSolver<D>> makeHydrostaticColumn(Real width, Real height, Real spacing);
 
 }  // namespace sph
+
+namespace sph {
+
+/// The benchmark dam break of SPlisHSPlasH's comparison (shared/peers): a cube (3D) or square
+/// (2D) of water, 1 m on a side, at the left end of a 4 x 3 (x 1.5) m box, spacing chosen so
+/// the block holds about `particles` particles; support radius 2 spacing, Tait equation of state
+/// with B = 50,000 Pa and gamma = 7 (k = gamma B / rho0), fixed dt = 5e-4 s.
+template <int D>
+std::unique_ptr<WcsphSolver<D>> makeBenchDamBreak(std::size_t particles);
+
+}  // namespace sph

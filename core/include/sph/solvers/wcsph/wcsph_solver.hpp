@@ -12,6 +12,7 @@
 
 #include "sph/boundary/box_boundary.hpp"
 #include "sph/kernels/cubic_spline.hpp"
+#include "sph/neighbors/compact_neighbor_list.hpp"
 #include "sph/neighbors/uniform_grid.hpp"
 #include "sph/solvers/solver.hpp"
 
@@ -79,6 +80,8 @@ class WcsphSolver final : public Solver<D> {
   void setParams(const Params& p);
   const CubicSplineKernel<D>& kernel() const { return kernel_; }
   const UniformGrid<D>& grid() const { return grid_; }
+  /// Neighbours of every particle, rebuilt by gridSearch().
+  const CompactNeighborList<D>& neighbors() const { return neighbors_; }
   /// c0 = sqrt(k), m/s (valid after initialize()).
   Real soundSpeed() const { return soundSpeed_; }
   /// The stiffness in use (resolves the automatic choice; valid after initialize()).
@@ -122,6 +125,7 @@ class WcsphSolver final : public Solver<D> {
   ParticleSet<D> particles_;
   CubicSplineKernel<D> kernel_;
   UniformGrid<D> grid_;
+  CompactNeighborList<D> neighbors_;
   StageTimer timer_;
   std::vector<Real> pOverRho2_;  // P_i / rho_i^2, filled by densityAndPressure
   bool initialized_ = false;

@@ -1,0 +1,139 @@
+// sphkit bench: whole-step throughput of the benchmark dam break (SPlisHSPlasH's comparison
+// scene, see makeBenchDamBreak) at chosen sizes: particles, mean neighbours, ms per step,
+// particle-steps per second, the per-stage split, peak memory and threads.
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "sph/parallel/parallel_for.hpp"
+#include "sph/scene/builtin_scenes.hpp"
+
+namespace sphkit {
+
+namespace {
+
+struct BenchOptions {
+  std::vector<int> dims;
+  std::vector<std::size_t> particles;
+  int steps = 0;  // 0: chosen per size
+  int warmup = 3;
+  int threads = 0;
+  bool json = false;
+};
+
+// Peak resident memory of this process (VmHWM), bytes; 0 if unknown.
+std::size_t peakResidentBytes() {
+  std::ifstream f("/proc/self/status");
+  std::string key;
+  while (f >> key) {
+    if (key == "VmHWM:") {
+      std::size_t kb = 0;
+      f >> kb;
+      return kb * 1024;
+    }
+    std::string rest;
+    std::getline(f, rest);
+  }
+  return 0;
+}
+
+std::size_t currentResidentBytes() {
+  std::ifstream f("/proc/self/statm");
+  std::size_t pages = 0, resident = 0;
+  f >> pages >> resident;
+  return resident * 4096;
+}
+
+template <int D>
+nlohmann::json benchOne(std::size_t requested, int steps, int warmup) {
+  const std::size_t before = currentResidentBytes();
+  auto s = sph::makeBenchDamBreak<D>(requested);
+  const std::size_t n = s->particles().size();
+  if (steps <= 0) steps = static_cast<int>(std::clamp<std::size_t>(20'000'000 / std::max<std::size_t>(n, 1), 5, 200));
+  for (int k = 0; k < warmup; ++k) s->step();
+  // mean neighbours (including the particle itself) in the state being timed
+  double neighbours = 0;
+  {
+    const auto& x = s->particles().position;
+    const auto& grid = s->grid();
+    neighbours = sph::parallelSum<double>(x.size(), [&](std::size_t i) {
+                   double c = 0;
+                   grid.forEachNeighbor(x[i], x, [&](const sph::NeighborInfo<D>&) { c += 1; });
+                   return c;
+                 }) /
+                 static_cast<double>(n);
+  }
+  auto& timer = const_cast<sph::StageTimer&>(s->timings());
+  timer.reset();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < steps; ++k) s->step();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::size_t after = currentResidentBytes();
+  nlohmann::json r;
+  r["dim"] = D;
+  r["particles"] = n;
+  r["steps"] = steps;
+  r["mean_neighbors"] = neighbours;
+  r["ms_per_step"] = 1e3 * wall / steps;
+  r["particle_steps_per_s"] = static_cast<double>(n) * steps / wall;
+  r["threads"] = sph::numThreads();
+  r["resident_bytes_per_particle"] = after > before ? static_cast<double>(after - before) / static_cast<double>(n) : 0.0;
+  r["peak_resident_bytes"] = peakResidentBytes();
+  nlohmann::json stages = nlohmann::json::object();
+  for (const auto& e : timer.entries()) stages[e.name] = 1e3 * e.seconds / steps;
+  r["stage_ms_per_step"] = stages;
+  return r;
+}
+
+int bench(const BenchOptions& o) {
+  if (o.threads > 0) sph::setNumThreads(o.threads);
+  std::vector<int> dims = o.dims.empty() ? std::vector<int>{2, 3} : o.dims;
+  std::vector<std::size_t> sizes =
+      o.particles.empty() ? std::vector<std::size_t>{10'000, 100'000, 1'000'000} : o.particles;
+  nlohmann::json all = nlohmann::json::array();
+  for (int d : dims) {
+    for (std::size_t n : sizes) {
+      if (!o.json) std::fprintf(stderr, "sphkit bench: %dD, ~%zu particles ...\n", d, n);
+      nlohmann::json r = d == 2 ? benchOne<2>(n, o.steps, o.warmup) : benchOne<3>(n, o.steps, o.warmup);
+      if (!o.json) {
+        std::printf("%dD  particles %9zu  neighbours %5.1f  %9.3f ms/step  %10.4g particle-steps/s  %4.0f B/particle  threads %d\n",
+                    d, r["particles"].get<std::size_t>(), r["mean_neighbors"].get<double>(),
+                    r["ms_per_step"].get<double>(), r["particle_steps_per_s"].get<double>(),
+                    r["resident_bytes_per_particle"].get<double>(), r["threads"].get<int>());
+        std::printf("    stages (ms/step):");
+        for (auto it = r["stage_ms_per_step"].begin(); it != r["stage_ms_per_step"].end(); ++it)
+          std::printf(" %s %.3f", it.key().c_str(), it.value().get<double>());
+        std::printf("\n");
+        std::fflush(stdout);
+      }
+      all.push_back(std::move(r));
+    }
+  }
+  if (o.json) std::printf("%s\n", all.dump(2).c_str());
+  else std::printf("peak resident memory  %.1f MiB\n", static_cast<double>(peakResidentBytes()) / (1024.0 * 1024.0));
+  return kOk;
+}
+
+}  // namespace
+
+Command addBenchCommand(CLI::App& app) {
+  auto* sub = app.add_subcommand("bench", "Measure whole-step throughput on the benchmark dam break");
+  auto o = std::make_shared<BenchOptions>();
+  sub->add_option("--dim", o->dims, "Dimensions to run (2, 3; default both)")->check(CLI::IsMember({2, 3}));
+  sub->add_option("--particles", o->particles, "Approximate particle counts (default 10000 100000 1000000)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{200'000'000}));
+  sub->add_option("--steps", o->steps, "Timed steps per size (default: about 2e7 particle-steps, 5..200)")
+      ->check(CLI::Range(1, 1'000'000));
+  sub->add_option("--warmup", o->warmup, "Untimed steps first")->check(CLI::Range(0, 1000));
+  sub->add_option("--threads", o->threads, "OpenMP threads (default: all)")->check(CLI::Range(1, 1024));
+  sub->add_flag("--json", o->json, "Print one JSON array instead of the table");
+  return {sub, [o] { return bench(*o); }};
+}
+
+}  // namespace sphkit

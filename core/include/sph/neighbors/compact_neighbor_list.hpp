@@ -1,0 +1,72 @@
+#pragma once
+// Neighbour indices of every particle, found once per step from the grid and reused by every
+// stage (density, viscosity, pressure), so the 3^D-cell candidate scan and its distance test
+// run once instead of once per stage. Only indices are stored (4 bytes a neighbour, the particle
+// itself excluded); stages recompute r_ij from the positions, which is cheaper than loading a
+// stored NeighborInfo (24 bytes in 3D).
+//
+// The list is built in blocks of kBlock particles, each block into its own buffer, so building
+// is parallel, allocation-free once the buffers have grown, and gives the same lists for any
+// number of threads.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "sph/neighbors/uniform_grid.hpp"
+#include "sph/parallel/parallel_for.hpp"
+
+namespace sph {
+
+template <int D>
+class CompactNeighborList {
+ public:
+  static constexpr std::size_t kBlock = 2048;
+
+  /// Lists, for every particle i, the j != i with |x_i - x_j| < h (h = the grid's cell size).
+  void build(const UniformGrid<D>& grid, std::span<const Vec<D>> x) {
+    const std::size_t n = x.size();
+    const std::size_t blocks = (n + kBlock - 1) / kBlock;
+    if (blocks_.size() < blocks) blocks_.resize(blocks);
+    used_ = blocks;
+    end_.resize(n);
+    const Real h2 = grid.cellSize() * grid.cellSize();
+    parallelFor(blocks, [&](std::size_t b) {
+      std::vector<std::uint32_t>& buf = blocks_[b];
+      buf.clear();
+      const std::size_t last = std::min(n, (b + 1) * kBlock);
+      for (std::size_t i = b * kBlock; i < last; ++i) {
+        const Vec<D> xi = x[i];
+        grid.forEachCandidate(xi, [&](std::uint32_t j) {
+          const Vec<D> r = xi - x[j];
+          if (dot<D>(r, r) < h2 && j != i) buf.push_back(j);
+        });
+        end_[i] = static_cast<std::uint32_t>(buf.size());
+      }
+    });
+  }
+
+  /// Neighbour indices of particle i.
+  std::span<const std::uint32_t> of(std::size_t i) const {
+    const std::size_t b = i / kBlock;
+    const std::uint32_t begin = (i % kBlock == 0) ? 0 : end_[i - 1];
+    return {blocks_[b].data() + begin, blocks_[b].data() + end_[i]};
+  }
+
+  std::size_t totalNeighbors() const {
+    std::size_t t = 0;
+    for (std::size_t b = 0; b < used_; ++b) t += blocks_[b].size();
+    return t;
+  }
+  std::size_t memoryBytes() const {
+    std::size_t t = end_.capacity() * sizeof(std::uint32_t);
+    for (const auto& b : blocks_) t += b.capacity() * sizeof(std::uint32_t);
+    return t;
+  }
+
+ private:
+  std::vector<std::vector<std::uint32_t>> blocks_;
+  std::vector<std::uint32_t> end_;  // end of particle i's run within its block buffer
+  std::size_t used_ = 0;
+};
+
+}  // namespace sph
