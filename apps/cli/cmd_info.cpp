@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "scene_input.hpp"
+#include "sph/kernels/cubic_spline.hpp"
 #include "sph/math/vec.hpp"
 #include "sph/scene/scene_loader.hpp"
 #include "sph/scene/simulation.hpp"
@@ -38,7 +39,10 @@ int info(const InfoOptions& o) {
   double total = 0;
   for (std::size_t i = 0; i < s.fluids.size(); ++i) {
     const auto& b = s.fluids[i];
-    const double mass = b.restDensity * std::pow(b.spacing, D);
+    // as Simulation builds it: rho0 dx^D over the lattice's kernel sum
+    const double sum = D == 2 ? sph::latticeDensitySum<2>(sph::CubicSplineKernel<2>(sph::Real(s.supportRadius)), sph::Real(b.spacing))
+                              : sph::latticeDensitySum<3>(sph::CubicSplineKernel<3>(sph::Real(s.supportRadius)), sph::Real(b.spacing));
+    const double mass = b.restDensity * std::pow(b.spacing, D) / sum;
     std::printf("fluid %-3zu             %zu particles (%s, spacing %g m, particle mass %.6g kg%s)\n", i, counts[i],
                 b.shape == sph::FluidBlockDesc::Shape::Box ? "box" : (D == 2 ? "disc" : "sphere"), b.spacing, mass,
                 D == 2 ? " per m of depth" : "");

@@ -97,6 +97,17 @@ def test_version_help_usage(tmp):
         check("--set" in out, f"{sub} --help lists --set:\n{out}")
     out, _ = run_ok("--help")
     check("run" in out and "info" in out, "--help lists the subcommands")
+    out, _ = run_ok("info", SCENES / "dam_break_2d.json")
+    for text in ["fluid 0               3200 particles (box, spacing 0.00142875 m",  # 40 x 80
+                 "support radius h      0.0028575 m (2 x spacing)", "validation            ok"]:
+        check(text in out, f"info lacks {text!r}:\n{out}")
+    import re
+    dt = float(re.search(r"time step +([0-9.e+-]+) s", out).group(1))
+    c0 = float(re.search(r"speed of sound c0 +([0-9.e+-]+) m/s", out).group(1))
+    # the physics is tuned elsewhere: only the CFL bound (cfl_factor <= 1) is checked here
+    check(c0 > 0 and 0 < dt <= 0.0028575 / c0 * 1.001, f"info c0 {c0}, dt {dt}")
+    mass = float(re.search(r"particle mass ([0-9.e+-]+) kg", out).group(1))
+    check(abs(mass / (1000 * 0.00142875 ** 2) - 1) < 0.05, f"particle mass {mass} ~ rho0 dx^2")
     for args, what in [(["frobnicate"], ""), (["run", "--threads", "0"], "threads"), (["run", "--bogus"], "bogus"),
                        (["run", "--end-time", "abc"], "end-time"), ([], "")]:
         rc, out, err = sphkit(*args)
