@@ -251,3 +251,25 @@ TEST(ViewerWindow, RunViewerRunsFramesAndClosesCleanly) {
 
 }  // namespace
 }  // namespace sph::viewer
+
+namespace sph::viewer {
+namespace {
+
+TEST(ViewerWindow, OpenGLTooOldNamesTheVersionFound) {
+  SPH_REQUIRE_DISPLAY();
+  // Mesa can be told to offer only OpenGL 3.0; other drivers ignore the variable.
+  ::setenv("MESA_GL_VERSION_OVERRIDE", "3.0", 1);
+  std::string what;
+  try {
+    GlWindow w(WindowConfig{});
+  } catch (const GlError& e) {
+    what = e.what();
+  }
+  ::unsetenv("MESA_GL_VERSION_OVERRIDE");
+  if (what.empty()) GTEST_SKIP() << "the driver ignores MESA_GL_VERSION_OVERRIDE";
+  EXPECT_NE(what.find("needs OpenGL >= 3.3"), std::string::npos) << what;
+  EXPECT_NE(what.find("offers OpenGL 3.0"), std::string::npos) << what;
+}
+
+}  // namespace
+}  // namespace sph::viewer

@@ -21,6 +21,27 @@ bool hasDisplayVariable() {
   return (x && *x) || (w && *w);
 }
 
+/// The version of the context the display gives without version hints ("" if none).
+std::string probeDefaultContextVersion() {
+  glfwDefaultWindowHints();
+  glfwWindowHint(GLFW_VISIBLE, GLFW_FALSE);
+  GLFWwindow* w = glfwCreateWindow(16, 16, "probe", nullptr, nullptr);
+  if (!w) return "";
+  glfwMakeContextCurrent(w);
+  using GetString = const unsigned char* (*)(unsigned int);
+  auto getString = reinterpret_cast<GetString>(glfwGetProcAddress("glGetString"));
+  std::string v;
+  if (getString) {
+    const unsigned char* s = getString(0x1F02);  // GL_VERSION
+    const unsigned char* r = getString(0x1F01);  // GL_RENDERER
+    if (s) v = reinterpret_cast<const char*>(s);
+    if (r) v += std::string(" on ") + reinterpret_cast<const char*>(r);
+  }
+  glfwMakeContextCurrent(nullptr);
+  glfwDestroyWindow(w);
+  return v;
+}
+
 constexpr const char* kNoDisplayHint =
     "no display to open a window on (DISPLAY is not set or the X server cannot be reached).\n"
     "  On a server, render to images instead:  sphkit render SCENE --out DIR\n"
@@ -46,9 +67,11 @@ GlWindow::GlWindow(const WindowConfig& config) {
   window_ = glfwCreateWindow(config.width, config.height, config.title.c_str(), nullptr, nullptr);
   if (!window_) {
     const std::string why = lastGlfwError();
+    const std::string found = probeDefaultContextVersion();
     glfwTerminate();
-    throw GlError("cannot create a window with an OpenGL 3.3 core context (the viewer needs OpenGL >= 3.3): " +
-                  (why.empty() ? std::string("unknown reason") : why));
+    throw GlError("cannot create an OpenGL 3.3 core context; the viewer needs OpenGL >= 3.3" +
+                  (found.empty() ? std::string() : ", this display offers OpenGL " + found) + " (" +
+                  (why.empty() ? std::string("unknown reason") : why) + ")");
   }
   glfwMakeContextCurrent(window_);
   const int version = gladLoadGL(glfwGetProcAddress);

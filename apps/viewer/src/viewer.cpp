@@ -10,6 +10,7 @@
 
 #include <unistd.h>
 
+#include "sph/scene/scene.hpp"
 #include "viewer_app.hpp"
 
 namespace sph::viewer {
@@ -110,6 +111,9 @@ int runViewer(const ViewerOptions& o) {
   } catch (const NoDisplayError& e) {
     std::cerr << "sphkit view: " << e.what() << "\n";
     return 2;
+  } catch (const SceneError& e) {
+    std::cerr << "sphkit view: " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "sphkit view: " << e.what() << "\n";
     return 1;
@@ -176,6 +180,9 @@ int renderOffscreen(const RenderOptions& o) {
   } catch (const NoDisplayError&) {
     std::cerr << "sphkit render: no X display for the hidden OpenGL window (DISPLAY is not set or unreachable).\n"
                  "  Run it under a virtual X server:  xvfb-run -a sphkit render SCENE --out DIR\n";
+    return 2;
+  } catch (const SceneError& e) {
+    std::cerr << "sphkit render: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "\nsphkit render: " << e.what() << "\n";

@@ -1,8 +1,8 @@
 #pragma once
 // The sphkit viewer's entry points: a live window (`sphkit view`) and offscreen rendering to
 // PNG frames (`sphkit render`). Both return a process exit code and never call exit():
-//   0 success, 1 runtime failure (scene, OpenGL, shader or file error; message on stderr),
-//   2 no display (message suggests `sphkit render` under Xvfb).
+//   0 success, 1 runtime failure (OpenGL, shader or file error; message on stderr),
+//   2 bad input: no display (the message suggests `sphkit render` or Xvfb), or a bad scene.
 #include <filesystem>
 #include <string>
 #include <vector>
