@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
   render->add_option("--color-by", colorR, "speed, density, pressure or id")->check(checkField);
   render->add_flag("--no-video", [&r](std::int64_t) { r.video = false; }, "no MP4 even when ffmpeg is present");
   render->add_flag("--quiet", r.quiet, "no progress line");
+  render->add_flag("--no-overlay", [&r](std::int64_t) { r.overlay = false; }, "no legend or time in the images");
   render->add_option("--draw", r.draw, "particles as: mesh, sprites, auto");
   render->add_option("--shaders", r.shaderDir, "shader folder");
   CLI11_PARSE(app, argc, argv);

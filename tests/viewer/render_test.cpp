@@ -1,4 +1,7 @@
 // `sphkit render` (renderOffscreen): N PNGs of the requested size that show fluid.
+#include <fstream>
+#include <iterator>
+
 #include <gtest/gtest.h>
 
 #include "viewer_app.hpp"
@@ -21,6 +24,7 @@ TEST(RenderOffscreen, WritesOnePngPerFrameShowingFluid) {
   o.endTime = 0.1;  // frames at t = 0, 0.05, 0.1
   o.quiet = true;
   o.video = false;
+  o.overlay = false;  // only particles, box and background: the legend has its own test
   ASSERT_EQ(renderOffscreen(o), 0);
   std::vector<Image> frames;
   for (int k = 0; k < 3; ++k) {
@@ -71,6 +75,76 @@ TEST(RenderOffscreen, NoDisplayExitsWithCode2) {
   EXPECT_EQ(rc, 2);
   EXPECT_NE(err.find("xvfb-run"), std::string::npos) << err;
   std::filesystem::remove_all(o.outDir);
+}
+
+}  // namespace
+}  // namespace sph::viewer
+
+namespace sph::viewer {
+namespace {
+
+// ffmpeg is optional and not installed by install-deps.sh: a stand-in on the PATH records how
+// it is called, so the MP4 step is checked without it.
+TEST(RenderOffscreen, CallsFfmpegForAnMp4WhenItIsOnThePath) {
+  SPH_REQUIRE_DISPLAY();
+  const auto tmp = std::filesystem::temp_directory_path() / ("sphkit_ffmpeg_test_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(tmp);
+  std::filesystem::create_directories(tmp / "bin");
+  {
+    std::ofstream f(tmp / "bin" / "ffmpeg");
+    f << "#!/bin/sh\necho \"$@\" > \"" << (tmp / "args.txt").string() << "\"\n"
+      << "for last; do :; done\n: > \"$last\"\n";
+  }
+  std::filesystem::permissions(tmp / "bin" / "ffmpeg", std::filesystem::perms::owner_all);
+  const std::string oldPath = std::getenv("PATH") ? std::getenv("PATH") : "";
+  ::setenv("PATH", ((tmp / "bin").string() + ":" + oldPath).c_str(), 1);
+  RenderOptions o;
+  o.builtin = "dam-break-3d";
+  o.builtinParticles = 1000;
+  o.outDir = tmp / "frames";
+  o.width = 64;
+  o.height = 48;
+  o.fps = 10;
+  o.endTime = 0;  // one frame is enough to check the call
+  o.quiet = true;
+  const int rc = renderOffscreen(o);
+  ::setenv("PATH", oldPath.c_str(), 1);
+  ASSERT_EQ(rc, 0);
+  EXPECT_TRUE(std::filesystem::exists(tmp / "frames" / "video.mp4"));
+  std::ifstream in(tmp / "args.txt");
+  std::string args((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(args.find("-framerate 10"), std::string::npos) << args;
+  EXPECT_NE(args.find((tmp / "frames" / "frame_%05d.png").string()), std::string::npos) << args;
+  EXPECT_NE(args.find("libx264"), std::string::npos) << args;
+  std::filesystem::remove_all(tmp);
+}
+
+TEST(RenderOffscreen, LegendIsDrawnInTheImage) {
+  SPH_REQUIRE_DISPLAY();
+  const auto dir = std::filesystem::temp_directory_path() / ("sphkit_legend_test_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  RenderOptions o;
+  o.builtin = "dam-break-3d";
+  o.builtinParticles = 1000;
+  o.outDir = dir;
+  o.width = 400;
+  o.height = 300;
+  o.endTime = 0;
+  o.quiet = true;
+  o.video = false;
+  ASSERT_EQ(renderOffscreen(o), 0);
+  const Image img = readPng(dir / "frame_00000.png");
+  // The legend's colour bar runs across the bottom-left corner, from viridis' purple to yellow.
+  int yellowish = 0, purplish = 0;
+  for (int y = img.height - 60; y < img.height; ++y)
+    for (int x = 0; x < 280; ++x) {
+      const std::uint8_t* p = img.at(x, y);
+      if (p[0] > 200 && p[1] > 180 && p[2] < 80) ++yellowish;
+      if (p[0] > 50 && p[0] < 90 && p[1] < 20 && p[2] > 65 && p[2] < 100) ++purplish;
+    }
+  EXPECT_GT(yellowish, 20);
+  EXPECT_GT(purplish, 20);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -273,3 +273,43 @@ TEST(ViewerWindow, OpenGLTooOldNamesTheVersionFound) {
 
 }  // namespace
 }  // namespace sph::viewer
+
+namespace sph::viewer {
+namespace {
+
+TEST(ViewerWindow, PanelIsDrawnAndParametersChangeLive) {
+  SPH_REQUIRE_DISPLAY();
+  AppConfig c = testConfig();
+  c.width = 640;
+  c.height = 480;
+  c.imgui = true;
+  ViewerApp app(makeCubeScene(), c);
+  app.render();
+  app.render();  // ImGui lays its windows out on the first frame
+  const Image img = app.readPixels();
+  // The panel (top-left, from (10, 10)) covers the background there.
+  int covered = 0;
+  for (int y = 20; y < 120; ++y)
+    for (int x = 20; x < 300; ++x) {
+      const std::uint8_t* p = img.at(x, y);
+      covered += std::abs(p[0] - test::kBgR) + std::abs(p[1] - test::kBgG) + std::abs(p[2] - test::kBgB) > 20;
+    }
+  EXPECT_GT(covered, 100 * 280 / 2);
+  // What the panel's fields write goes to the solver between steps.
+  LiveParams p = app.simulation().params();
+  EXPECT_GT(p.stiffness, 0) << "the automatic stiffness is shown resolved";
+  p.viscosity = 1e-3f;
+  p.gravity = glm::vec3(0, 0, -1);
+  app.simulation().setParams(p);
+  app.simulation().step(1);
+  EXPECT_FLOAT_EQ(app.simulation().params().viscosity, 1e-3f);
+  EXPECT_FLOAT_EQ(app.simulation().params().gravity.z, -1);
+  // Reset goes back to the initial particles.
+  app.simulation().addBlock(glm::vec3(0.5f, 0.5f, 0.9f));
+  app.resetSimulation();
+  EXPECT_EQ(app.simulation().particleCount(), 1000u);
+  EXPECT_EQ(app.simulation().stepCount(), 0u);
+}
+
+}  // namespace
+}  // namespace sph::viewer

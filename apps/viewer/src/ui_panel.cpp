@@ -51,6 +51,17 @@ void drawLegend(const ViewState& s, float displayHeight) {
 }  // namespace
 
 void ViewerApp::drawUi() {
+  // ImGui sizes auto-resizing windows (legend, status) on their first frame and shows them from
+  // the second: lay the first frame out once unseen, so even frame 0 of `sphkit render` has them.
+  if (!uiWarm_) {
+    buildUi();
+    uiWarm_ = true;
+  }
+  buildUi();
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+}
+
+void ViewerApp::buildUi() {
   ImGui_ImplOpenGL3_NewFrame();
   ImGui_ImplGlfw_NewFrame();
   ImGuiIO& io = ImGui::GetIO();
@@ -151,7 +162,6 @@ void ViewerApp::drawUi() {
   }
 
   ImGui::Render();
-  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 }
 
 }  // namespace sph::viewer

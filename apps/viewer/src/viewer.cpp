@@ -139,6 +139,7 @@ int renderOffscreen(const RenderOptions& o) {
     c.height = o.height;
     c.visible = false;
     c.panel = false;
+    c.imgui = o.overlay;
     c.colorBy = o.colorBy;
     c.shaderDir = o.shaderDir;
     c.style = parseStyle(o.draw);
@@ -165,7 +166,7 @@ int renderOffscreen(const RenderOptions& o) {
         const auto mp4 = o.outDir / "video.mp4";
         const std::string cmd = "ffmpeg -y -loglevel error -framerate " + std::to_string(o.fps) + " -i " +
                                 shellQuote((o.outDir / "frame_%05d.png").string()) +
-                                " -c:v libx264 -pix_fmt yuv420p -vf pad=ceil(iw/2)*2:ceil(ih/2)*2 " +
+                                " -c:v libx264 -pix_fmt yuv420p -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' " +
                                 shellQuote(mp4.string());
         if (std::system(cmd.c_str()) != 0) {
           std::cerr << "sphkit render: ffmpeg failed; the PNG frames are in " << o.outDir.string() << "\n";

@@ -112,13 +112,14 @@ class ViewerApp {
  private:
   void buildInstances();
   void drawUi();
+  void buildUi();
   void createOffscreenTarget();
 
   AppConfig config_;
   std::unique_ptr<SimulationView> sim_;
   std::unique_ptr<GlWindow> window_;
   std::unique_ptr<ParticleRenderer> renderer_;
-  bool imguiReady_ = false;
+  bool imguiReady_ = false, uiWarm_ = false;
   Camera camera_;
   ViewState state_;
   FrameStats stats_;

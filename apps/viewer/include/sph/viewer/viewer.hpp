@@ -41,6 +41,7 @@ struct RenderOptions {
   double endTime = 1;                 ///< s, simulated time of the last frame
   ColorField colorBy = ColorField::Speed;
   bool video = true;                  ///< also write DIR/video.mp4 when ffmpeg is on the PATH
+  bool overlay = true;                ///< draw the colour legend and the time into the images
   bool quiet = false;                 ///< no progress line
   std::filesystem::path shaderDir;
   std::string builtin;                ///< as in ViewerOptions
