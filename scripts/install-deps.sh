@@ -10,7 +10,7 @@ set -euo pipefail
 
 # Debian package groups. Each later feature appends to its own group.
 CORE_PKGS=(build-essential cmake ninja-build pkg-config libglm-dev libgtest-dev nlohmann-json3-dev libcli11-dev)
-VIEWER_PKGS=(libglfw3-dev libimgui-dev libstb-dev libgl-dev libpng-dev xvfb xauth libgl1-mesa-dri)
+VIEWER_PKGS=(libglfw3-dev libimgui-dev libstb-dev libgl-dev libegl-dev libpng-dev xvfb xauth libgl1-mesa-dri)
 BENCH_PKGS=()
 EXTRA_PKGS=()
 
@@ -60,7 +60,7 @@ fi
 # Python tools used by the build or tests go into a project virtual environment, .venv/ at the
 # repository root (git-ignored), so the system Python is never touched. CMake and the tests use
 # .venv/bin/python. Each feature appends its packages (pinned) here.
-PIP_PKGS=(glad2==2.0.8 meshio==5.3.5)
+PIP_PKGS=(glad2==2.0.8 meshio==5.3.5 numpy==2.4.6 matplotlib==3.11.2)
 if ((${#PIP_PKGS[@]})); then
   root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
   venv="$root/.venv"

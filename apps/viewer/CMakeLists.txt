@@ -1,6 +1,6 @@
 # The OpenGL viewer: the only part of sphkit that links GLFW, GLAD, OpenGL and Dear ImGui.
 #
-# Needs (Debian): libglfw3-dev, libimgui-dev (with libstb-dev), libgl-dev, libpng-dev, and glad2 in the project
+# Needs (Debian): libglfw3-dev, libimgui-dev (with libstb-dev), libgl-dev, libegl-dev, libpng-dev, and glad2 in the project
 # venv (.venv/bin/python -m glad); scripts/install-deps.sh installs them. When any is missing
 # the viewer is skipped with a message and the rest of sphkit builds as usual.
 
@@ -12,9 +12,9 @@ if(NOT glfw3_FOUND)
   list(APPEND _missing "GLFW >= 3.3 (libglfw3-dev)")
 endif()
 set(OpenGL_GL_PREFERENCE GLVND)
-find_package(OpenGL QUIET)
-if(NOT OpenGL_FOUND)
-  list(APPEND _missing "OpenGL (libgl-dev)")
+find_package(OpenGL QUIET COMPONENTS OpenGL EGL)
+if(NOT OpenGL_FOUND OR NOT TARGET OpenGL::EGL)
+  list(APPEND _missing "OpenGL and EGL (libgl-dev, libegl-dev)")
 endif()
 find_package(PNG QUIET)
 if(NOT PNG_FOUND)
@@ -73,6 +73,7 @@ target_link_libraries(sph_imgui PUBLIC "${SPH_IMGUI_LIBRARY}" "${SPH_STB_LIBRARY
 add_library(sph_viewer
   src/camera.cpp
   src/color_map.cpp
+  src/egl_context.cpp
   src/gl_context.cpp
   src/image.cpp
   src/meshes.cpp
@@ -85,7 +86,8 @@ add_library(sph_viewer
 )
 add_library(sph::viewer ALIAS sph_viewer)
 target_include_directories(sph_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sph_viewer PUBLIC sph::core PRIVATE sph::io sph_glad sph_imgui glfw OpenGL::GL PNG::PNG sph_warnings)
+target_link_libraries(sph_viewer PUBLIC sph::core PRIVATE sph::io sph_glad sph_imgui glfw OpenGL::GL OpenGL::EGL PNG::PNG
+                                   sph_warnings)
 target_compile_definitions(sph_viewer PRIVATE SPH_VIEWER_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/shaders")
 # The tests drive the window class directly (internal headers under src/).
 target_include_directories(sph_viewer INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)

@@ -11,7 +11,7 @@ namespace sph::viewer {
 namespace {
 
 TEST(RenderOffscreen, WritesOnePngPerFrameShowingFluid) {
-  SPH_REQUIRE_DISPLAY();
+  SPH_REQUIRE_OFFSCREEN();
   const auto dir = std::filesystem::temp_directory_path() / ("sphkit_render_test_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   RenderOptions o;
@@ -61,19 +61,32 @@ TEST(RenderOffscreen, BadOptionsAreErrors) {
   EXPECT_EQ(renderOffscreen(o), 1);
 }
 
-TEST(RenderOffscreen, NoDisplayExitsWithCode2) {
+TEST(RenderOffscreen, WithoutADisplayRendersThroughEglOrExitsWithCode2) {
   const char* d = std::getenv("DISPLAY");
   const std::string saved = d ? d : "";
   ::unsetenv("DISPLAY");
   RenderOptions o;
-  o.outDir = std::filesystem::temp_directory_path() / "sphkit_render_nodisplay";
+  o.builtin = "dam-break-3d";
+  o.builtinParticles = 1000;
+  o.outDir = std::filesystem::temp_directory_path() / ("sphkit_render_egl_" + std::to_string(::getpid()));
+  o.width = 160;
+  o.height = 120;
   o.endTime = 0;
+  o.video = false;
+  o.overlay = false;
   testing::internal::CaptureStderr();
   const int rc = renderOffscreen(o);
   const std::string err = testing::internal::GetCapturedStderr();
   if (!saved.empty()) ::setenv("DISPLAY", saved.c_str(), 1);
-  EXPECT_EQ(rc, 2);
-  EXPECT_NE(err.find("xvfb-run"), std::string::npos) << err;
+  if (rc == 2) {  // no EGL either: the message says what to do
+    EXPECT_NE(err.find("xvfb-run"), std::string::npos) << err;
+  } else {
+    ASSERT_EQ(rc, 0) << err;
+    EXPECT_NE(err.find("EGL"), std::string::npos) << err;
+    const Image img = readPng(o.outDir / "frame_00000.png");
+    EXPECT_EQ(img.width, 160);
+    EXPECT_GT(test::countParticlePixels(img, 0, 0, 160, 120, true).fraction(), 0.02);
+  }
   std::filesystem::remove_all(o.outDir);
 }
 
@@ -86,7 +99,7 @@ namespace {
 // ffmpeg is optional and not installed by install-deps.sh: a stand-in on the PATH records how
 // it is called, so the MP4 step is checked without it.
 TEST(RenderOffscreen, CallsFfmpegForAnMp4WhenItIsOnThePath) {
-  SPH_REQUIRE_DISPLAY();
+  SPH_REQUIRE_OFFSCREEN();
   const auto tmp = std::filesystem::temp_directory_path() / ("sphkit_ffmpeg_test_" + std::to_string(::getpid()));
   std::filesystem::remove_all(tmp);
   std::filesystem::create_directories(tmp / "bin");
@@ -120,7 +133,7 @@ TEST(RenderOffscreen, CallsFfmpegForAnMp4WhenItIsOnThePath) {
 }
 
 TEST(RenderOffscreen, LegendIsDrawnInTheImage) {
-  SPH_REQUIRE_DISPLAY();
+  SPH_REQUIRE_OFFSCREEN();
   const auto dir = std::filesystem::temp_directory_path() / ("sphkit_legend_test_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   RenderOptions o;

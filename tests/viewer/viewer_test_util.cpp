@@ -22,6 +22,16 @@ std::unique_ptr<SimulationView> makeCubeScene(float lo, float hi, float dx) {
       "test cube");
 }
 
+bool offscreenAvailable() {
+  if (hasDisplay()) return true;
+  try {
+    EglContext probe;
+    return true;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
 bool isParticlePixel(const std::uint8_t* p) {
   // The box outline is grey.
   const int r = p[0], g = p[1], b = p[2];

@@ -19,6 +19,15 @@ namespace sph::viewer::test {
     if (!d || !*d) GTEST_SKIP() << "no DISPLAY: run under xvfb-run (make test does)";       \
   } while (0)
 
+/// Skips unless offscreen rendering can work: an X display, or a windowless EGL context.
+#define SPH_REQUIRE_OFFSCREEN()                                                                    \
+  do {                                                                                             \
+    if (!sph::viewer::test::offscreenAvailable())                                                  \
+      GTEST_SKIP() << "no DISPLAY and no EGL: run under xvfb-run (make test does)";                \
+  } while (0)
+
+bool offscreenAvailable();
+
 /// A resting cube of fluid: the box [0, 1]^3, the fluid [lo, hi]^3 at spacing dx.
 std::unique_ptr<SimulationView> makeCubeScene(float lo = 0.4f, float hi = 0.6f, float dx = 0.02f);
 

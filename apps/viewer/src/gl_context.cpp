@@ -15,11 +15,6 @@ void glfwErrorCallback(int code, const char* description) {
   gLastError = "GLFW error " + std::to_string(code) + ": " + (description ? description : "");
 }
 
-bool hasDisplayVariable() {
-  const char* x = std::getenv("DISPLAY");
-  const char* w = std::getenv("WAYLAND_DISPLAY");
-  return (x && *x) || (w && *w);
-}
 
 /// The version of the context the display gives without version hints ("" if none).
 std::string probeDefaultContextVersion() {
@@ -48,6 +43,12 @@ constexpr const char* kNoDisplayHint =
     "  or run the viewer under a virtual X server:  xvfb-run -a sphkit view SCENE";
 }  // namespace
 
+bool hasDisplay() {
+  const char* x = std::getenv("DISPLAY");
+  const char* w = std::getenv("WAYLAND_DISPLAY");
+  return (x && *x) || (w && *w);
+}
+
 std::string GlWindow::lastGlfwError() {
   std::lock_guard lock(gErrorMutex);
   return gLastError;
@@ -55,7 +56,7 @@ std::string GlWindow::lastGlfwError() {
 
 GlWindow::GlWindow(const WindowConfig& config) {
   glfwSetErrorCallback(glfwErrorCallback);
-  if (!hasDisplayVariable()) throw NoDisplayError(kNoDisplayHint);
+  if (!hasDisplay()) throw NoDisplayError(kNoDisplayHint);
   if (!glfwInit()) throw NoDisplayError(std::string(kNoDisplayHint) + "\n  (" + lastGlfwError() + ")");
 
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);

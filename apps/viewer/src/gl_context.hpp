@@ -20,6 +20,9 @@ class GlError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// DISPLAY or WAYLAND_DISPLAY is set.
+bool hasDisplay();
+
 struct WindowConfig {
   int width = 1280, height = 800;
   std::string title = "sphkit";

@@ -23,8 +23,8 @@ const char* unitOf(ColorField f) {
 
 ImU32 toImU32(const glm::vec3& c) { return ImGui::ColorConvertFloat4ToU32(ImVec4(c.x, c.y, c.z, 1.0f)); }
 
-void drawLegend(const ViewState& s, float displayHeight) {
-  const float barW = 240, barH = 14;
+void drawLegend(const ViewState& s, float displayWidth, float displayHeight) {
+  const float barW = std::clamp(0.3f * displayWidth, 100.0f, 240.0f), barH = 14;
   ImGui::SetNextWindowPos(ImVec2(10, displayHeight - 10), ImGuiCond_Always, ImVec2(0, 1));
   ImGui::SetNextWindowBgAlpha(0.55f);
   ImGui::Begin("legend", nullptr,
@@ -63,14 +63,15 @@ void ViewerApp::drawUi() {
 
 void ViewerApp::buildUi() {
   ImGui_ImplOpenGL3_NewFrame();
-  ImGui_ImplGlfw_NewFrame();
+  if (window_) ImGui_ImplGlfw_NewFrame();
   ImGuiIO& io = ImGui::GetIO();
   if (fbo_) {  // offscreen: the image is the display
     io.DisplaySize = ImVec2(static_cast<float>(fbWidth_), static_cast<float>(fbHeight_));
     io.DisplayFramebufferScale = ImVec2(1, 1);
+    if (!window_) io.DeltaTime = 1.0f / 30.0f;
   }
   ImGui::NewFrame();
-  drawLegend(state_, io.DisplaySize.y);
+  drawLegend(state_, io.DisplaySize.x, io.DisplaySize.y);
 
   if (!fbo_) {
     // Time and particle count, always visible.

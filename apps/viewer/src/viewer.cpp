@@ -87,7 +87,7 @@ int runViewer(const ViewerOptions& o) {
     c.shaderDir = o.shaderDir;
     ViewerApp app(std::move(sim), c);
     std::cerr << "sphkit view: " << app.simulation().name() << ", " << app.simulation().particleCount()
-              << " particles; OpenGL " << app.window().glVersion() << " on " << app.window().glRenderer() << "\n";
+              << " particles; OpenGL " << app.glVersion() << " on " << app.glRenderer() << "\n";
     int frames = 0;
     double simTotal = 0, drawTotal = 0, frameTotal = 0;
     while (!app.shouldClose() && (o.maxFrames <= 0 || frames < o.maxFrames)) {
@@ -149,7 +149,7 @@ int renderOffscreen(const RenderOptions& o) {
     if (!o.quiet)
       std::cerr << "sphkit render: " << s.name() << ", " << s.particleCount() << " particles, " << frames
                 << " frames of " << o.width << " x " << o.height << " to " << o.outDir.string() << " (OpenGL "
-                << app.window().glVersion() << ", " << app.window().glRenderer() << ")\n";
+                << app.glVersion() << ", " << app.glRenderer() << ")\n";
     for (long k = 0; k < frames; ++k) {
       const double t = static_cast<double>(k) / o.fps;
       while (s.time() < t - 1e-12) s.step(1000, t);
@@ -178,9 +178,9 @@ int renderOffscreen(const RenderOptions& o) {
       }
     }
     return 0;
-  } catch (const NoDisplayError&) {
-    std::cerr << "sphkit render: no X display for the hidden OpenGL window (DISPLAY is not set or unreachable).\n"
-                 "  Run it under a virtual X server:  xvfb-run -a sphkit render SCENE --out DIR\n";
+  } catch (const NoDisplayError& e) {
+    std::cerr << "sphkit render: " << e.what()
+              << "\n  Run it under a virtual X server:  xvfb-run -a sphkit render SCENE --out DIR\n";
     return 2;
   } catch (const SceneError& e) {
     std::cerr << "sphkit render: " << e.what() << "\n";

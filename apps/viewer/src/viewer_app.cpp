@@ -65,14 +65,24 @@ ViewerApp::ViewerApp(std::unique_ptr<SimulationView> sim, const AppConfig& confi
   wc.height = config.height;
   wc.visible = config.visible;
   wc.title = "sphkit - " + sim_->name();
-  window_ = std::make_unique<GlWindow>(wc);
-  GLFWwindow* w = window_->handle();
-  glfwSetWindowUserPointer(w, this);
-  glfwSetKeyCallback(w, keyCallback);
-  glfwSetCursorPosCallback(w, cursorCallback);
-  glfwSetMouseButtonCallback(w, mouseButtonCallback);
-  glfwSetScrollCallback(w, scrollCallback);
-  glfwSetFramebufferSizeCallback(w, framebufferSizeCallback);
+  GLFWwindow* w = nullptr;
+  if (!config.visible && (config.forceEgl || !hasDisplay())) {
+    // Offscreen with no X server: a windowless EGL context.
+    try {
+      egl_ = std::make_unique<EglContext>();
+    } catch (const GlError& e) {
+      throw NoDisplayError(std::string("no X display, and no windowless OpenGL through EGL either: ") + e.what());
+    }
+  } else {
+    window_ = std::make_unique<GlWindow>(wc);
+    w = window_->handle();
+    glfwSetWindowUserPointer(w, this);
+    glfwSetKeyCallback(w, keyCallback);
+    glfwSetCursorPosCallback(w, cursorCallback);
+    glfwSetMouseButtonCallback(w, mouseButtonCallback);
+    glfwSetScrollCallback(w, scrollCallback);
+    glfwSetFramebufferSizeCallback(w, framebufferSizeCallback);
+  }
 
   if (config.visible) {
     glfwGetFramebufferSize(w, &fbWidth_, &fbHeight_);
@@ -100,7 +110,7 @@ ViewerApp::ViewerApp(std::unique_ptr<SimulationView> sim, const AppConfig& confi
     ImGui::CreateContext();
     ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini in the user's folder
     ImGui::StyleColorsDark();
-    ImGui_ImplGlfw_InitForOpenGL(w, true);  // chains to the callbacks installed above
+    if (w) ImGui_ImplGlfw_InitForOpenGL(w, true);  // chains to the callbacks installed above
     ImGui_ImplOpenGL3_Init("#version 330 core");
     imguiReady_ = true;
   }
@@ -118,7 +128,7 @@ ViewerApp::ViewerApp(std::unique_ptr<SimulationView> sim, const AppConfig& confi
 ViewerApp::~ViewerApp() {
   if (imguiReady_) {
     ImGui_ImplOpenGL3_Shutdown();
-    ImGui_ImplGlfw_Shutdown();
+    if (window_) ImGui_ImplGlfw_Shutdown();
     ImGui::DestroyContext();
   }
   renderer_.reset();
@@ -126,6 +136,7 @@ ViewerApp::~ViewerApp() {
   if (colorRb_) glDeleteRenderbuffers(1, &colorRb_);
   if (depthRb_) glDeleteRenderbuffers(1, &depthRb_);
   window_.reset();  // destroys the window, terminates GLFW
+  egl_.reset();
 }
 
 void ViewerApp::createOffscreenTarget() {
@@ -149,14 +160,17 @@ void ViewerApp::resetCamera() {
   camera_.frameBox(sim_->boxMin(), sim_->boxMax(), aspect);
 }
 
-bool ViewerApp::shouldClose() const { return glfwWindowShouldClose(window_->handle()); }
+bool ViewerApp::shouldClose() const { return window_ && glfwWindowShouldClose(window_->handle()); }
+
+const std::string& ViewerApp::glVersion() const { return window_ ? window_->glVersion() : egl_->glVersion(); }
+const std::string& ViewerApp::glRenderer() const { return window_ ? window_->glRenderer() : egl_->glRenderer(); }
 
 void ViewerApp::frame() {
   const auto start = Clock::now();
   const double dt = firstFrame_ ? 0.0 : std::chrono::duration<double>(start - lastFrame_).count();
   firstFrame_ = false;
   lastFrame_ = start;
-  glfwPollEvents();
+  if (window_) glfwPollEvents();
   update(std::min(dt, 0.1));
   try {
     advance();
@@ -251,7 +265,7 @@ Image ViewerApp::readPixels() const {
 }
 
 void ViewerApp::swap() {
-  if (config_.visible) glfwSwapBuffers(window_->handle());
+  if (config_.visible && window_) glfwSwapBuffers(window_->handle());
 }
 
 void ViewerApp::onKey(int key, int action, int mods) {
@@ -260,7 +274,9 @@ void ViewerApp::onKey(int key, int action, int mods) {
   if (key >= 0 && key < static_cast<int>(keys_.size())) keys_[key] = action != GLFW_RELEASE;
   if (action != GLFW_PRESS) return;
   switch (key) {
-    case GLFW_KEY_ESCAPE: glfwSetWindowShouldClose(window_->handle(), GLFW_TRUE); break;
+    case GLFW_KEY_ESCAPE:
+      if (window_) glfwSetWindowShouldClose(window_->handle(), GLFW_TRUE);
+      break;
     case GLFW_KEY_SPACE: state_.paused = !state_.paused; break;
     case GLFW_KEY_N: state_.paused = true, singleStep(); break;
     case GLFW_KEY_R: resetSimulation(); break;
@@ -323,7 +339,7 @@ void ViewerApp::onFramebufferSize(int width, int height) {
 
 std::optional<glm::vec3> ViewerApp::pick(double x, double y) const {
   int ww = 0, wh = 0;
-  glfwGetWindowSize(window_->handle(), &ww, &wh);
+  if (window_) glfwGetWindowSize(window_->handle(), &ww, &wh);
   if (!config_.visible || ww <= 0 || wh <= 0) ww = fbWidth_, wh = fbHeight_;
   if (ww <= 0 || wh <= 0) return std::nullopt;
   const float ndcX = static_cast<float>(2 * x / ww - 1), ndcY = static_cast<float>(1 - 2 * y / wh);

@@ -14,6 +14,7 @@
 
 #include "camera.hpp"
 #include "color_map.hpp"
+#include "egl_context.hpp"
 #include "gl_context.hpp"
 #include "image.hpp"
 #include "particle_renderer.hpp"
@@ -39,6 +40,7 @@ struct AppConfig {
   std::filesystem::path shaderDir;  ///< empty: defaultShaderDir()
   int sphereSectors = 0, sphereStacks = 0;  ///< 0: chosen from the particle count
   StyleChoice style = StyleChoice::Auto;
+  bool forceEgl = false;  ///< offscreen: EGL even when an X display is there (tests)
 };
 
 /// SPHKIT_SHADER_DIR when set, else the shaders folder of the source tree.
@@ -104,7 +106,10 @@ class ViewerApp {
   ViewState& state() { return state_; }
   const FrameStats& stats() const { return stats_; }
   ParticleRenderer& renderer() { return *renderer_; }
-  GlWindow& window() { return *window_; }
+  GlWindow& window() { return *window_; }  ///< only with a GLFW window (not offscreen through EGL)
+  bool hasWindow() const { return window_ != nullptr; }
+  const std::string& glVersion() const;
+  const std::string& glRenderer() const;
   int framebufferWidth() const { return fbWidth_; }
   int framebufferHeight() const { return fbHeight_; }
   void resetCamera();
@@ -118,6 +123,7 @@ class ViewerApp {
   AppConfig config_;
   std::unique_ptr<SimulationView> sim_;
   std::unique_ptr<GlWindow> window_;
+  std::unique_ptr<EglContext> egl_;
   std::unique_ptr<ParticleRenderer> renderer_;
   bool imguiReady_ = false, uiWarm_ = false;
   Camera camera_;
