@@ -97,6 +97,12 @@ def test_version_help_usage(tmp):
         check("--set" in out, f"{sub} --help lists --set:\n{out}")
     out, _ = run_ok("--help")
     check("run" in out and "info" in out, "--help lists the subcommands")
+    # progress on stderr: plain lines (no carriage returns) when stderr is not a terminal
+    out, err = run_ok("run", "--end-time", 0.005, "--format", "none")
+    lines = [l for l in err.splitlines() if l.startswith("  t = ")]
+    check(len(lines) >= 5 and "\r" not in err and all("%" in l and "steps/s" in l and "ETA" in l and "particles" in l
+                                                     for l in lines), f"progress lines:\n{err}")
+    check("particles             3200" in out and "max compression" in out and "particle-steps/s" in out, out)
     out, _ = run_ok("info", SCENES / "dam_break_2d.json")
     for text in ["fluid 0               3200 particles (box, spacing 0.00142875 m",  # 40 x 80
                  "support radius h      0.0028575 m (2 x spacing)", "validation            ok"]:
