@@ -5,7 +5,7 @@ BUILD_DIR := build/$(PRESET)
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 SPHKIT := $(BUILD_DIR)/apps/cli/sphkit
 
-.PHONY: all deps configure build run test test-unit bench clean format
+.PHONY: all deps configure build run test test-unit bench clean format validate
 
 all: build
 
@@ -23,6 +23,12 @@ run: build
 
 test: build
 	@scripts/run-tests.sh $(BUILD_DIR)
+
+# The validation cases against experiments and analytic solutions: writes docs/validation/report.md
+# (RESOLUTION=low for a quick look).
+RESOLUTION ?= high
+validate: build
+	$(SPHKIT) validate --resolution $(RESOLUTION)
 
 test-unit: build
 	cd $(BUILD_DIR) && ctest -L unit --output-on-failure -j $(JOBS)

@@ -23,7 +23,7 @@ sph_add_gtest(physics_tests physics
   physics/dam_break_test.cpp
 )
 
-foreach(dir cli viewer)
+foreach(dir cli viewer validation)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

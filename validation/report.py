@@ -88,6 +88,7 @@ def metric(case, label_index, key):
 def plot_dam_break(case, indir, outdir):
     mm = load_csv(os.path.join(DATA, "martin_moyce_1952_n2eq2_surge_front_table2.csv"))
     ko = load_csv(os.path.join(DATA, "koshizuka_oka_1996_front_dualsphysics.csv"))
+    mps = load_csv(os.path.join(DATA, "koshizuka_oka_1996_mps_pysph.csv"))
     h6 = load_csv(os.path.join(DATA, "martin_moyce_1952_n2eq2_residual_height_table6.csv"))
     fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
     for r in case["runs"]:
@@ -96,6 +97,11 @@ def plot_dam_break(case, indir, outdir):
         ax[1].plot(d["tau"], d["H"], label=f"sphkit {r['label']}")
     ax[0].plot(mm["T"], mm["Z"], "ko", mfc="none", label="Martin & Moyce 1952, Table 2")
     ax[0].plot(ko["T"], ko["Z"], "k^", mfc="none", ms=5, label="M&M as re-plotted by Koshizuka & Oka 1996")
+    ax[0].plot(mps["T"], mps["Z"], "k:", label="MPS computation, Koshizuka & Oka 1996")
+    if case["runs"]:
+        d = load_csv(os.path.join(indir, "dam_break", case["runs"][-1]["csv"][0]))
+        ax[0].plot(d["T"] + 0.175, d["Z"], "--", color="0.4", lw=1,
+                   label=f"sphkit {case['runs'][-1]['label']}, T + 0.175 (gate release)")
     ax[0].set(xlabel=r"$T = t\sqrt{2g/a}$", ylabel=r"$Z = z/a$", title="surge front", xlim=(0, 4), ylim=(1, 5))
     ax[1].plot(h6["tau"], h6["H"], "ko", mfc="none", label="Martin & Moyce 1952, Table 6")
     ax[1].set(xlabel=r"$\tau = t\sqrt{g/a}$", ylabel=r"$H = h/2a$", title="residual column height at the back wall",
@@ -111,7 +117,7 @@ def plot_dam_break(case, indir, outdir):
 
 def plot_hydrostatic(case, indir, outdir):
     name = case["name"]
-    fig, ax = plt.subplots(1, 3, figsize=(13, 4.2))
+    fig, ax = plt.subplots(1, 4, figsize=(17, 4.2))
     last = case["runs"][-1]
     tag = next(c for c in last["csv"] if c.startswith("particles"))
     parts = load_csv(os.path.join(indir, name, tag))
@@ -123,12 +129,21 @@ def plot_hydrostatic(case, indir, outdir):
                    label=r["label"])
         ts = load_csv(os.path.join(indir, name, next(c for c in r["csv"] if c.startswith("timeseries"))))
         ax[2].semilogy(ts["t"], np.maximum(ts["ke_over_MgH"], 1e-12), label=r["label"])
+        if "p_mid_over_exact" in ts:
+            ax[3].plot(ts["t"], ts["p_mid_over_exact"], label=r["label"])
+        pl = next((c for c in r["csv"] if c.startswith("probe_line")), None)
+        if pl:
+            line = load_csv(os.path.join(indir, name, pl))
+            ax[1].plot(100 * (line["p_over_rho0gH"] - line["p_exact_over_rho0gH"]), line["y_over_H"], ":",
+                       label=f"probe on the centre line {r['label']}")
     y = np.linspace(0, 1, 50)
     ax[0].plot(1 - y, y, "k--", label=r"$\rho_0 g (H - y)$")
     ax[0].set(xlabel=r"$p / \rho_0 g H$", ylabel=r"$y / H$", title="pressure at the end")
     ax[1].axvline(0, color="k", lw=0.8)
-    ax[1].set(xlabel=r"$(p - \rho_0 g (H-y)) / \rho_0 g H$  [%]", ylabel=r"$y / H$", title="deviation of the layer means")
+    ax[1].set(xlabel=r"$(p - \rho_0 g (H-y)) / \rho_0 g H$  [%]", ylabel=r"$y / H$", title="deviation from the exact profile", xlim=(-10, 10))
     ax[2].set(xlabel="t (s)", ylabel=r"kinetic energy / $M g H$", title="kinetic energy")
+    ax[3].axhline(1, color="k", lw=0.8)
+    ax[3].set(xlabel="t (s)", ylabel=r"$p / \rho_0 g (H - y)$", title="pressure sensor at half depth")
     for a in ax:
         a.grid(alpha=0.3)
         a.legend(fontsize=8)

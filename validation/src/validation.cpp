@@ -102,7 +102,7 @@ void addMetric(RunResult& r, std::string key, double v, std::string unit, std::s
 }
 
 struct Deviation {
-  double rms = kNaN, maxAbs = kNaN, maxRel = kNaN;
+  double rms = kNaN, maxAbs = kNaN, maxRel = kNaN, rmsRel = kNaN;
   int points = 0;
 };
 
@@ -111,18 +111,18 @@ struct Deviation {
 Deviation deviation(const std::vector<double>& xs, const std::vector<double>& ys, const std::vector<double>& xr,
                     const std::vector<double>& yr, double xlo, double xhi, double shift = 0) {
   Deviation d;
-  double s2 = 0, mx = 0, mr = 0;
+  double s2 = 0, mx = 0, mr = 0, sr2 = 0;
   int n = 0;
   for (std::size_t i = 0; i < xr.size(); ++i) {
     if (!(xr[i] > xlo && xr[i] <= xhi) || std::isnan(yr[i])) continue;
     const double dev = interpolate(xs, ys, xr[i] - shift) - yr[i];
     s2 += dev * dev;
     mx = std::max(mx, std::abs(dev));
-    if (yr[i] != 0) mr = std::max(mr, std::abs(dev / yr[i]));
+    if (yr[i] != 0) mr = std::max(mr, std::abs(dev / yr[i])), sr2 += (dev / yr[i]) * (dev / yr[i]);
     ++n;
   }
   if (n == 0) return d;
-  d.rms = std::sqrt(s2 / n), d.maxAbs = mx, d.maxRel = mr, d.points = n;
+  d.rms = std::sqrt(s2 / n), d.maxAbs = mx, d.maxRel = mr, d.rmsRel = std::sqrt(sr2 / n), d.points = n;
   return d;
 }
 
@@ -238,6 +238,15 @@ RunResult runMartinMoyce(const Options& o, int particlesAcross, double endT) {
   }
   addMetric(r, "front_shift_T", bestShift, "", "shift of the simulated T that minimises the RMS (positive: the simulation runs ahead of the data)");
   addMetric(r, "front_rms_dev_shifted", bestRms, "", "RMS of Z - Z_exp after that shift");
+  // With the gate-release correction of Lethe's validation script (+0.175 in T, fixed a priori,
+  // not fitted here), from the second data point on (the correction cannot apply to the start).
+  const Deviation dg = deviation(T, Z, front.column("T"), front.column("Z"), 0.8, std::min(3.4, Tend), 0.175);
+  addMetric(r, "front_gate_rms_rel", 100 * dg.rmsRel, "%", "RMS of (Z - Z_exp) / Z_exp for 0.8 <= T <= 3.4 with the simulated T delayed by 0.175 (Lethe's gate-release correction)");
+  addMetric(r, "front_gate_max_rel", 100 * dg.maxRel, "%", "max of the same");
+  // A numerical peer: the MPS computation of Koshizuka & Oka (1996) in the same geometry.
+  const Table mps = readTable(dir / "data" / "koshizuka_oka_1996_mps_pysph.csv");
+  const Deviation dk = deviation(T, Z, mps.column("T"), mps.column("Z"), 0.3, std::min(3.0, Tend));
+  addMetric(r, "front_mps_max_rel", 100 * dk.maxRel, "%", "max |Z - Z_MPS| / Z_MPS against the MPS computation of Koshizuka & Oka (1996), 0.3 < T <= 3 (a numerical peer, not an experiment)");
   const double tauEnd = tau.back();
   const Deviation dh = deviation(tau, H, height.column("tau"), height.column("H"), 0, tauEnd);
   addMetric(r, "height_rms_dev", dh.rms, "", "RMS of H - H_exp at the " + std::to_string(dh.points) + " data points with tau <= " + fmt(tauEnd, "%.2f"));
@@ -271,7 +280,11 @@ RunResult hydrostatic(const Options& o, int layers, double endTime) {
   for (Real m : sim->solver().particles().mass) mass += m;
   const double energyScale = mass * kG * Hf;
   double wallGap = std::numeric_limits<double>::infinity(), keMaxLate = 0;
-  CsvWriter ts({"t", "ke_over_MgH", "max_speed", "max_compression", "wall_min_gap_over_dx"});
+  CsvWriter ts({"t", "ke_over_MgH", "max_speed", "max_compression", "wall_min_gap_over_dx", "p_mid_over_exact"});
+  // a pressure sensor at half depth on the centre line
+  Vec<D> mid;
+  for (int k = 0; k < D - 1; ++k) mid[k] = static_cast<Real>(0.5 * (lo[k] + hi[k]));
+  mid[D - 1] = static_cast<Real>(Hf / 2);
   ts.comment("hydrostatic tank " + std::to_string(D) + "D, H = " + fmt(Hf) + " m, dx = " + fmt(dx) + " m");
   runSampled(*sim, 0.01, r, [&] {
     const auto& P = sim->solver().particles();
@@ -288,7 +301,8 @@ RunResult hydrostatic(const Options& o, int layers, double endTime) {
     }
     wallGap = std::min(wallGap, gap / dx);
     if (sim->time() >= 0.5 * endTime) keMaxLate = std::max(keMaxLate, ke / energyScale);
-    ts.row({sim->time(), ke / energyScale, vmax, comp, gap / dx});
+    const double pMid = probePressure<D>(P, mid, static_cast<Real>(2 * dx)) / (kRho0 * kG * Hf / 2);
+    ts.row({sim->time(), ke / energyScale, vmax, comp, gap / dx, pMid});
   });
   const fs::path cdir = caseDir(o, name);
   const std::string tag = "_n" + std::to_string(layers);
@@ -312,6 +326,16 @@ RunResult hydrostatic(const Options& o, int layers, double endTime) {
       densMax = std::max(densMax, dev), densSum += dev, ++densN;
     }
   }
+  // Least-squares line p = p0 + s y through the particles deeper than h: the profile's slope
+  // against -rho0 g and its bottom value against rho0 g H.
+  double sy = 0, sp = 0, syy = 0, syp = 0;
+  int nfit = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const double y = P.position[i][D - 1];
+    if (Hf - y <= h) continue;
+    sy += y, sp += P.pressure[i], syy += y * y, syp += y * P.pressure[i], ++nfit;
+  }
+  const double slope = (nfit * syp - sy * sp) / (nfit * syy - sy * sy), p0 = (sp - slope * sy) / nfit;
   CsvWriter prof({"y_over_H", "p_over_rho0gH", "p_exact_over_rho0gH", "particles"});
   prof.comment("hydrostatic tank " + std::to_string(D) + "D at t = " + fmt(sim->time()) + " s: mean pressure of each layer of height dx");
   double interiorMax = 0, l2 = 0;
@@ -324,6 +348,19 @@ RunResult hydrostatic(const Options& o, int layers, double endTime) {
     if (Hf - y > h) interiorMax = std::max(interiorMax, std::abs(p - pex) / pex);
   }
   prof.save(cdir, "profile" + tag + ".csv", r.csv);
+  // What a pressure sensor sees: the SPH-interpolated pressure (probePressure) on the vertical
+  // centre line of the tank, every dx/2.
+  CsvWriter line({"y_over_H", "p_over_rho0gH", "p_exact_over_rho0gH"});
+  double probeMax = 0;
+  for (double y = dx / 2; y < Hf; y += dx / 2) {
+    Vec<D> x;
+    for (int k = 0; k < D - 1; ++k) x[k] = static_cast<Real>(0.5 * (lo[k] + hi[k]));
+    x[D - 1] = static_cast<Real>(y);
+    const double p = probePressure<D>(P, x, static_cast<Real>(h)), pex = kRho0 * kG * (Hf - y);
+    line.row({y / Hf, p / pScale, pex / pScale});
+    if (Hf - y > h && y > h) probeMax = std::max(probeMax, std::abs(p - pex) / pex);
+  }
+  line.save(cdir, "probe_line" + tag + ".csv", r.csv);
   CsvWriter parts({"y_over_H", "p_over_rho0gH"});
   for (std::size_t i = 0; i < P.size(); ++i) parts.row({P.position[i][D - 1] / Hf, P.pressure[i] / pScale});
   parts.save(cdir, "particles" + tag + ".csv", r.csv);
@@ -349,6 +386,9 @@ RunResult hydrostatic(const Options& o, int layers, double endTime) {
   }();
 
   addMetric(r, "pressure_interior_max_rel", 100 * interiorMax, "%", "max over layers deeper than h of |p - rho0 g (H - y)| / (rho0 g (H - y)), at the end");
+  addMetric(r, "pressure_fit_slope_dev", 100 * (slope / (-kRho0 * kG) - 1), "%", "slope of the least-squares line p(y) through the particles deeper than h, relative to -rho0 g");
+  addMetric(r, "pressure_fit_bottom_dev", 100 * (p0 / pScale - 1), "%", "that line's value at the bottom, relative to rho0 g H");
+  addMetric(r, "pressure_probe_max_rel", 100 * probeMax, "%", "max over the centre line (farther than h from the bed and the surface) of |p_probe - rho0 g (H - y)| / (rho0 g (H - y)), p_probe the SPH-interpolated pressure (a sensor)");
   addMetric(r, "pressure_l2", 100 * std::sqrt(l2 / std::max(1, l2n)) / pScale, "%", "RMS over all layers of (p - rho0 g (H - y)) / (rho0 g H)");
   addMetric(r, "density_max_dev", 100 * densMax, "%", "max |rho - rho_EOS(rho0 g (H - y))| / rho0 of the particles deeper than h");
   addMetric(r, "density_mean_dev", 100 * densSum / std::max(1, densN), "%", "mean of the same");
@@ -465,13 +505,13 @@ const std::vector<CaseInfo>& cases() {
       {"hydrostatic_2d", "Hydrostatic tank 2D",
        [](const Options& o) {
          CaseResult c{"hydrostatic_2d", "Hydrostatic tank 2D", {}, {}};
-         for (int n : pick(o, {20, 40}, {20, 40, 80})) c.runs.push_back(runHydrostatic(o, 2, n, 1.0));
+         for (int n : pick(o, {20, 40}, {20, 40, 80})) c.runs.push_back(runHydrostatic(o, 2, n, 3.0));
          return c;
        }},
       {"hydrostatic_3d", "Hydrostatic tank 3D",
        [](const Options& o) {
          CaseResult c{"hydrostatic_3d", "Hydrostatic tank 3D", {}, {}};
-         for (int n : pick(o, {10}, {10, 20})) c.runs.push_back(runHydrostatic(o, 3, n, 1.0));
+         for (int n : pick(o, {10}, {10, 20})) c.runs.push_back(runHydrostatic(o, 3, n, 3.0));
          return c;
        }},
       {"lobovsky", "Dam break 2D against Lobovsky et al. (2014), H = 0.3 m",

@@ -11,9 +11,8 @@
 // the real particles alone give the wall value. With no particle within h it is 0 (dry sensor).
 //
 // Water height: the colour function c(y) = sum_j V_j W(x - x_j) along the vertical line through
-// the gauge, scanned upwards from the bed in steps of dx/4; the height is the first y where c
-// drops below 1/2 (the top of the continuous water column over the gauge; spray above it is not
-// counted), measured from the bed. 0 when the bed itself is dry (c < 1/2 there).
+// the gauge, scanned downwards in steps of dx/4; the height is the highest y where c reaches 1/2
+// (the top surface, as a gauge sees it), measured from the bed. 0 when the line is dry.
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -81,23 +80,25 @@ double probeWaterHeight(const ParticleSet<D>& P, const Vec<D>& x, Real h, Real d
     }
     return c;
   };
-  // On the bed itself c is about 1/2 (half the kernel lies below it), so the scan starts a
-  // quarter of a support radius above it.
+  // Scanned downwards from above the highest particle: the height is the highest point where
+  // c reaches 1/2 (the top surface, as an experiment's gauge sees it; a lone droplet has
+  // c <= m W(0) / rho < 1/2 and is not counted). On the bed itself c is about 1/2 (half the kernel
+  // lies below it), so the scan stops a quarter of a support radius above it.
   const double step = double(dx) / 4;
-  double y = bed + double(h) / 4;
-  if (colour(y) < 0.5) return 0.0;
-  while (y < top + double(h)) {
-    const double next = y + step;
+  const double stop = bed + double(h) / 4;
+  double y = top + double(h);
+  double cPrev = colour(y);
+  while (y > stop) {
+    const double next = std::max(stop, y - step);
     const double cy = colour(next);
-    if (cy < 0.5) {
-      // linear interpolation of the crossing between y and next
-      const double c0 = colour(y);
-      const double f = c0 > cy ? (c0 - 0.5) / (c0 - cy) : 0.5;
-      return y + f * step - bed;
+    if (cy >= 0.5) {
+      // linear interpolation of the crossing between next and y
+      const double f = cy > cPrev ? (cy - 0.5) / (cy - cPrev) : 0.0;
+      return next + f * (y - next) - bed;
     }
-    y = next;
+    y = next, cPrev = cy;
   }
-  return y - bed;
+  return 0.0;
 }
 
 /// The surge front of a dam break flowing along +axis 0 on a bed at height `bed`: the largest
