@@ -210,6 +210,8 @@ mean post-impact level (3 ≤ T ≤ 5) at sensor 1, and the RMS deviation of the
 
 
 def git_commit():
+    if os.environ.get("SPH_COMMIT"):
+        return os.environ["SPH_COMMIT"]
     try:
         return subprocess.check_output(["git", "-C", HERE, "rev-parse", "--short", "HEAD"], text=True).strip()
     except Exception:

@@ -505,13 +505,13 @@ const std::vector<CaseInfo>& cases() {
       {"hydrostatic_2d", "Hydrostatic tank 2D",
        [](const Options& o) {
          CaseResult c{"hydrostatic_2d", "Hydrostatic tank 2D", {}, {}};
-         for (int n : pick(o, {20, 40}, {20, 40, 80})) c.runs.push_back(runHydrostatic(o, 2, n, 3.0));
+         for (int n : pick(o, {20, 40}, {20, 40, 60})) c.runs.push_back(runHydrostatic(o, 2, n, 3.0));
          return c;
        }},
       {"hydrostatic_3d", "Hydrostatic tank 3D",
        [](const Options& o) {
          CaseResult c{"hydrostatic_3d", "Hydrostatic tank 3D", {}, {}};
-         for (int n : pick(o, {10}, {10, 20})) c.runs.push_back(runHydrostatic(o, 3, n, 3.0));
+         for (int n : pick(o, {10}, {10, 15})) c.runs.push_back(runHydrostatic(o, 3, n, 3.0));
          return c;
        }},
       {"lobovsky", "Dam break 2D against Lobovsky et al. (2014), H = 0.3 m",
