@@ -29,6 +29,10 @@ Command addRunCommand(CLI::App& app);
 Command addInfoCommand(CLI::App& app);
 Command addValidateCommand(CLI::App& app);
 Command addBenchCommand(CLI::App& app);
+#ifdef SPH_HAVE_VIEWER
+Command addViewCommand(CLI::App& app);    // cmd_view.cpp, only with the viewer (apps/viewer)
+Command addRenderCommand(CLI::App& app);  // cmd_render.cpp, only with the viewer
+#endif
 
 /// "sphkit: <msg>" on stderr.
 void error(const std::string& msg);

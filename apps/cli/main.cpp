@@ -21,6 +21,10 @@ int main(int argc, char** argv) {
       sphkit::addInfoCommand,
       sphkit::addValidateCommand,
       sphkit::addBenchCommand,
+#ifdef SPH_HAVE_VIEWER
+      sphkit::addViewCommand,
+      sphkit::addRenderCommand,
+#endif
   };
   std::vector<sphkit::Command> commands;
   for (Factory f : kCommands) commands.push_back(f(app));
