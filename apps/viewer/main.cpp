@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
     a->add_option("--frames", v.maxFrames, "close after N frames");
     a->add_option("--sphere-sectors", v.sphereSectors, "sphere mesh sectors (default: from the particle count)");
     a->add_option("--sphere-stacks", v.sphereStacks, "sphere mesh stacks");
-    a->add_option("--draw", v.draw, "particles as: mesh (instanced spheres), sprites, auto (sprites above 30k)");
+    a->add_option("--draw", v.draw, "particles as: mesh (instanced spheres), sprites, auto (sprites above 5k particles in 3D)");
     a->add_flag("--stats", v.printStats, "print frames per second and the sim/draw split at exit");
     a->add_option("--shaders", v.shaderDir, "folder with particle.vert/.frag and line.vert/.frag");
   }

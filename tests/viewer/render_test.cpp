@@ -1,4 +1,7 @@
 // `sphkit render` (renderOffscreen): N PNGs of the requested size that show fluid.
+#include <sys/wait.h>
+
+#include <cstdio>
 #include <fstream>
 #include <iterator>
 
@@ -162,3 +165,54 @@ TEST(RenderOffscreen, LegendIsDrawnInTheImage) {
 
 }  // namespace
 }  // namespace sph::viewer
+
+#ifdef SPHKIT_EXE
+namespace sph::viewer {
+namespace {
+
+std::string run(const std::string& cmd, int& rc) {
+  std::string out;
+  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
+  char buf[512];
+  while (p && std::fgets(buf, sizeof buf, p)) out += buf;
+  rc = p ? WEXITSTATUS(::pclose(p)) : -1;
+  return out;
+}
+
+TEST(SphkitCommand, RenderWritesNPngsOfTheRequestedSizeShowingFluid) {
+  SPH_REQUIRE_OFFSCREEN();
+  const auto dir = std::filesystem::temp_directory_path() / ("sphkit_cli_render_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  int rc = 0;
+  const std::string out = run(std::string(SPHKIT_EXE) + " render " + SPH_SCENES_DIR +
+                                  "/dam_break_3d.json --out " + dir.string() +
+                                  " --width 200 --height 120 --fps 20 --end-time 0.1 --no-video --quiet",
+                              rc);
+  ASSERT_EQ(rc, 0) << out;
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() != ".png") continue;
+    ++n;
+    EXPECT_GT(e.file_size(), 500u);
+    const Image img = readPng(e.path());
+    EXPECT_EQ(img.width, 200);
+    EXPECT_EQ(img.height, 120);
+    EXPECT_GT(test::countParticlePixels(img, 0, 60, 100, 120, true).fraction(), 0.05) << e.path();
+  }
+  EXPECT_EQ(n, 3) << "t = 0, 0.05, 0.1";
+  std::filesystem::remove_all(dir);
+}
+
+TEST(SphkitCommand, ViewWithoutADisplayExits2AndBadScenesToo) {
+  int rc = 0;
+  std::string out = run("env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(SPHKIT_EXE) + " view", rc);
+  EXPECT_EQ(rc, 2) << out;
+  EXPECT_NE(out.find("sphkit render"), std::string::npos) << out;
+  out = run(std::string(SPHKIT_EXE) + " render /no/such/scene.json --out /tmp/sphkit_never", rc);
+  EXPECT_EQ(rc, 2) << out;
+  EXPECT_NE(out.find("/no/such/scene.json"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace sph::viewer
+#endif

@@ -102,7 +102,8 @@ ViewerApp::ViewerApp(std::unique_ptr<SimulationView> sim, const AppConfig& confi
   renderer_ = std::make_unique<ParticleRenderer>(config.shaderDir.empty() ? defaultShaderDir() : config.shaderDir,
                                                  sim_->dimension(), sectors, stacks);
   renderer_->setBox(sim_->boxMin(), sim_->boxMax(), glm::vec3(0.75f));
-  if (config.style == StyleChoice::Sprites || (config.style == StyleChoice::Auto && n > kSpriteThreshold))
+  const std::size_t spriteAbove = sim_->dimension() == 3 ? kSpriteThreshold3D : kSpriteThreshold2D;
+  if (config.style == StyleChoice::Sprites || (config.style == StyleChoice::Auto && n > spriteAbove))
     renderer_->setStyle(ParticleStyle::Sprites);
 
   if (config.imgui) {

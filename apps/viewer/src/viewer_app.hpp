@@ -25,9 +25,10 @@ namespace sph::viewer {
 /// Background colour (ParaView's blue-grey: every colour-map colour stands out against it).
 inline constexpr glm::vec3 kBackground(0.32f, 0.34f, 0.43f);
 
-/// Particle drawing: Auto uses the sphere mesh up to kSpriteThreshold particles, sprites above.
+/// Particle drawing: Auto uses the sphere mesh (2D: discs) up to a threshold, sprites above.
+/// llvmpipe spends ~0.2 s per million mesh vertices, so 3D switches early; 2D discs are cheap.
 enum class StyleChoice { Auto, Mesh, Sprites };
-inline constexpr std::size_t kSpriteThreshold = 30000;
+inline constexpr std::size_t kSpriteThreshold3D = 5000, kSpriteThreshold2D = 30000;
 
 struct AppConfig {
   int width = 1280, height = 800;  ///< window (and offscreen image) size
