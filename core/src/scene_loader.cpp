@@ -498,6 +498,9 @@ SceneDesc parseScene(std::string_view text, const std::string& source, const std
               "must be > /sinks/" + std::to_string(i) + "/min/" + std::to_string(a) + " (" + fmt(k.min[u]) + "), got " + fmt(k.max[u]));
     }
   }
+  if (std::isfinite(s.fps) && std::isfinite(s.endTime) && s.fps * s.endTime > 1e6)
+    p.add("/output/fps", "gives " + fmt(std::floor(s.fps * s.endTime) + 1) + " frames over /time/end = " + fmt(s.endTime) +
+                             " s, more than 1000000; lower it (the frame times also shorten the steps)");
   if (p.list.empty()) {
     // Empty blocks: a block smaller than its spacing holds no particle.
     const auto counts = countBlockParticles(s);

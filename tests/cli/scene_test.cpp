@@ -142,6 +142,7 @@ TEST(SceneLoader, GeometryProblems) {
   EXPECT_TRUE(anyContains(problemsOf(kMinimal2D, {"fluids.0.max=[0.5]"}), "/fluids/0/max: must be an array of 2 numbers"));
   EXPECT_TRUE(anyContains(problemsOf(kMinimal2D, {"dimension=4"}), "/dimension: must be 2 or 3"));
   EXPECT_TRUE(anyContains(problemsOf(kMinimal2D, {"fluids.0.shape=\"sphere\""}), "/fluids/0/shape: must be one of"));
+  EXPECT_TRUE(anyContains(problemsOf(kMinimal2D, {"output.fps=1e7"}), "/output/fps: gives 10000001 frames"));
 }
 
 TEST(SceneLoader, ParseErrorGivesLineAndColumn) {
