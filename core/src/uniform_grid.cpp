@@ -52,6 +52,7 @@ void UniformGrid<D>::build(std::span<const Vec<D>> positions, Real h) {
     throw std::length_error("UniformGrid::build: too many particles");
   h_ = h;
   invH_ = 1.0 / static_cast<double>(h);
+  identity_ = false;
 
   // Covered range: the bounding box of all cells in use.
   std::array<double, D> lo, hi;
@@ -102,6 +103,19 @@ void UniformGrid<D>::build(std::span<const Vec<D>> positions, Real h) {
     std::vector<std::uint32_t> fill(cellStart_.begin(), cellStart_.end() - 1);
     for (std::size_t i = 0; i < n; ++i) entries_[fill[cellOf_[i]]++] = static_cast<std::uint32_t>(i);
   }
+}
+
+template <int D>
+  requires SupportedDim<D>
+void UniformGrid<D>::markReordered() {
+  const std::size_t cells = cellCount();
+  parallelFor(cells, [&](std::size_t c) {
+    for (std::uint32_t s = cellStart_[c]; s < cellStart_[c + 1]; ++s) {
+      entries_[s] = s;
+      cellOf_[s] = static_cast<std::uint32_t>(c);
+    }
+  });
+  identity_ = true;
 }
 
 template <int D>

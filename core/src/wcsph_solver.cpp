@@ -33,9 +33,11 @@ enum Stage : std::size_t {
   kPressure,
   kMove,
   kBoundary,
+  kFused,
 };
 const char* const kStageNames[] = {"resetAcceleration", "gridSearch", "densityAndPressure", "viscosityAcceleration",
-                                   "pressureAcceleration", "moveStep", "checkBoundary"};
+                                   "pressureAcceleration", "moveStep", "checkBoundary",
+                                   "viscosityAndPressureAcceleration"};
 
 }  // namespace
 
@@ -238,9 +240,8 @@ void WcsphSolver<D>::gridSearch() {
   grid_.build(particles_.position, h);
   if (params_.reorderInterval > 0 && steps_ % static_cast<std::uint64_t>(params_.reorderInterval) == 0) {
     // Sort the particles by cell so that neighbours sit close in memory.
-    const std::vector<std::uint32_t> order(grid_.sortedIndices().begin(), grid_.sortedIndices().end());
-    particles_.reorder(order);
-    grid_.build(particles_.position, h);
+    particles_.reorder(grid_.sortedIndices());
+    grid_.markReordered();
   }
   neighbors_.build(grid_, particles_.position);
 }
@@ -276,97 +277,108 @@ void WcsphSolver<D>::densityAndPressure() {
   checkFinite(kDensity, "pressure", &P.pressure, nullptr);
 }
 
+// The pair terms of the two force stages, shared by the separate stages and the fused loop so
+// that both give bitwise the same accelerations.
+template <int D>
+struct ForceTerms {
+  Real h, h2, laplacianFactor, alpha, beta, eps, cbar;
+
+  /// Viscous acceleration on i from j (or a ghost) of mass mj, density rhoj, velocity vj, at
+  /// radius vector r = x_i - x_j (|r|^2 = dist2 > 0), with gradW = grad W(r).
+  Vec<D> viscosity(const Vec<D>& vi, Real rhoi, Real mj, Real rhoj, const Vec<D>& r, Real dist2, const Vec<D>& vj,
+                   const Vec<D>& gradW) const {
+    const Vec<D> vij = vi - vj;
+    const Real vr = dot<D>(vij, r);
+    const Real mOverRhoBar = Real(2) * mj / (rhoi + rhoj);
+    // Physical viscosity: the SPH Laplacian of Monaghan (2005, Rep. Prog. Phys. 68, sec. 6.2)
+    // and Morris et al. (1997), nu lap(v)_i = 2(d+2) nu sum_j m_j/rho_j (v_ij.r_ij)/(r^2 + 0.01h^2) gradW_ij,
+    // with rho_j replaced by the pair mean rhoBar so that the pair forces are equal and opposite
+    // (linear momentum is conserved exactly). It replaces the seed's garbled eq. 7, keeping its intent.
+    Real s = laplacianFactor * vr / (dist2 + Real(0.01) * h2);
+    // Monaghan (1992) artificial viscosity, seed eq. 11, only for approaching particles:
+    // -m_j Pi_ij gradW with Pi_ij = (-alpha cbar mu + beta mu^2) / rhoBar, mu = h v.r / (r^2 + eps h^2).
+    if (vr < 0) {
+      const Real mu = h * vr / (dist2 + eps * h2);
+      s += mu * (alpha * cbar - beta * mu);
+    }
+    return (mOverRhoBar * s) * gradW;
+  }
+
+  /// Pressure acceleration on i from j: symmetric gradient, seed eq. 6 (Monaghan 1992),
+  /// -m_j (P_i/rho_i^2 + P_j/rho_j^2) grad W_ij; conserves linear momentum.
+  Vec<D> pressure(Real pOverRho2i, Real mj, Real pOverRho2j, const Vec<D>& gradW) const {
+    return -(mj * (pOverRho2i + pOverRho2j)) * gradW;
+  }
+};
+
 template <int D>
   requires SupportedDim<D>
 void WcsphSolver<D>::viscosityAcceleration() {
-  auto& P = particles_;
-  const std::span<const Vec<D>> x = P.position;
-  const Real h = params_.supportRadius;
-  const Real h2 = h * h;
-  const Real nu = params_.viscosity;
-  const Real alpha = params_.alpha, beta = params_.beta, eps = params_.epsilon;
-  const Real cbar = soundSpeed_;  // one fluid: c_i = c_j = c0
-  const Real laplacianFactor = Real(2 * (D + 2)) * nu;
-  parallelFor(P.size(), [&](std::size_t i) {
-    Vec<D> acc(0);
-    const Vec<D> vi = P.velocity[i];
-    const Real rhoi = P.density[i];
-    // Pair term for neighbour j (or a ghost) of mass mj, density rhoj, velocity vj, with
-    // radius vector r = x_i - x_j.
-    auto pair = [&](Real mj, Real rhoj, const Vec<D>& r, Real dist, Real dist2, const Vec<D>& vj) {
-      const Vec<D> gradW = kernel_.gradient(r, dist);
-      const Vec<D> vij = vi - vj;
-      const Real vr = dot<D>(vij, r);
-      const Real rhoBar = Real(0.5) * (rhoi + rhoj);
-      // Physical viscosity: the SPH Laplacian of Monaghan (2005, Rep. Prog. Phys. 68, sec. 6.2)
-      // and Morris et al. (1997), nu lap(v)_i = 2(d+2) nu sum_j m_j/rho_j (v_ij.r_ij)/(r^2 + 0.01h^2) gradW_ij,
-      // with rho_j replaced by the pair mean rhoBar so that the pair forces are equal and opposite
-      // (linear momentum is conserved exactly). It replaces the seed's garbled eq. 7, keeping its intent.
-      acc += (laplacianFactor * mj / rhoBar * vr / (dist2 + Real(0.01) * h2)) * gradW;
-      // Monaghan (1992) artificial viscosity, seed eq. 11: only for approaching particles.
-      if (vr < 0 && alpha + beta > 0) {
-        const Real mu = h * vr / (dist2 + eps * h2);
-        const Real pi = (-alpha * cbar * mu + beta * mu * mu) / rhoBar;
-        acc -= (mj * pi) * gradW;
-      }
-    };
-    const Vec<D> xi = x[i];
-    for (const std::uint32_t j : neighbors_.of(i)) {
-      const Vec<D> r = xi - x[j];
-      const Real d2 = dot<D>(r, r);
-      if (d2 <= 0) continue;  // coincident particles exert no force (grad W(0) = 0)
-      pair(P.mass[j], P.density[j], r, std::sqrt(d2), d2, P.velocity[j]);
-    }
-    boundary_.forEachMirror(x[i], h, [&](const Mirror<D>& m) {
-      grid_.forEachNeighbor(m.image(x[i]), x, [&](const NeighborInfo<D>& nb) {
-        if (nb.distance <= 0) return;  // i on the wall: its own image coincides with it
-        const auto j = static_cast<std::size_t>(nb.particleIndex);
-        const Real f = ghostFactor(m, x[j]);
-        pair(P.mass[j] * f, P.density[j] * f, m.linear(nb.radiusVector), nb.distance, nb.distanceSquared,
-             m.linear(P.velocity[j]));
-      });
-    });
-    P.acceleration[i] += acc;
-  });
-  checkFinite(kViscosity, "acceleration", nullptr, &P.acceleration);
+  forceStages<true, false>();
+  checkFinite(kViscosity, "acceleration", nullptr, &particles_.acceleration);
 }
 
 template <int D>
   requires SupportedDim<D>
 void WcsphSolver<D>::pressureAcceleration() {
+  forceStages<false, true>();
+  checkFinite(kPressure, "acceleration", nullptr, &particles_.acceleration);
+}
+
+template <int D>
+  requires SupportedDim<D>
+template <bool viscous, bool pressure>
+void WcsphSolver<D>::forceStages() {
   auto& P = particles_;
   const std::span<const Vec<D>> x = P.position;
   const Real h = params_.supportRadius;
+  const ForceTerms<D> terms{h, h * h, Real(2 * (D + 2)) * params_.viscosity, params_.alpha, params_.beta,
+                            params_.epsilon, soundSpeed_};
   const bool clamp = params_.clampNegativePressure;
   parallelFor(P.size(), [&](std::size_t i) {
-    Vec<D> acc(0);
-    const Real pi = pOverRho2_[i];
-    const Vec<D> xi = x[i];
+    Vec<D> accV(0), accP(0);
+    const Vec<D> xi = x[i], vi = P.velocity[i];
+    const Real rhoi = P.density[i], pi = pOverRho2_[i];
     for (const std::uint32_t j : neighbors_.of(i)) {
       const Vec<D> r = xi - x[j];
       const Real d2 = dot<D>(r, r);
-      if (d2 <= 0) continue;
-      // Symmetric pressure gradient, seed eq. 6 (Monaghan 1992): conserves linear momentum.
-      acc -= (P.mass[j] * (pi + pOverRho2_[j])) * kernel_.gradient(r, std::sqrt(d2));
+      if (d2 <= 0) continue;  // coincident particles exert no force (grad W(0) = 0)
+      const Vec<D> gradW = kernel_.gradient(r, std::sqrt(d2));
+      if constexpr (viscous) accV += terms.viscosity(vi, rhoi, P.mass[j], P.density[j], r, d2, P.velocity[j], gradW);
+      if constexpr (pressure) accP += terms.pressure(pi, P.mass[j], pOverRho2_[j], gradW);
     }
-    boundary_.forEachMirror(x[i], h, [&](const Mirror<D>& m) {
-      grid_.forEachNeighbor(m.image(x[i]), x, [&](const NeighborInfo<D>& nb) {
-        if (nb.distance <= 0) return;
+    boundary_.forEachMirror(xi, h, [&](const Mirror<D>& m) {
+      grid_.forEachNeighbor(m.image(xi), x, [&](const NeighborInfo<D>& nb) {
+        if (nb.distance <= 0) return;  // i on the wall: its own image coincides with it
         const auto j = static_cast<std::size_t>(nb.particleIndex);
-        // Ghost pressure continued hydrostatically to the image point (Adami et al. 2012,
-        // eq. 27); its density and mass follow from the linearised equation of state.
         const Real f = ghostFactor(m, x[j]);
-        const Real rhoj = P.density[j];
-        Real pg = P.pressure[j] + rhoj * (f - 1) * stiffness_;
-        if (clamp) pg = std::max(pg, Real(0));
-        const Real rhog = rhoj * f;
         const Vec<D> r = m.linear(nb.radiusVector);
-        acc -= (P.mass[j] * f * (pi + pg / (rhog * rhog))) * kernel_.gradient(r, nb.distance);
+        const Vec<D> gradW = kernel_.gradient(r, nb.distance);
+        if constexpr (viscous)
+          accV += terms.viscosity(vi, rhoi, P.mass[j] * f, P.density[j] * f, r, nb.distanceSquared,
+                                  m.linear(P.velocity[j]), gradW);
+        if constexpr (pressure) {
+          // Ghost pressure continued hydrostatically to the image point (Adami et al. 2012,
+          // eq. 27); its density and mass follow from the linearised equation of state.
+          const Real rhoj = P.density[j];
+          Real pg = P.pressure[j] + rhoj * (f - 1) * stiffness_;
+          if (clamp) pg = std::max(pg, Real(0));
+          const Real rhog = rhoj * f;
+          accP += terms.pressure(pi, P.mass[j] * f, pg / (rhog * rhog), gradW);
+        }
       });
     });
-    P.acceleration[i] += acc;
+    // same order as the separate stages: viscosity first, then pressure
+    if constexpr (viscous) P.acceleration[i] += accV;
+    if constexpr (pressure) P.acceleration[i] += accP;
   });
-  checkFinite(kPressure, "acceleration", nullptr, &P.acceleration);
+}
+
+template <int D>
+  requires SupportedDim<D>
+void WcsphSolver<D>::viscosityAndPressureAcceleration() {
+  forceStages<true, true>();
+  checkFinite(kPressure, "acceleration", nullptr, &particles_.acceleration);
 }
 
 template <int D>
@@ -433,10 +445,15 @@ StepInfo WcsphSolver<D>::step(Real dtCap) {
   lap(kGrid);
   densityAndPressure();
   lap(kDensity);
-  viscosityAcceleration();
-  lap(kViscosity);
-  pressureAcceleration();
-  lap(kPressure);
+  if (params_.fuseForceStages) {
+    viscosityAndPressureAcceleration();
+    lap(kFused);
+  } else {
+    viscosityAcceleration();
+    lap(kViscosity);
+    pressureAcceleration();
+    lap(kPressure);
+  }
   const Real dt = moveStep(dtCap);
   lap(kMove);
   checkBoundary();

@@ -129,6 +129,25 @@ TYPED_TEST(MotionTest, OneAndTwoThreadsGiveBitwiseSameState) {
   EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])), 0);
 }
 
+// The fused force pass (the default) must give exactly what the two separate stages give.
+TYPED_TEST(MotionTest, FusedForceStagesEqualSeparateStages) {
+  constexpr int D = TestFixture::D;
+  auto run = [](bool fused) {
+    auto s = makeHydrostaticColumn<D>(0.1f, 0.1f, D == 2 ? 0.005f : 0.01f);
+    auto p = s->params();
+    p.fuseForceStages = fused;
+    p.alpha = 0.1f;
+    p.beta = 0.1f;
+    s->setParams(p);
+    for (auto& v : s->particles().velocity) v[0] = 0.3f;
+    for (int n = 0; n < 30; ++n) s->step();
+    return s->particles().position;
+  };
+  const auto a = run(true), b = run(false);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])), 0);
+}
+
 TYPED_TEST(MotionTest, ParticlesAddedAndRemovedMidRun) {
   constexpr int D = TestFixture::D;
   auto s = makeHydrostaticColumn<D>(0.1f, 0.1f, 0.01f);

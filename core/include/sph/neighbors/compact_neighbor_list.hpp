@@ -8,6 +8,8 @@
 // The list is built in blocks of kBlock particles, each block into its own buffer, so building
 // is parallel, allocation-free once the buffers have grown, and gives the same lists for any
 // number of threads.
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -21,27 +23,71 @@ template <int D>
 class CompactNeighborList {
  public:
   static constexpr std::size_t kBlock = 2048;
+  static constexpr std::uint32_t kChunk = 32;
 
   /// Lists, for every particle i, the j != i with |x_i - x_j| < h (h = the grid's cell size).
   void build(const UniformGrid<D>& grid, std::span<const Vec<D>> x) {
     const std::size_t n = x.size();
     const std::size_t blocks = (n + kBlock - 1) / kBlock;
     if (blocks_.size() < blocks) blocks_.resize(blocks);
+    sizes_.resize(blocks);
     used_ = blocks;
     end_.resize(n);
     const Real h2 = grid.cellSize() * grid.cellSize();
+    if (grid.identityOrder()) {
+      // coordinates as separate arrays, so the distance loop below vectorises
+      for (int c = 0; c < D; ++c) soa_[c].resize(n);
+      parallelFor(n, [&](std::size_t i) {
+        for (int c = 0; c < D; ++c) soa_[c][i] = x[i][c];
+      });
+    }
     parallelFor(blocks, [&](std::size_t b) {
       std::vector<std::uint32_t>& buf = blocks_[b];
-      buf.clear();
       const std::size_t last = std::min(n, (b + 1) * kBlock);
+      const auto sorted = grid.sortedIndices();
+      std::size_t size = 0;
       for (std::size_t i = b * kBlock; i < last; ++i) {
         const Vec<D> xi = x[i];
-        grid.forEachCandidate(xi, [&](std::uint32_t j) {
-          const Vec<D> r = xi - x[j];
-          if (dot<D>(r, r) < h2 && j != i) buf.push_back(j);
-        });
-        end_[i] = static_cast<std::uint32_t>(buf.size());
+        // Room for every candidate first, then a branch-free filter: write j, keep it if close.
+        std::size_t candidates = 0;
+        grid.forEachCandidateRun(xi, [&](std::uint32_t s0, std::uint32_t s1) { candidates += s1 - s0; });
+        if (buf.size() < size + candidates) buf.resize(size + candidates + candidates / 2 + (last - i) * 32);
+        std::uint32_t* out = buf.data();
+        if (grid.identityOrder()) {
+          // Particles sorted by cell: a run is a contiguous index range. Distances first, in a
+          // loop the compiler vectorises, then a branch-free compaction.
+          grid.forEachCandidateRun(xi, [&](std::uint32_t s0, std::uint32_t s1) {
+            for (std::uint32_t s = s0; s < s1; s += kChunk) {
+              const std::uint32_t m = std::min<std::uint32_t>(kChunk, s1 - s);
+              Real d2[kChunk];
+              for (std::uint32_t k = 0; k < m; ++k) d2[k] = 0;
+              for (int c = 0; c < D; ++c) {
+                const Real* xc = soa_[c].data() + s;
+                const Real xic = xi[c];
+                for (std::uint32_t k = 0; k < m; ++k) {
+                  const Real dc = xic - xc[k];
+                  d2[k] += dc * dc;
+                }
+              }
+              for (std::uint32_t k = 0; k < m; ++k) {
+                out[size] = s + k;
+                size += (d2[k] < h2) & (s + k != i);
+              }
+            }
+          });
+        } else {
+          grid.forEachCandidateRun(xi, [&](std::uint32_t s0, std::uint32_t s1) {
+            for (std::uint32_t s = s0; s < s1; ++s) {
+              const std::uint32_t j = sorted[s];
+              const Vec<D> r = xi - x[j];
+              out[size] = j;
+              size += (dot<D>(r, r) < h2) & (j != i);
+            }
+          });
+        }
+        end_[i] = static_cast<std::uint32_t>(size);
       }
+      sizes_[b] = size;
     });
   }
 
@@ -54,7 +100,7 @@ class CompactNeighborList {
 
   std::size_t totalNeighbors() const {
     std::size_t t = 0;
-    for (std::size_t b = 0; b < used_; ++b) t += blocks_[b].size();
+    for (std::size_t b = 0; b < used_; ++b) t += sizes_[b];
     return t;
   }
   std::size_t memoryBytes() const {
@@ -66,7 +112,9 @@ class CompactNeighborList {
  private:
   std::vector<std::vector<std::uint32_t>> blocks_;
   std::vector<std::uint32_t> end_;  // end of particle i's run within its block buffer
+  std::vector<std::size_t> sizes_;  // entries in use per block buffer
   std::size_t used_ = 0;
+  std::array<std::vector<Real>, D> soa_;
 };
 
 }  // namespace sph

@@ -67,6 +67,15 @@ class UniformGrid {
   /// contiguous run of sortedIndices(): 3^(D-1) runs per query instead of 3^D cells.
   template <class F>
   void forEachCandidate(const Vec<D>& x, F&& f) const {
+    forEachCandidateRun(x, [&](std::uint32_t begin, std::uint32_t end) {
+      for (std::uint32_t s = begin; s < end; ++s) f(entries_[s]);
+    });
+  }
+
+  /// Calls f(begin, end) for each run [begin, end) of sortedIndices() that forEachCandidate
+  /// visits (3^(D-1) runs at most).
+  template <class F>
+  void forEachCandidateRun(const Vec<D>& x, F&& f) const {
     const IVec<D> c = cellCoord(x);
     const int x0 = c[0] > 0 ? c[0] - 1 : 0;
     const int x1 = c[0] + 1 < dims_[0] ? c[0] + 1 : dims_[0] - 1;
@@ -82,9 +91,16 @@ class UniformGrid {
       nc[0] = x0;
       const std::uint32_t first = linearKey(nc);
       const std::uint32_t begin = cellStart_[first], end = cellStart_[first + static_cast<std::uint32_t>(x1 - x0) + 1];
-      for (std::uint32_t s = begin; s < end; ++s) f(entries_[s]);
+      if (begin < end) f(begin, end);
     }
   }
+
+  /// Tells the grid that the caller has permuted its particles into sortedIndices() order
+  /// (new index k = old sortedIndices()[k]): the grid then describes the new order without a
+  /// rebuild (every cell's run now holds consecutive indices).
+  void markReordered();
+  /// True after markReordered(): sortedIndices()[s] == s.
+  bool identityOrder() const { return identity_; }
 
   /// Upper bound on cells the grid may allocate for n particles.
   static std::size_t maxCells(std::size_t n);
@@ -103,6 +119,7 @@ class UniformGrid {
 
   Real h_ = 0;
   double invH_ = 0;
+  bool identity_ = false;
   IVec<D> min_{0};   // absolute cell coordinate of the first covered cell
   IVec<D> dims_{0};  // covered cells per axis
   std::vector<std::uint32_t> cellStart_;

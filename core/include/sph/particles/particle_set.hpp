@@ -5,6 +5,8 @@
 // reorder and IO all go through that visitor, so a new field is added in one place.
 #include <algorithm>
 #include <cstddef>
+#include <cstring>
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <stdexcept>
@@ -114,9 +116,12 @@ class ParticleSet {
   void reorder(std::span<const std::uint32_t> order) {
     forEachField([&](const char*, auto& v) {
       using T = typename std::decay_t<decltype(v)>::value_type;
-      std::vector<T> tmp(v.size());
+      static_assert(std::is_trivially_copyable_v<T>);
+      // one reusable scratch buffer: no allocation once it has grown
+      scratch_.resize((v.size() * sizeof(T) + sizeof(std::max_align_t) - 1) / sizeof(std::max_align_t));
+      T* tmp = reinterpret_cast<T*>(scratch_.data());
       for (std::size_t k = 0; k < order.size(); ++k) tmp[k] = v[order[k]];
-      v.swap(tmp);
+      std::memcpy(v.data(), tmp, v.size() * sizeof(T));
     });
   }
 
@@ -141,6 +146,7 @@ class ParticleSet {
 
  private:
   ParticleId nextId_ = 0;
+  std::vector<std::max_align_t> scratch_;  // reorder's buffer, reused
 };
 
 }  // namespace sph

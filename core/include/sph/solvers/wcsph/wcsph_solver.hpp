@@ -42,8 +42,9 @@ struct WcsphParams {
   Real cflFactor = 0.4;        ///< lambda in dt = lambda h / (c0 + max|v|)
   Real fixedTimeStep = 0;      ///< s; > 0 replaces the adaptive step
   Real maxTimeStep = 0.005;    ///< s; the adaptive step never exceeds it
-  int reorderInterval = 16;    ///< steps between sorts of the particles by cell (0: never)
+  int reorderInterval = 1;     ///< steps between sorts of the particles by cell (0: never)
   bool checkFinite = true;     ///< blow-up guard: stop with DivergenceError on NaN/infinity
+  bool fuseForceStages = true; ///< run viscosity and pressure in one neighbour pass (same result)
 
   static Vec<D> defaultGravity() {
     Vec<D> g(0);
@@ -108,6 +109,9 @@ class WcsphSolver final : public Solver<D> {
   void densityAndPressure();
   void viscosityAcceleration();
   void pressureAcceleration();
+  /// Both force stages in one pass over the neighbours, bitwise the same as running them one
+  /// after the other (step() uses it when params().fuseForceStages).
+  void viscosityAndPressureAcceleration();
   Real moveStep(Real dtCap);  ///< returns the dt taken
   void checkBoundary();
 
@@ -117,6 +121,8 @@ class WcsphSolver final : public Solver<D> {
   void checkFinite(std::size_t stage, const char* field, const std::vector<Real>* s,
                    const std::vector<Vec<D>>* v) const;
   Real pressureOf(Real rho) const;
+  template <bool viscous, bool pressure>
+  void forceStages();
   /// Density (and mass) ratio of the ghost R x_j to particle j, see box_boundary.hpp.
   Real ghostFactor(const Mirror<D>& m, const Vec<D>& xj) const;
 
