@@ -18,7 +18,7 @@ namespace sphkit {
 namespace {
 
 struct ValidateOptions {
-  std::vector<std::string> cases;
+  std::vector<std::string> cases, sets;
   std::string resolution = "low", out = "out/validation", report;
   int threads = 0;
   bool noReport = false, list = false;
@@ -58,6 +58,7 @@ int runValidate(const ValidateOptions& o) {
   opts.resolution = o.resolution == "high" ? v::Resolution::High : v::Resolution::Low;
   opts.outDir = o.out;
   opts.log = &std::cerr;
+  opts.overrides = o.sets;
   std::vector<v::CaseResult> results;
   for (const auto* c : chosen) {
     std::cerr << c->name << ": " << c->title << " (" << o.resolution << " resolution)" << std::endl;
@@ -67,6 +68,7 @@ int runValidate(const ValidateOptions& o) {
   cmd << "sphkit validate";
   for (const auto* c : chosen) cmd << " " << c->name;
   cmd << " --resolution " << o.resolution;
+  for (const auto& x : o.sets) cmd << " --set " << x;
   v::writeSummary(opts, results, cmd.str());
 
   for (const auto& c : results) {
@@ -110,6 +112,7 @@ Command addValidateCommand(CLI::App& app) {
       ->check(CLI::IsMember({"low", "high"}));
   sub->add_option("--out", o->out, "Folder for the CSVs and summary.json")->capture_default_str();
   sub->add_option("--report", o->report, "Folder for report.md and its plots (default: docs/validation in the source tree)");
+  sub->add_option("--set", o->sets, "Override a key of every case's scene (key.path=value), to test a hypothesis");
   sub->add_flag("--no-report", o->noReport, "Only run and write the CSVs");
   sub->add_flag("--list", o->list, "List the cases and exit");
   sub->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::PositiveNumber);

@@ -65,7 +65,9 @@ void logLine(const Options& o, const std::string& s) {
 template <int D>
 std::unique_ptr<Simulation<D>> load(const Options& o, const std::string& scene, const std::vector<std::string>& overrides) {
   const fs::path dir = o.validationDir.empty() ? defaultValidationDir() : o.validationDir;
-  AnySimulation any = loadSimulation(dir / "scenes" / scene, overrides);
+  std::vector<std::string> all = overrides;
+  all.insert(all.end(), o.overrides.begin(), o.overrides.end());
+  AnySimulation any = loadSimulation(dir / "scenes" / scene, all);
   auto* p = std::get_if<std::unique_ptr<Simulation<D>>>(&any);
   if (!p) throw std::runtime_error(scene + ": expected a " + std::to_string(D) + "D scene");
   return std::move(*p);
@@ -530,6 +532,7 @@ void writeSummary(const Options& o, const std::vector<CaseResult>& results, cons
   j["command"] = command;
   j["resolution"] = o.resolution == Resolution::Low ? "low" : "high";
   j["threads"] = numThreads();
+  j["overrides"] = o.overrides;
   j["cases"] = nlohmann::json::array();
   for (const auto& c : results) {
     nlohmann::json jc{{"name", c.name}, {"title", c.title}, {"notes", c.notes}, {"runs", nlohmann::json::array()}};

@@ -64,6 +64,7 @@ struct Options {
   std::filesystem::path validationDir;  ///< holds scenes/ and data/ (default: the source tree's)
   std::filesystem::path outDir;         ///< CSVs go to outDir/<case>/; empty: no files
   std::ostream* log = nullptr;          ///< progress lines, or nullptr
+  std::vector<std::string> overrides;   ///< `--set` values applied to every case's scene (diagnostics)
 };
 
 /// The folder with scenes/ and data/ compiled in (this source tree's validation/).
