@@ -22,6 +22,7 @@ Command addViewCommand(CLI::App& app) {
   sub->add_flag("--paused", o->startPaused, "Start paused");
   sub->add_option("--frames", o->maxFrames, "Close after this many frames (benchmarks)");
   sub->add_flag("--stats", o->printStats, "Print frames per second and the simulate/draw split at exit");
+  sub->add_option("--screenshot", o->screenshot, "Write the last frame (panel included) to this PNG at exit");
   return {sub, [o, color] {
             sph::viewer::parseColorField(*color, o->colorBy);
             return sph::viewer::runViewer(*o);

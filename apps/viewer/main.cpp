@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
     a->add_option("--sphere-stacks", v.sphereStacks, "sphere mesh stacks");
     a->add_option("--draw", v.draw, "particles as: mesh (instanced spheres), sprites, auto (sprites above 5k particles in 3D)");
     a->add_flag("--stats", v.printStats, "print frames per second and the sim/draw split at exit");
+    a->add_option("--screenshot", v.screenshot, "write the last frame to this PNG at exit");
     a->add_option("--shaders", v.shaderDir, "folder with particle.vert/.frag and line.vert/.frag");
   }
   auto* render = app.add_subcommand("render", "render the scene offscreen to PNG frames (and an MP4 with ffmpeg)");

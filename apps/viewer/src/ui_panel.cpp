@@ -93,8 +93,9 @@ void ViewerApp::buildUi() {
 
   if (state_.showPanel && !fbo_) {
     ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowSize(ImVec2(330, 0), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowSize(ImVec2(420, 0), ImGuiCond_FirstUseEver);
     ImGui::Begin("sphkit");
+    ImGui::PushItemWidth(ImGui::GetWindowWidth() * 0.45f);
     ImGui::Text("%s (%dD)", sim_->name().c_str(), sim_->dimension());
     ImGui::Text("t = %.5f s, step %llu, %zu particles", sim_->time(),
                 static_cast<unsigned long long>(sim_->stepCount()), sim_->particleCount());
@@ -126,7 +127,7 @@ void ViewerApp::buildUi() {
         sim_->setParams(p);
       }
     }
-    if (ImGui::CollapsingHeader("Colour", ImGuiTreeNodeFlags_DefaultOpen)) {
+    if (ImGui::CollapsingHeader("Colour")) {
       int field = static_cast<int>(state_.colorBy);
       if (ImGui::Combo("field", &field, "speed\0density\0pressure\0id\0")) state_.colorBy = static_cast<ColorField>(field);
       int map = static_cast<int>(state_.colorMap);
@@ -158,7 +159,9 @@ void ViewerApp::buildUi() {
       }
     }
     if (!state_.message.empty()) ImGui::TextWrapped("%s", state_.message.c_str());
-    ImGui::TextDisabled("WASD/QE move, drag look, scroll zoom, Space pause, N step, R reset, C colour, H panel");
+    ImGui::TextWrapped("WASD/QE move (Shift: faster), drag look, scroll zoom, click add fluid, X remove, Space pause, "
+                       "N step, R reset, C colour, F reframe, H panel, P screenshot");
+    ImGui::PopItemWidth();
     ImGui::End();
   }
 

@@ -99,6 +99,11 @@ int runViewer(const ViewerOptions& o) {
         frameTotal += app.stats().frameSeconds;
       }
     }
+    if (!o.screenshot.empty()) {
+      app.render();
+      writePng(o.screenshot, app.readPixels());
+      std::cerr << "sphkit view: wrote " << o.screenshot.string() << "\n";
+    }
     if (o.printStats && frames > 1) {
       const double n = frames - 1;
       std::printf("frames %d, particles %zu, triangles/particle %zu: %.2f fps, frame %.1f ms = sim %.1f ms "

@@ -20,7 +20,8 @@ using Clock = std::chrono::steady_clock;
 ViewerApp* appOf(GLFWwindow* w) { return static_cast<ViewerApp*>(glfwGetWindowUserPointer(w)); }
 
 void keyCallback(GLFWwindow* w, int key, int, int action, int mods) {
-  if (ImGui::GetCurrentContext() && ImGui::GetIO().WantCaptureKeyboard) return;
+  // Releases always get through, so a key held before the panel took focus does not stick.
+  if (action != GLFW_RELEASE && ImGui::GetCurrentContext() && ImGui::GetIO().WantCaptureKeyboard) return;
   appOf(w)->onKey(key, action, mods);
 }
 void cursorCallback(GLFWwindow* w, double x, double y) { appOf(w)->onCursor(x, y); }
@@ -283,6 +284,17 @@ void ViewerApp::onKey(int key, int action, int mods) {
     case GLFW_KEY_R: resetSimulation(); break;
     case GLFW_KEY_F: resetCamera(); break;
     case GLFW_KEY_H: state_.showPanel = !state_.showPanel; break;
+    case GLFW_KEY_P: {  // screenshot of the next frame's picture, into the working folder
+      render();
+      const std::string name = "sphkit_screenshot_" + std::to_string(++screenshots_) + ".png";
+      try {
+        writePng(name, readPixels());
+        state_.message = "wrote " + name;
+      } catch (const std::exception& e) {
+        state_.message = e.what();
+      }
+      break;
+    }
     case GLFW_KEY_C: state_.colorBy = static_cast<ColorField>((static_cast<int>(state_.colorBy) + 1) % 4); break;
     case GLFW_KEY_X: {
       if (auto p = pick(cursorX_, cursorY_)) {

@@ -139,6 +139,7 @@ class ViewerApp {
   double pressX_ = 0, pressY_ = 0, cursorX_ = 0, cursorY_ = 0;
   std::chrono::steady_clock::time_point lastFrame_;
   bool firstFrame_ = true;
+  int screenshots_ = 0;
 
   std::vector<glm::vec3> positions_;
   std::vector<float> values_;

@@ -30,6 +30,7 @@ struct ViewerOptions {
   std::string draw = "auto";          ///< "mesh" (instanced spheres), "sprites" (point sprites), "auto"
   int maxFrames = 0;                  ///< > 0: close after this many frames (benchmarks, tests)
   bool printStats = false;            ///< print frames per second and the sim/draw split at exit
+  std::filesystem::path screenshot;   ///< write the last frame (panel included) to this PNG at exit
 };
 
 struct RenderOptions {
