@@ -194,12 +194,13 @@ the line x = h (the first line with a full kernel), by the colour-function gauge
 `core/include/sph/scene/probes.hpp`. No gate-release time shift is applied to the
 simulation; `front_shift_T` reports the shift that would fit best, as a diagnostic.""",
     "hydrostatic_2d": """A tank 0.2 m wide filled 0.2 m deep, started at hydrostatic pressure
-(`validation/scenes/hydrostatic_2d.json`) and run for 1 s. At the end the particles are
+(`validation/scenes/hydrostatic_2d.json`) and run for 3 s. At the end the particles are
 binned into layers of height dx; each layer's mean pressure is compared with ρ0 g (H − y) at the
-layer's mean height. Density deviation is measured against the density the equation of state
+layer's mean height; a least-squares line through the particles gives the profile's slope and bottom value, and the
+interpolated pressure on the centre line (`probePressure`) what a sensor would read. Density deviation is measured against the density the equation of state
 needs for the exact pressure. Surface flatness: the top particle of each lattice column.""",
     "hydrostatic_3d": """The same in 3D: a 0.1 × 0.1 m tank filled 0.1 m deep
-(`validation/scenes/hydrostatic_3d.json`), 1 s.""",
+(`validation/scenes/hydrostatic_3d.json`), 3 s.""",
     "lobovsky": """Lobovsky et al. (2014), H = 0.3 m: tank 1.61 m × 0.6 m, column 0.6 m × 0.3 m at the left wall
 (`validation/scenes/lobovsky_2d.json`). Pressure is the Shepard-interpolated SPH pressure at the
 sensor points on the right wall (`probePressure`), water heights come from the colour-function
@@ -235,6 +236,13 @@ def main():
               f"{datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%d %H:%M UTC')}; plots and tables by "
               "`validation/report.py`. Reproduce with `make validate` (high resolution) or "
               "`sphkit validate [CASE ...] --resolution low|high`.")
+    wall = sum(r["wall_time_s"] for c in summary["cases"] for r in c["runs"])
+    md.append("")
+    md.append(f"The runs took {wall / 60:.1f} minutes of wall time in all (on a shared machine); the resolutions are "
+              "chosen so that no single run takes much more than a few minutes.")
+    if summary.get("overrides"):
+        md.append("")
+        md.append("Overrides applied to every scene: " + ", ".join(f"`{x}`" for x in summary["overrides"]))
     md.append("")
     md.append("Solver: WCSPH as in the README (cubic spline, support h = 2 dx, linear equation of state with "
               "c0 = 10 √(2 g H_fluid), Monaghan artificial viscosity α = 0.02 plus ν = 1e-6 m²/s, mirror ghost "
@@ -247,12 +255,16 @@ def main():
         r = c["runs"][-1]
         m = {x["key"]: x for x in r["metrics"]}
         if c["name"] == "dam_break":
-            head = (f"front RMS dev {fmt(m['front_rms_dev']['value'])} (Z), max {fmt(m['front_max_rel']['value'], '%')}; "
-                    f"T ≤ 2.5: max {fmt(m['front_max_rel_T25']['value'], '%')}; residual height RMS "
-                    f"{fmt(m['height_rms_dev']['value'])}")
+            head = (f"front (no shift): RMS dev {fmt(m['front_rms_dev']['value'])} in Z, max "
+                    f"{fmt(m['front_max_rel_T25']['value'], '%')} for T ≤ 2.5; with the gate-release shift +0.175: RMS "
+                    f"{fmt(m['front_gate_rms_rel']['value'], '%')}; against the MPS computation: max "
+                    f"{fmt(m['front_mps_max_rel']['value'], '%')}; residual height RMS {fmt(m['height_rms_dev']['value'])}, "
+                    f"max {fmt(m['height_max_dev']['value'])}")
         elif c["name"].startswith("hydrostatic"):
-            head = (f"interior pressure max error {fmt(m['pressure_interior_max_rel']['value'], '%')}, "
-                    f"L2 {fmt(m['pressure_l2']['value'], '%')}; KE/MgH at end {fmt(m['ke_final']['value'])}; "
+            head = (f"profile slope {fmt(m['pressure_fit_slope_dev']['value'], '%')}, bottom value "
+                    f"{fmt(m['pressure_fit_bottom_dev']['value'], '%')}; pointwise: layers up to "
+                    f"{fmt(m['pressure_interior_max_rel']['value'], '%')}, sensor up to "
+                    f"{fmt(m['pressure_probe_max_rel']['value'], '%')}; KE/MgH at end {fmt(m['ke_final']['value'])}; "
                     f"surface std {fmt(m['surface_std']['value'], 'dx')}")
         elif c["name"] == "lobovsky":
             head = (f"sensor 1 arrival {fmt(m['p1_arrival_T']['value'])} (dev {fmt(m['p1_arrival_dev']['value'])}), "
