@@ -25,6 +25,8 @@ struct BenchOptions {
   int warmup = 3;
   int threads = 0;
   bool json = false;
+  int subdivision = 0;  // 0: the solver's default
+  bool separateForces = false;
 };
 
 // Peak resident memory of this process (VmHWM), bytes; 0 if unknown.
@@ -51,9 +53,15 @@ std::size_t currentResidentBytes() {
 }
 
 template <int D>
-nlohmann::json benchOne(std::size_t requested, int steps, int warmup) {
+nlohmann::ordered_json benchOne(std::size_t requested, int steps, int warmup, const BenchOptions& o) {
   const std::size_t before = currentResidentBytes();
   auto s = sph::makeBenchDamBreak<D>(requested);
+  {
+    auto p = s->params();
+    if (o.subdivision > 0) p.gridSubdivision = o.subdivision;
+    if (o.separateForces) p.fuseForceStages = false;
+    s->setParams(p);
+  }
   const std::size_t n = s->particles().size();
   if (steps <= 0) steps = static_cast<int>(std::clamp<std::size_t>(20'000'000 / std::max<std::size_t>(n, 1), 5, 200));
   for (int k = 0; k < warmup; ++k) s->step();
@@ -75,7 +83,7 @@ nlohmann::json benchOne(std::size_t requested, int steps, int warmup) {
   for (int k = 0; k < steps; ++k) s->step();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::size_t after = currentResidentBytes();
-  nlohmann::json r;
+  nlohmann::ordered_json r;
   r["dim"] = D;
   r["particles"] = n;
   r["steps"] = steps;
@@ -83,9 +91,11 @@ nlohmann::json benchOne(std::size_t requested, int steps, int warmup) {
   r["ms_per_step"] = 1e3 * wall / steps;
   r["particle_steps_per_s"] = static_cast<double>(n) * steps / wall;
   r["threads"] = sph::numThreads();
+  r["grid_subdivision"] = s->params().gridSubdivision;
+  r["fused_forces"] = s->params().fuseForceStages;
   r["resident_bytes_per_particle"] = after > before ? static_cast<double>(after - before) / static_cast<double>(n) : 0.0;
   r["peak_resident_bytes"] = peakResidentBytes();
-  nlohmann::json stages = nlohmann::json::object();
+  nlohmann::ordered_json stages = nlohmann::ordered_json::object();
   for (const auto& e : timer.entries()) stages[e.name] = 1e3 * e.seconds / steps;
   r["stage_ms_per_step"] = stages;
   return r;
@@ -96,11 +106,11 @@ int bench(const BenchOptions& o) {
   std::vector<int> dims = o.dims.empty() ? std::vector<int>{2, 3} : o.dims;
   std::vector<std::size_t> sizes =
       o.particles.empty() ? std::vector<std::size_t>{10'000, 100'000, 1'000'000} : o.particles;
-  nlohmann::json all = nlohmann::json::array();
+  nlohmann::ordered_json all = nlohmann::ordered_json::array();
   for (int d : dims) {
     for (std::size_t n : sizes) {
       if (!o.json) std::fprintf(stderr, "sphkit bench: %dD, ~%zu particles ...\n", d, n);
-      nlohmann::json r = d == 2 ? benchOne<2>(n, o.steps, o.warmup) : benchOne<3>(n, o.steps, o.warmup);
+      nlohmann::ordered_json r = d == 2 ? benchOne<2>(n, o.steps, o.warmup, o) : benchOne<3>(n, o.steps, o.warmup, o);
       if (!o.json) {
         std::printf("%dD  particles %9zu  neighbours %5.1f  %9.3f ms/step  %10.4g particle-steps/s  %4.0f B/particle  threads %d\n",
                     d, r["particles"].get<std::size_t>(), r["mean_neighbors"].get<double>(),
@@ -133,6 +143,9 @@ Command addBenchCommand(CLI::App& app) {
   sub->add_option("--warmup", o->warmup, "Untimed steps first")->check(CLI::Range(0, 1000));
   sub->add_option("--threads", o->threads, "OpenMP threads (default: all)")->check(CLI::Range(1, 1024));
   sub->add_flag("--json", o->json, "Print one JSON array instead of the table");
+  sub->add_option("--grid-subdivision", o->subdivision, "Grid cells per support radius (1: the seed's cells of size h)")
+      ->check(CLI::Range(1, 4));
+  sub->add_flag("--separate-forces", o->separateForces, "Run viscosity and pressure as two passes (not fused)");
   return {sub, [o] { return bench(*o); }};
 }
 

@@ -31,7 +31,7 @@ template <int D>
 IVec<D> UniformGrid<D>::cellCoord(const Vec<D>& x) const {
   IVec<D> c;
   for (int k = 0; k < D; ++k) {
-    const double rel = cellOf(x[k], invH_) - static_cast<double>(min_[k]);
+    const double rel = cellOf(x[k], invCell_) - static_cast<double>(min_[k]);
     c[k] = static_cast<int>(std::clamp(rel, 0.0, static_cast<double>(dims_[k] - 1)));
   }
   return c;
@@ -45,13 +45,15 @@ std::uint32_t UniformGrid<D>::cellKey(const IVec<D>& c) const {
 
 template <int D>
   requires SupportedDim<D>
-void UniformGrid<D>::build(std::span<const Vec<D>> positions, Real h) {
+void UniformGrid<D>::build(std::span<const Vec<D>> positions, Real h, int subdivision) {
   if (!(h > 0)) throw std::invalid_argument("UniformGrid::build: cell size h must be > 0");
+  if (subdivision < 1 || subdivision > 4) throw std::invalid_argument("UniformGrid::build: subdivision must be 1..4");
   const std::size_t n = positions.size();
   if (n > std::numeric_limits<std::uint32_t>::max() / 2)
     throw std::length_error("UniformGrid::build: too many particles");
   h_ = h;
-  invH_ = 1.0 / static_cast<double>(h);
+  subdivision_ = subdivision;
+  invCell_ = static_cast<double>(subdivision) / static_cast<double>(h);
   identity_ = false;
 
   // Covered range: the bounding box of all cells in use.
@@ -60,13 +62,13 @@ void UniformGrid<D>::build(std::span<const Vec<D>> positions, Real h) {
   hi.fill(0.0);
   for (int k = 0; k < D; ++k) {
     lo[k] = -parallelMax<double>(n, -std::numeric_limits<double>::infinity(),
-                                 [&](std::size_t i) { return -cellOf(positions[i][k], invH_); });
+                                 [&](std::size_t i) { return -cellOf(positions[i][k], invCell_); });
     hi[k] = parallelMax<double>(n, -std::numeric_limits<double>::infinity(),
-                                [&](std::size_t i) { return cellOf(positions[i][k], invH_); });
+                                [&](std::size_t i) { return cellOf(positions[i][k], invCell_); });
     if (n == 0) lo[k] = hi[k] = 0.0;
   }
   // Shrink the widest axes around their median until the cell count is affordable.
-  const double budget = static_cast<double>(maxCells(n));
+  const double budget = static_cast<double>(maxCells(n)) * std::pow(static_cast<double>(subdivision), D);
   auto cellsOf = [&] {
     double c = 1.0;
     for (int k = 0; k < D; ++k) c *= hi[k] - lo[k] + 1.0;
@@ -77,7 +79,7 @@ void UniformGrid<D>::build(std::span<const Vec<D>> positions, Real h) {
     for (int k = 0; k < D; ++k) {
       if (hi[k] - lo[k] + 1.0 <= perAxis) continue;
       std::vector<double> coord(n);
-      for (std::size_t i = 0; i < n; ++i) coord[i] = cellOf(positions[i][k], invH_);
+      for (std::size_t i = 0; i < n; ++i) coord[i] = cellOf(positions[i][k], invCell_);
       std::nth_element(coord.begin(), coord.begin() + n / 2, coord.end());
       const double mid = coord[n / 2];
       const double half = std::floor((perAxis - 1.0) / 2.0);

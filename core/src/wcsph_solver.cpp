@@ -69,6 +69,7 @@ std::vector<std::string> WcsphParams<D>::validate() const {
   require(e, finite(cflFactor) && cflFactor > 0 && cflFactor <= 1, "cflFactor", "in (0, 1]", cflFactor);
   require(e, finite(fixedTimeStep) && fixedTimeStep >= 0, "fixedTimeStep", ">= 0 (0: adaptive)", fixedTimeStep);
   require(e, finite(maxTimeStep) && maxTimeStep > 0, "maxTimeStep", "> 0", maxTimeStep);
+  require(e, gridSubdivision >= 1 && gridSubdivision <= 4, "gridSubdivision", "in 1..4", gridSubdivision);
   require(e, reorderInterval >= 0, "reorderInterval", ">= 0", reorderInterval);
   return e;
 }
@@ -237,7 +238,7 @@ template <int D>
   requires SupportedDim<D>
 void WcsphSolver<D>::gridSearch() {
   const Real h = params_.supportRadius;
-  grid_.build(particles_.position, h);
+  grid_.build(particles_.position, h, params_.gridSubdivision);
   if (params_.reorderInterval > 0 && steps_ % static_cast<std::uint64_t>(params_.reorderInterval) == 0) {
     // Sort the particles by cell so that neighbours sit close in memory.
     particles_.reorder(grid_.sortedIndices());

@@ -18,12 +18,23 @@ class GridTest : public ::testing::Test {
 };
 TYPED_TEST_SUITE(GridTest, test::Dims);
 
+template <int D>
+void expectMatchesBruteForce(const std::vector<Vec<D>>& pts, Real h, int subdivision);
+
 // For every point as a query, the grid's neighbours equal brute force: same indices, same
 // distances and radius vectors. Also checks the CSR list.
 template <int D>
 void expectMatchesBruteForce(const std::vector<Vec<D>>& pts, Real h) {
+  for (int k = 1; k <= 3; ++k) {
+    SCOPED_TRACE("subdivision " + std::to_string(k));
+    expectMatchesBruteForce<D>(pts, h, k);
+  }
+}
+
+template <int D>
+void expectMatchesBruteForce(const std::vector<Vec<D>>& pts, Real h, int subdivision) {
   UniformGrid<D> grid;
-  grid.build(pts, h);
+  grid.build(pts, h, subdivision);
   NeighborList<D> list;
   list.build(grid, pts);
   std::size_t pairs = 0;

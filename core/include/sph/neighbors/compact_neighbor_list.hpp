@@ -23,7 +23,6 @@ template <int D>
 class CompactNeighborList {
  public:
   static constexpr std::size_t kBlock = 2048;
-  static constexpr std::uint32_t kChunk = 32;
 
   /// Lists, for every particle i, the j != i with |x_i - x_j| < h (h = the grid's cell size).
   void build(const UniformGrid<D>& grid, std::span<const Vec<D>> x) {
@@ -34,13 +33,6 @@ class CompactNeighborList {
     used_ = blocks;
     end_.resize(n);
     const Real h2 = grid.cellSize() * grid.cellSize();
-    if (grid.identityOrder()) {
-      // coordinates as separate arrays, so the distance loop below vectorises
-      for (int c = 0; c < D; ++c) soa_[c].resize(n);
-      parallelFor(n, [&](std::size_t i) {
-        for (int c = 0; c < D; ++c) soa_[c][i] = x[i][c];
-      });
-    }
     parallelFor(blocks, [&](std::size_t b) {
       std::vector<std::uint32_t>& buf = blocks_[b];
       const std::size_t last = std::min(n, (b + 1) * kBlock);
@@ -48,35 +40,32 @@ class CompactNeighborList {
       std::size_t size = 0;
       for (std::size_t i = b * kBlock; i < last; ++i) {
         const Vec<D> xi = x[i];
-        // Room for every candidate first, then a branch-free filter: write j, keep it if close.
+        // The candidate runs once; room for every candidate, then a branch-free filter.
+        std::uint32_t runs[2 * 81];
+        int nRuns = 0;
         std::size_t candidates = 0;
-        grid.forEachCandidateRun(xi, [&](std::uint32_t s0, std::uint32_t s1) { candidates += s1 - s0; });
+        grid.forEachCandidateRun(xi, [&](std::uint32_t s0, std::uint32_t s1) {
+          runs[2 * nRuns] = s0;
+          runs[2 * nRuns + 1] = s1;
+          ++nRuns;
+          candidates += s1 - s0;
+        });
+        auto forEachRun = [&](auto&& g) {
+          for (int r = 0; r < nRuns; ++r) g(runs[2 * r], runs[2 * r + 1]);
+        };
         if (buf.size() < size + candidates) buf.resize(size + candidates + candidates / 2 + (last - i) * 32);
         std::uint32_t* out = buf.data();
         if (grid.identityOrder()) {
-          // Particles sorted by cell: a run is a contiguous index range. Distances first, in a
-          // loop the compiler vectorises, then a branch-free compaction.
-          grid.forEachCandidateRun(xi, [&](std::uint32_t s0, std::uint32_t s1) {
-            for (std::uint32_t s = s0; s < s1; s += kChunk) {
-              const std::uint32_t m = std::min<std::uint32_t>(kChunk, s1 - s);
-              Real d2[kChunk];
-              for (std::uint32_t k = 0; k < m; ++k) d2[k] = 0;
-              for (int c = 0; c < D; ++c) {
-                const Real* xc = soa_[c].data() + s;
-                const Real xic = xi[c];
-                for (std::uint32_t k = 0; k < m; ++k) {
-                  const Real dc = xic - xc[k];
-                  d2[k] += dc * dc;
-                }
-              }
-              for (std::uint32_t k = 0; k < m; ++k) {
-                out[size] = s + k;
-                size += (d2[k] < h2) & (s + k != i);
-              }
+          // particles sorted by cell: a run is a contiguous index range
+          forEachRun([&](std::uint32_t s0, std::uint32_t s1) {
+            for (std::uint32_t j = s0; j < s1; ++j) {
+              const Vec<D> r = xi - x[j];
+              out[size] = j;
+              size += (dot<D>(r, r) < h2) & (j != i);
             }
           });
         } else {
-          grid.forEachCandidateRun(xi, [&](std::uint32_t s0, std::uint32_t s1) {
+          forEachRun([&](std::uint32_t s0, std::uint32_t s1) {
             for (std::uint32_t s = s0; s < s1; ++s) {
               const std::uint32_t j = sorted[s];
               const Vec<D> r = xi - x[j];
@@ -114,7 +103,6 @@ class CompactNeighborList {
   std::vector<std::uint32_t> end_;  // end of particle i's run within its block buffer
   std::vector<std::size_t> sizes_;  // entries in use per block buffer
   std::size_t used_ = 0;
-  std::array<std::vector<Real>, D> soa_;
 };
 
 }  // namespace sph

@@ -11,7 +11,9 @@
 // median and outlying particles are clamped into the border cells. Clamping is monotone and
 // moves a coordinate by no more than it moves its neighbour, so two particles closer than h
 // still lie in adjacent (clamped) cells: the result stays exact, only slower for the outliers.
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -29,16 +31,23 @@ class UniformGrid {
   /// Offsets of the 3^D cells around (and including) a cell.
   static constexpr int kNeighborCells = D == 2 ? 9 : 27;
 
-  /// Sorts `positions` into cells of size h. h must be > 0 and positions finite.
-  void build(std::span<const Vec<D>> positions, Real h);
+  /// Sorts `positions` into cells of size h / subdivision (h > 0: the search radius). The
+  /// seed's grid is subdivision 1 (cells of size h); 2 halves the cells, so a query visits 5^D
+  /// cells of (h/2)^D instead of 3^D of h^D: fewer candidates for the same neighbours.
+  void build(std::span<const Vec<D>> positions, Real h, int subdivision = 1);
 
+  /// The search radius h.
   Real cellSize() const { return h_; }
+  /// Edge length of one cell, h / subdivision.
+  Real cellWidth() const { return static_cast<Real>(1.0 / invCell_); }
+  int subdivision() const { return subdivision_; }
   std::size_t particleCount() const { return cellOf_.size(); }
   std::size_t cellCount() const { return cellStart_.empty() ? 0 : cellStart_.size() - 1; }
   IVec<D> gridMin() const { return min_; }
   IVec<D> gridDims() const { return dims_; }
 
-  /// Integer cell coordinate floor(x / h), clamped into the covered range.
+  /// Integer cell coordinate floor(x / cellWidth()) (seed eq. 9 for subdivision 1) relative to
+  /// gridMin(), clamped into the covered range.
   IVec<D> cellCoord(const Vec<D>& x) const;
   /// Linear key of a (clamped) cell coordinate.
   std::uint32_t cellKey(const IVec<D>& c) const;
@@ -62,9 +71,8 @@ class UniformGrid {
     });
   }
 
-  /// Calls f(j) for every particle j in the 3^D cells around x's cell (a superset of the
-  /// neighbours). Cells are keyed x-fastest, so the three cells of a row along x are one
-  /// contiguous run of sortedIndices(): 3^(D-1) runs per query instead of 3^D cells.
+  /// Calls f(j) for every particle j in the cells that can hold neighbours of x (a superset of
+  /// the neighbours, in a fixed order).
   template <class F>
   void forEachCandidate(const Vec<D>& x, F&& f) const {
     forEachCandidateRun(x, [&](std::uint32_t begin, std::uint32_t end) {
@@ -73,27 +81,72 @@ class UniformGrid {
   }
 
   /// Calls f(begin, end) for each run [begin, end) of sortedIndices() that forEachCandidate
-  /// visits (3^(D-1) runs at most).
+  /// visits. Cells are keyed x-fastest, so a row of cells along x is one contiguous run. Rows
+  /// whose (y, z) slab lies h or more from x are skipped, and each row is trimmed to the cells
+  /// within sqrt(h^2 - q^2) of x along x, q the slab's distance: with cells of h/2 that keeps
+  /// about 2/3 of the 5^D cells.
   template <class F>
   void forEachCandidateRun(const Vec<D>& x, F&& f) const {
-    const IVec<D> c = cellCoord(x);
-    const int x0 = c[0] > 0 ? c[0] - 1 : 0;
-    const int x1 = c[0] + 1 < dims_[0] ? c[0] + 1 : dims_[0] - 1;
-    constexpr int kRows = D == 2 ? 3 : 9;
-    for (int row = 0; row < kRows; ++row) {
-      IVec<D> nc = c;
-      nc[1] = c[1] + row % 3 - 1;
-      if (nc[1] < 0 || nc[1] >= dims_[1]) continue;
-      if constexpr (D == 3) {
-        nc[2] = c[2] + row / 3 - 1;
-        if (nc[2] < 0 || nc[2] >= dims_[2]) continue;
+    const int K = subdivision_;
+    IVec<D> c;
+    bool clamped = false;
+    for (int k = 0; k < D; ++k) {
+      const double rel = cellIndex(x[k], k);
+      const double cl = rel < 0 ? 0.0 : (rel > dims_[k] - 1 ? static_cast<double>(dims_[k] - 1) : rel);
+      clamped = clamped || cl != rel;
+      c[k] = static_cast<int>(cl);
+    }
+    // Squared distances from x to the slabs of the rows' cells along y and z (0 for x's own).
+    const Real w = cellWidth(), h2 = h_ * h_;
+    Real gap[2][2 * kMaxSubdivision + 1] = {};
+    if (!clamped)
+      for (int a = 1; a < D; ++a) {
+        const Real lo = (static_cast<Real>(min_[a] + c[a])) * w;  // lower face of x's cell
+        const Real below = x[a] - lo, above = lo + w - x[a];      // distances to its faces
+        for (int d = 1; d <= K; ++d) {
+          const Real gb = below + static_cast<Real>(d - 1) * w, ga = above + static_cast<Real>(d - 1) * w;
+          gap[a - 1][K - d] = gb * gb;
+          gap[a - 1][K + d] = ga * ga;
+        }
       }
-      nc[0] = x0;
-      const std::uint32_t first = linearKey(nc);
-      const std::uint32_t begin = cellStart_[first], end = cellStart_[first + static_cast<std::uint32_t>(x1 - x0) + 1];
-      if (begin < end) f(begin, end);
+    const Real xLo = static_cast<Real>(min_[0]) * w;
+    const Real invW = static_cast<Real>(invCell_);
+    const int rowsZ = D == 3 ? 2 * K + 1 : 1;
+    for (int rz = 0; rz < rowsZ; ++rz) {
+      int nz = 0;
+      Real qz = 0;
+      if constexpr (D == 3) {
+        nz = c[2] + rz - K;
+        if (nz < 0 || nz >= dims_[2]) continue;
+        qz = gap[1][rz];
+      }
+      for (int ry = 0; ry < 2 * K + 1; ++ry) {
+        const int ny = c[1] + ry - K;
+        if (ny < 0 || ny >= dims_[1]) continue;
+        int x0 = c[0] - K, x1 = c[0] + K;
+        if (!clamped) {
+          const Real q2 = qz + gap[0][ry];
+          if (q2 >= h2) continue;  // every particle of this row is at least h away
+          // cells along x within sqrt(h^2 - q^2) of x (widened a little against rounding)
+          const Real reach = std::sqrt(h2 - q2) * Real(1.0001) + w * Real(1e-4);
+          x0 = std::max(x0, static_cast<int>(std::floor((x[0] - reach - xLo) * invW)));
+          x1 = std::min(x1, static_cast<int>(std::floor((x[0] + reach - xLo) * invW)));
+        }
+        x0 = std::max(x0, 0);
+        x1 = std::min(x1, dims_[0] - 1);
+        if (x0 > x1) continue;
+        IVec<D> nc;
+        nc[0] = x0;
+        nc[1] = ny;
+        if constexpr (D == 3) nc[2] = nz;
+        const std::uint32_t first = linearKey(nc);
+        const std::uint32_t begin = cellStart_[first], end = cellStart_[first + static_cast<std::uint32_t>(x1 - x0) + 1];
+        if (begin < end) f(begin, end);
+      }
     }
   }
+
+  static constexpr int kMaxSubdivision = 4;
 
   /// Tells the grid that the caller has permuted its particles into sortedIndices() order
   /// (new index k = old sortedIndices()[k]): the grid then describes the new order without a
@@ -117,8 +170,20 @@ class UniformGrid {
     return key;
   }
 
+  // floor(x / cellWidth()) - gridMin()[k], as a double (unclamped)
+  double cellIndex(Real xk, int k) const {
+    return std::floor(static_cast<double>(xk) * invCell_) - static_cast<double>(min_[k]);
+  }
+  // squared distance from coordinate xk to the slab of (relative) cell n along axis k
+  double gap2(Real xk, int n, int k, double w) const {
+    const double lo = (static_cast<double>(min_[k]) + n) * w, hi = lo + w, v = xk;
+    const double g = v < lo ? lo - v : (v > hi ? v - hi : 0.0);
+    return g * g;
+  }
+
   Real h_ = 0;
-  double invH_ = 0;
+  double invCell_ = 0;
+  int subdivision_ = 1;
   bool identity_ = false;
   IVec<D> min_{0};   // absolute cell coordinate of the first covered cell
   IVec<D> dims_{0};  // covered cells per axis

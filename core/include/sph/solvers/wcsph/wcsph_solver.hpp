@@ -42,6 +42,8 @@ struct WcsphParams {
   Real cflFactor = 0.4;        ///< lambda in dt = lambda h / (c0 + max|v|)
   Real fixedTimeStep = 0;      ///< s; > 0 replaces the adaptive step
   Real maxTimeStep = 0.005;    ///< s; the adaptive step never exceeds it
+  int gridSubdivision = 1;     ///< grid cells per h along an axis (1: the seed's cells of size h;
+                               ///< 2: half as wide: half the candidates, but more rows per query)
   int reorderInterval = 1;     ///< steps between sorts of the particles by cell (0: never)
   bool checkFinite = true;     ///< blow-up guard: stop with DivergenceError on NaN/infinity
   bool fuseForceStages = true; ///< run viscosity and pressure in one neighbour pass (same result)
