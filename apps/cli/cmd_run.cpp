@@ -56,7 +56,7 @@ std::string num(double v, const char* f = "%.6g") {
 /// True for the files a run writes (so that only those are ever deleted).
 bool isRunFile(const std::string& n) {
   auto ends = [&](const char* s) { return n.size() >= std::strlen(s) && n.compare(n.size() - std::strlen(s), std::string::npos, s) == 0; };
-  if (n == kMarker || n == "interrupted.sphc") return true;
+  if (n == kMarker || n == "interrupted.sphc" || n == "probes.csv") return true;
   if (n.rfind("frame_", 0) == 0 && (ends(".vtu") || ends(".ply") || ends(".csv"))) return true;
   if (n.rfind("checkpoint_", 0) == 0 && ends(".sphc")) return true;
   if (ends(".pvd")) return true;
@@ -222,6 +222,7 @@ int runLoop(sph::Simulation<D>& sim, sph::AnySimulation& any, const RunOptions& 
         fs::create_directories(outDir, ec);
         const fs::path cp = outDir / "interrupted.sphc";
         sph::writeCheckpoint(cp, any, progress);
+        if (!scene.probes.empty()) sph::writeFileAtomic(outDir / "probes.csv", sim.probeCsv());
         error("interrupted at t = " + num(sim.time()) + " s, step " + std::to_string(sim.stepCount()) +
               "; checkpoint written to " + cp.string() + "\n  continue with: sphkit run " +
               (sceneArg.empty() ? std::string() : sceneArg + " ") + "--resume " + cp.string());
@@ -238,6 +239,7 @@ int runLoop(sph::Simulation<D>& sim, sph::AnySimulation& any, const RunOptions& 
     return kDiverged;
   }
   if (o.checkpointEvery > 0) sph::writeCheckpoint(outDir / "checkpoint_final.sphc", any, progress);
+  if (!scene.probes.empty()) sph::writeFileAtomic(outDir / "probes.csv", sim.probeCsv());  // docs/scene-format.md
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
   bar.update(sim.time(), sim.stepCount() - steps0, sim.particleCount(), wall, true);
   bar.done();
@@ -322,7 +324,7 @@ int runScene(const RunOptions& o) {
   const bool isDefault = o.out.empty() && scene->outputFolder.empty();
   const fs::path outDir = !o.out.empty() ? fs::path(o.out) : !scene->outputFolder.empty() ? fs::path(scene->outputFolder)
                                                                                            : fs::path("out") / scene->name;
-  const bool outputNeeded = !scene->formats.empty() || o.checkpointEvery > 0;
+  const bool outputNeeded = !scene->formats.empty() || o.checkpointEvery > 0 || !scene->probes.empty();
   if (outputNeeded) {
     if (int rc = prepareFolder(outDir, scene->name, o.force, isDefault, !o.resume.empty())) return rc;
     nlohmann::json marker = {{"scene", scene->name}, {"sphkit", SPH_VERSION}, {"scene_file", o.scene}};

@@ -374,6 +374,19 @@ SceneDesc parseScene(std::string_view text, const std::string& source, const std
       k.max = o.vec("max", dim, {}, kAny, true);
       s.sinks.push_back(k);
     });
+    {
+      Obj o(p, root.get("probes"), "/probes");
+      s.probeInterval = o.number("interval", 0, kNonNegative);
+      o.array("points", [&](const json& f, const std::string& fp) {
+        Obj q(p, &f, fp);
+        ProbeDesc d;
+        d.name = q.string("name", "probe" + std::to_string(s.probes.size()));
+        d.kind = q.string("type", "pressure", {"pressure", "water_height"}) == "water_height" ? ProbeDesc::Kind::WaterHeight
+                                                                                             : ProbeDesc::Kind::Pressure;
+        d.position = q.vec("position", dim, {}, kAny, true);
+        s.probes.push_back(d);
+      });
+    }
 
     s.hydrostaticStart = root.string("initial_pressure", "none", {"none", "hydrostatic"}) == "hydrostatic";
     s.solver = root.string("solver", "wcsph", {"wcsph"});
@@ -501,6 +514,15 @@ SceneDesc parseScene(std::string_view text, const std::string& source, const std
   if (std::isfinite(s.fps) && std::isfinite(s.endTime) && s.fps * s.endTime > 1e6)
     p.add("/output/fps", "gives " + fmt(std::floor(s.fps * s.endTime) + 1) + " frames over /time/end = " + fmt(s.endTime) +
                              " s, more than 1000000; lower it (the frame times also shorten the steps)");
+  for (std::size_t i = 0; i < s.probes.size(); ++i) {
+    const auto& q = s.probes[i];
+    const std::string qp = "/probes/points/" + std::to_string(i);
+    if (domainOk && !inside(q.position, s, tol)) p.add(qp + "/position", "outside the domain, got " + vecText(q.position, dim));
+    if (q.name.empty() || q.name.find_first_of(",\"\n\r") != std::string::npos)
+      p.add(qp + "/name", "must be non-empty, without commas or quotes (a CSV column), got \"" + q.name + "\"");
+    for (std::size_t j = 0; j < i; ++j)
+      if (s.probes[j].name == q.name) p.add(qp + "/name", "must be unique, \"" + q.name + "\" is /probes/points/" + std::to_string(j));
+  }
   if (p.list.empty()) {
     // Empty blocks: a block smaller than its spacing holds no particle.
     const auto counts = countBlockParticles(s);
@@ -566,6 +588,11 @@ SceneDesc parseScene(std::string_view text, const std::string& source, const std
   r["kernel"] = {{"type", s.kernel}, {"support_radius", s.supportRadius}};
   r["boundary"] = {{"type", "box"}, {"restitution", s.restitution}, {"ghost_walls", s.ghostWalls}};
   r["time"] = {{"end", s.endTime}, {"fixed_dt", s.fixedTimeStep}, {"cfl_factor", s.cflFactor}, {"max_dt", s.maxTimeStep}};
+  r["probes"] = {{"interval", s.probeInterval}, {"points", json::array()}};
+  for (const auto& q : s.probes)
+    r["probes"]["points"].push_back({{"name", q.name},
+                                     {"type", q.kind == ProbeDesc::Kind::Pressure ? "pressure" : "water_height"},
+                                     {"position", vecJson(q.position, dim)}});
   r["output"] = {{"fps", s.fps}, {"formats", s.formats}, {"folder", s.outputFolder}};
   s.resolvedJson = r.dump(2);
   return s;

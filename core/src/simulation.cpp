@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "sph/scene/fluid_block.hpp"
+#include "sph/scene/probes.hpp"
 #include "sph/scene/scene_loader.hpp"
 
 namespace sph {
@@ -149,7 +151,39 @@ StepInfo Simulation<D>::step(double dtCap) {
   const StepInfo info = solver_->step(std::isfinite(dtCap) ? r(dtCap) : std::numeric_limits<Real>::infinity());
   counters_.maxCompression = std::max(counters_.maxCompression, static_cast<double>(info.maxCompression));
   sink();
+  if (!scene_.probes.empty() && time() >= nextProbe_ - 1e-12 * std::max(1.0, nextProbe_)) sampleProbes();
   return info;
+}
+
+template <int D>
+void Simulation<D>::sampleProbes() {
+  const auto& P = solver_->particles();
+  const Real h = r(scene_.supportRadius), dx = r(scene_.particleSpacing);
+  std::vector<double> row{time()};
+  for (const auto& q : scene_.probes) {
+    const Vec<D> x = toVec<D>(q.position);
+    row.push_back(q.kind == ProbeDesc::Kind::Pressure ? probePressure<D>(P, x, h) : probeWaterHeight<D>(P, x, h, dx));
+  }
+  probeRows_.push_back(std::move(row));
+  const double dt = scene_.probeInterval;
+  nextProbe_ = dt > 0 ? (std::floor(time() / dt + 1e-9) + 1) * dt : 0;
+}
+
+template <int D>
+std::string Simulation<D>::probeCsv() const {
+  if (scene_.probes.empty()) return "";
+  std::string out = "t";
+  for (const auto& q : scene_.probes) out += "," + q.name;
+  out += "\n";
+  char b[32];
+  for (const auto& row : probeRows_) {
+    for (std::size_t i = 0; i < row.size(); ++i) {
+      std::snprintf(b, sizeof b, "%s%.9g", i ? "," : "", row[i]);
+      out += b;
+    }
+    out += "\n";
+  }
+  return out;
 }
 
 AnySimulation makeSimulation(const SceneDesc& scene) {

@@ -49,6 +49,16 @@ struct SinkDesc {
   Vec3d min{}, max{};     ///< m, box corners
 };
 
+/// A measuring point, sampled during a run and written as a CSV time series (`probes.csv`):
+/// the pressure at `position`, or the water height over the bed on the vertical line through
+/// it, `position` being the line's foot on the bed (core/include/sph/scene/probes.hpp).
+struct ProbeDesc {
+  enum class Kind { Pressure, WaterHeight };
+  std::string name;          ///< CSV column name
+  Kind kind = Kind::Pressure;
+  Vec3d position{};          ///< m
+};
+
 struct SceneDesc {
   std::string name;           ///< identifies the run (output folder, marker file)
   std::string description;
@@ -59,6 +69,8 @@ struct SceneDesc {
   std::vector<FluidBlockDesc> fluids;
   std::vector<EmitterDesc> emitters;
   std::vector<SinkDesc> sinks;
+  std::vector<ProbeDesc> probes;
+  double probeInterval = 0;        ///< s between probe samples (0: after every step)
   bool hydrostaticStart = false;   ///< start at hydrostatic pressure (WcsphSolver::applyHydrostaticInitialState)
 
   std::string solver = "wcsph";

@@ -55,6 +55,14 @@ class Simulation {
   std::uint64_t stepCount() const { return solver_->stepCount(); }
   std::size_t particleCount() const { return solver_->particles().size(); }
 
+  /// The scene's probes sampled so far: one row per sample, the time (s) first, then one value
+  /// per probe (Pa, or m of water height). A sample is taken after the first step past each
+  /// multiple of the scene's probe interval (after every step when it is 0). Not in checkpoints:
+  /// a resumed run samples from the resume time on.
+  const std::vector<std::vector<double>>& probeSamples() const { return probeRows_; }
+  /// The samples as CSV (header `t,<probe name>...`, 9 significant digits); "" without probes.
+  std::string probeCsv() const;
+
   const SimulationCounters& counters() const { return counters_; }
   /// For checkpoints: restores the counters.
   void setCounters(const SimulationCounters& c) { counters_ = c; }
@@ -62,10 +70,13 @@ class Simulation {
  private:
   void emit();
   void sink();
+  void sampleProbes();
 
   SceneDesc scene_;
   std::unique_ptr<WcsphSolver<D>> solver_;
   SimulationCounters counters_;
+  std::vector<std::vector<double>> probeRows_;
+  double nextProbe_ = 0;  ///< s, time of the next probe sample
   std::vector<std::vector<Vec<D>>> nozzleOffsets_;
   Real emitMass_ = 0;  ///< kg, mass of an emitted particle  ///< per emitter: the lattice points of one layer
 };
