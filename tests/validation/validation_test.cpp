@@ -1,7 +1,8 @@
 // Validation at low resolution (the cases of docs/validation/report.md; the code is
 // validation/src/validation.cpp, shared with `sphkit validate`). Every bound is a comparison with
 // published measurements or an analytic solution; the values in the comments are what the runs
-// measured (a/dx = 20 and 40, H/dx = 20 and 40) when the tolerances were set.
+// measured when the tolerances were set (these runs at commit b9f471d; the high-resolution ones
+// in docs/validation/report.md).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -20,8 +21,8 @@ void record(const RunResult& r) {
 TEST(MartinMoyce, ResidualColumnHeightFollowsTheExperiment) {
   const RunResult r = runMartinMoyce({}, 20, 7.2);
   record(r);
-  // H = h/2a at the back wall against Table 6 (17 points, tau <= 5.25): measured RMS 0.016,
-  // max 0.030 (a/dx = 40: 0.013, 0.026).
+  // H = h/2a at the back wall against Table 6 (16 points, tau <= 5.1): measured RMS 0.017,
+  // max 0.033 (a/dx = 80 in the report: 0.012, 0.021).
   EXPECT_LT(r.metric("height_rms_dev"), 0.02);
   EXPECT_LT(r.metric("height_max_dev"), 0.04);
 }
@@ -52,15 +53,15 @@ TEST(MartinMoyce, SurgeFrontFollowsTheExperimentAfterTheGateRelease) {
 void checkHydrostatic(const RunResult& r) {
   record(r);
   // The pressure profile: a least-squares line through the particles deeper than h has slope
-  // -rho0 g and bottom value rho0 g H within 3 % (measured 2D H/dx = 40: 1.9 %, 1.5 %;
-  // 3D H/dx = 10: 0.5 %, 0.5 %; 2D H/dx = 20 misses it: 3.1 %, 3.0 %).
+  // -rho0 g and bottom value rho0 g H within 3 % (measured 2D H/dx = 40: 2.0 %, 1.6 %;
+  // 3D H/dx = 10: 0.3 %, 0.4 %; 2D H/dx = 20 is at the edge: 2.4-3.1 %, 2.0-3.0 %).
   EXPECT_LT(std::abs(r.metric("pressure_fit_slope_dev")), 3.0);
   EXPECT_LT(std::abs(r.metric("pressure_fit_bottom_dev")), 3.0);
   // RMS of the layer means' error / rho0 g H (measured 0.9 % and 1.1 %)
   EXPECT_LT(r.metric("pressure_l2"), 2.0);
-  // Local values: the SPH-interpolated pressure on the centre line deviates by up to 5.9 % (2D)
-  // and 2.9 % (3D) from rho0 g (H - y): the 3 % is NOT reached in 2D (the lattice noise
-  // above). This bound only guards against it getting worse.
+  // Local values: the SPH-interpolated pressure on the centre line deviates by up to 5.1 % (2D)
+  // and 2.1 % (3D) from rho0 g (H - y): the 3 % is NOT reached in 2D (the lattice noise
+  // above; 8.6 % at H/dx = 60). This bound only guards against it getting worse at H/dx = 40.
   EXPECT_LT(r.metric("pressure_probe_max_rel"), 8.0);
   // density consistent with the equation of state (measured max 0.09-0.12 %)
   EXPECT_LT(r.metric("density_max_dev"), 0.5);
