@@ -77,7 +77,7 @@ class CompactNeighborList {
         end_[i] = static_cast<std::uint32_t>(size);
       }
       sizes_[b] = size;
-    });
+    }, 2);
   }
 
   /// Neighbour indices of particle i.

@@ -25,12 +25,13 @@ int hardwareThreads();
 /// Loops shorter than this run on the calling thread: starting a team costs more than they do.
 inline constexpr std::ptrdiff_t kMinParallelCount = 256;
 
-/// Calls f(i) for i in [0, n), split statically over the threads.
+/// Calls f(i) for i in [0, n), split statically over the threads. Loops of fewer than
+/// minParallel items run on the calling thread (pass 2 for loops over coarse blocks).
 template <class F>
-void parallelFor(std::size_t n, F&& f) {
+void parallelFor(std::size_t n, F&& f, std::ptrdiff_t minParallel = kMinParallelCount) {
 #ifdef SPH_HAVE_OPENMP
   const auto count = static_cast<std::ptrdiff_t>(n);
-#pragma omp parallel for schedule(static) if (count >= kMinParallelCount)
+#pragma omp parallel for schedule(static) if (count >= minParallel)
   for (std::ptrdiff_t i = 0; i < count; ++i) f(static_cast<std::size_t>(i));
 #else
   for (std::size_t i = 0; i < n; ++i) f(i);
@@ -63,12 +64,15 @@ T parallelSum(std::size_t n, F&& f) {
   constexpr std::size_t kBlock = 1024;
   const std::size_t blocks = (n + kBlock - 1) / kBlock;
   std::vector<T> partial(blocks, T{});
-  parallelFor(blocks, [&](std::size_t b) {
-    T s{};
-    const std::size_t end = std::min(n, (b + 1) * kBlock);
-    for (std::size_t i = b * kBlock; i < end; ++i) s += f(i);
-    partial[b] = s;
-  });
+  parallelFor(
+      blocks,
+      [&](std::size_t b) {
+        T s{};
+        const std::size_t end = std::min(n, (b + 1) * kBlock);
+        for (std::size_t i = b * kBlock; i < end; ++i) s += f(i);
+        partial[b] = s;
+      },
+      2);
   T total{};
   for (const T& p : partial) total += p;
   return total;
