@@ -5,7 +5,7 @@ BUILD_DIR := build/$(PRESET)
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 SPHKIT := $(BUILD_DIR)/apps/cli/sphkit
 
-.PHONY: all deps configure build run test test-unit bench clean format validate
+.PHONY: all deps configure build run test test-unit bench bench-peer clean format validate
 
 all: build
 
@@ -29,6 +29,18 @@ test: build
 RESOLUTION ?= high
 validate: build
 	$(SPHKIT) validate --resolution $(RESOLUTION)
+
+# Google Benchmark micro-benchmarks (grid, neighbour list, density, forces) and the whole-step
+# figures of `sphkit bench`; not part of `make test`.
+bench: deps
+	@cmake --preset bench >/dev/null
+	@cmake --build --preset bench -j $(JOBS)
+	build/bench/bench/sph_micro_bench
+	build/bench/apps/cli/sphkit bench
+
+# sphkit and SPlisHSPlasH (PyPI wheel, ../shared/peers) on the same 3D dam break, one after the other.
+bench-peer: build
+	scripts/bench-peer.sh $(BUILD_DIR)
 
 test-unit: build
 	cd $(BUILD_DIR) && ctest -L unit --output-on-failure -j $(JOBS)

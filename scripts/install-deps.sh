@@ -11,7 +11,7 @@ set -euo pipefail
 # Debian package groups. Each later feature appends to its own group.
 CORE_PKGS=(build-essential cmake ninja-build pkg-config libglm-dev libgtest-dev nlohmann-json3-dev libcli11-dev)
 VIEWER_PKGS=(libglfw3-dev libimgui-dev libstb-dev libgl-dev libegl-dev libpng-dev xvfb xauth libgl1-mesa-dri)
-BENCH_PKGS=()
+BENCH_PKGS=(libbenchmark-dev)
 EXTRA_PKGS=()
 
 ALL_PKGS=("${CORE_PKGS[@]}" "${VIEWER_PKGS[@]}" "${BENCH_PKGS[@]}" "${EXTRA_PKGS[@]}")
