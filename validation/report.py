@@ -64,6 +64,7 @@ def metric_table(case, keys=None):
             m = next((m for m in r["metrics"] if m["key"] == k), None)
             cells.append(fmt(m["value"], m["unit"]) if m else "")
             what = what or (m["what"] if m else "")
+        what = what.replace("|", "\\|")  # |x| inside a table cell
         rows.append(f"| `{k}` | " + " | ".join(cells) + f" | {what} |")
     return head + "\n".join(rows) + "\n"
 

@@ -21,7 +21,7 @@ void record(const RunResult& r) {
 TEST(MartinMoyce, ResidualColumnHeightFollowsTheExperiment) {
   const RunResult r = runMartinMoyce({}, 20, 7.2);
   record(r);
-  // H = h/2a at the back wall against Table 6 (16 points, tau <= 5.1): measured RMS 0.017,
+  // H = h/2a at the back wall against Table 6 (15 points, tau <= 5.1): measured RMS 0.017,
   // max 0.033 (a/dx = 80 in the report: 0.012, 0.021).
   EXPECT_LT(r.metric("height_rms_dev"), 0.02);
   EXPECT_LT(r.metric("height_max_dev"), 0.04);
