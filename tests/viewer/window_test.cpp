@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -309,6 +310,34 @@ TEST(ViewerWindow, PanelIsDrawnAndParametersChangeLive) {
   app.resetSimulation();
   EXPECT_EQ(app.simulation().particleCount(), 1000u);
   EXPECT_EQ(app.simulation().stepCount(), 0u);
+}
+
+}  // namespace
+}  // namespace sph::viewer
+
+namespace sph::viewer {
+namespace {
+
+TEST(ViewerWindow, AnInvalidLiveParameterPausesWithAMessageInsteadOfClosing) {
+  SPH_REQUIRE_DISPLAY();
+  AppConfig c = testConfig();
+  c.paused = false;
+  ViewerApp app(makeCubeScene(), c);
+  LiveParams p = app.simulation().params();
+  p.gravity = glm::vec3(0, 0, std::numeric_limits<float>::quiet_NaN());
+  app.simulation().setParams(p);
+  app.frame();
+  EXPECT_TRUE(app.state().paused);
+  EXPECT_NE(app.state().message.find("paused"), std::string::npos) << app.state().message;
+  EXPECT_NE(app.state().message.find("gravity"), std::string::npos) << app.state().message;
+  // Fixed in the panel, it runs on.
+  p.gravity = glm::vec3(0, 0, -9.81f);
+  app.simulation().setParams(p);
+  app.state().paused = false;
+  app.frame();
+  EXPECT_EQ(app.simulation().stepCount(), 1u);
+  app.frame();  // paused: drawing goes on
+  EXPECT_FALSE(app.shouldClose());
 }
 
 }  // namespace

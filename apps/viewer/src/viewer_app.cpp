@@ -180,6 +180,10 @@ void ViewerApp::frame() {
     state_.paused = true;
     state_.message = std::string("simulation diverged, paused: ") + e.what();
     std::cerr << "sphkit view: " << state_.message << "\n";
+  } catch (const std::exception& e) {  // e.g. a parameter edited to an invalid value
+    state_.paused = true;
+    state_.message = std::string("simulation stopped, paused: ") + e.what();
+    std::cerr << "sphkit view: " << state_.message << "\n";
   }
   render();
   swap();
@@ -215,8 +219,8 @@ void ViewerApp::advance(double untilTime) {
 void ViewerApp::singleStep() {
   try {
     sim_->step(1);
-  } catch (const DivergenceError& e) {
-    state_.message = std::string("simulation diverged: ") + e.what();
+  } catch (const std::exception& e) {
+    state_.message = std::string("simulation stopped: ") + e.what();
   }
 }
 
