@@ -72,6 +72,10 @@ if ((${#PIP_PKGS[@]})); then
     say "creating $venv"
     python3 -m venv "$venv"
   fi
+  # a venv made without pip (or interrupted while making it) gets pip from ensurepip
+  if ! "$venv/bin/python" -m pip --version >/dev/null 2>&1; then
+    "$venv/bin/python" -m ensurepip --upgrade >&2 || { say "cannot install pip into $venv"; exit 1; }
+  fi
   need=()
   for p in "${PIP_PKGS[@]}"; do
     name=${p%%[=<>]*}
