@@ -61,7 +61,7 @@ void checkHydrostatic(const RunResult& r) {
   EXPECT_LT(r.metric("pressure_l2"), 2.0);
   // Local values: the SPH-interpolated pressure on the centre line deviates by up to 5.1 % (2D)
   // and 2.1 % (3D) from rho0 g (H - y): the 3 % is NOT reached in 2D (the lattice noise
-  // above; 8.6 % at H/dx = 60). This bound only guards against it getting worse at H/dx = 40.
+  // above; 10.4 % at H/dx = 60). This bound only guards against it getting worse at H/dx = 40.
   EXPECT_LT(r.metric("pressure_probe_max_rel"), 8.0);
   // density consistent with the equation of state (measured max 0.09-0.12 %)
   EXPECT_LT(r.metric("density_max_dev"), 0.5);
