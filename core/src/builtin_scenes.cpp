@@ -56,7 +56,9 @@ std::unique_ptr<WcsphSolver<D>> makeBenchDamBreak(std::size_t particles) {
   p.taitExponent = 7;
   p.stiffness = 7 * 50000.0f / p.restDensity;  // B = rho0 k / gamma = 50,000 Pa
   p.viscosity = 1e-6f;
-  p.fixedTimeStep = 5e-4f;
+  // The peer's fixed dt = 5e-4 s, shortened where the CFL bound 0.4 h / (c0 + sqrt(2 g H))
+  // would be exceeded (fine resolutions): a fixed step above it is unstable.
+  p.fixedTimeStep = std::min(5e-4f, 0.4f * p.supportRadius / (std::sqrt(p.stiffness) + std::sqrt(2 * 9.81f * 1.0f)));
   BoxBoundaryParams<D> box;
   Vec<D> lo(0), hi(1);
   if constexpr (D == 2) {

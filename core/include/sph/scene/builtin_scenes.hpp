@@ -35,7 +35,8 @@ namespace sph {
 /// The benchmark dam break of SPlisHSPlasH's comparison (shared/peers): a cube (3D) or square
 /// (2D) of water, 1 m on a side, at the left end of a 4 x 3 (x 1.5) m box, spacing chosen so
 /// the block holds about `particles` particles; support radius 2 spacing, Tait equation of state
-/// with B = 50,000 Pa and gamma = 7 (k = gamma B / rho0), fixed dt = 5e-4 s.
+/// with B = 50,000 Pa and gamma = 7 (k = gamma B / rho0), fixed dt = 5e-4 s (shorter where that
+/// would break the CFL bound: above about 200k particles in 3D, 20k in 2D).
 template <int D>
 std::unique_ptr<WcsphSolver<D>> makeBenchDamBreak(std::size_t particles);
 
