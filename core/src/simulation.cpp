@@ -72,9 +72,8 @@ Simulation<D>::Simulation(SceneDesc scene) : scene_(std::move(scene)) {
       addFluidBox<D>(P, toVec<D>(b.min), toVec<D>(b.max), r(b.spacing), params.restDensity, toVec<D>(b.velocity));
     else
       addFluidSphere<D>(P, toVec<D>(b.center), r(b.radius), r(b.spacing), params.restDensity, toVec<D>(b.velocity));
-    // As WcsphSolver::normalizeLatticeMass: a particle inside the block sums to exactly rho0.
-    const Real f = latticeDensitySum<D>(kernel, r(b.spacing));
-    for (std::size_t i = first; i < P.size(); ++i) P.mass[i] /= f;
+    // a particle inside the block sums to exactly rho0
+    solver_->normalizeLatticeMass(r(b.spacing), first);
   }
   emitMass_ = params.restDensity * cellVolume<D>(r(scene_.particleSpacing)) / latticeDensitySum<D>(kernel, r(scene_.particleSpacing));
   if (scene_.hydrostaticStart && !P.empty()) {

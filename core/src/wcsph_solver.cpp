@@ -194,9 +194,9 @@ Real WcsphSolver<D>::densityForPressure(Real p) const {
 
 template <int D>
   requires SupportedDim<D>
-void WcsphSolver<D>::normalizeLatticeMass(Real spacing) {
+void WcsphSolver<D>::normalizeLatticeMass(Real spacing, std::size_t first) {
   const Real f = latticeDensitySum<D>(CubicSplineKernel<D>(params_.supportRadius), spacing);
-  for (Real& m : particles_.mass) m /= f;
+  for (std::size_t i = first; i < particles_.size(); ++i) particles_.mass[i] /= f;
 }
 
 template <int D>

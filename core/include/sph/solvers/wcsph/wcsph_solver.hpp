@@ -89,9 +89,9 @@ class WcsphSolver final : public Solver<D> {
   Real soundSpeed() const { return soundSpeed_; }
   /// The stiffness in use (resolves the automatic choice; valid after initialize()).
   Real stiffness() const { return stiffness_; }
-  /// Divides every particle's mass by latticeDensitySum(kernel, spacing), so that a particle
-  /// inside a block made on a lattice of this spacing sums to exactly rho0 at the start.
-  void normalizeLatticeMass(Real spacing);
+  /// Divides the mass of particles [first, size()) by latticeDensitySum(kernel, spacing), so that
+  /// a particle inside a block made on a lattice of this spacing sums to exactly rho0 at the start.
+  void normalizeLatticeMass(Real spacing, std::size_t first = 0);
   /// Density at which the equation of state gives pressure p (inverse of the EOS), kg/m^3.
   Real densityForPressure(Real p) const;
   /// Starts the fluid at hydrostatic rest: scales each particle's mass by rho(P)/rho0 with
