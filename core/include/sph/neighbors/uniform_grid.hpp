@@ -28,8 +28,6 @@ template <int D>
   requires SupportedDim<D>
 class UniformGrid {
  public:
-  /// Offsets of the 3^D cells around (and including) a cell.
-  static constexpr int kNeighborCells = D == 2 ? 9 : 27;
 
   /// Sorts `positions` into cells of size h / subdivision (h > 0: the search radius). The
   /// seed's grid is subdivision 1 (cells of size h); 2 halves the cells, so a query visits 5^D
