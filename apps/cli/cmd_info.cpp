@@ -40,8 +40,9 @@ int info(const InfoOptions& o) {
   for (std::size_t i = 0; i < s.fluids.size(); ++i) {
     const auto& b = s.fluids[i];
     // as Simulation builds it: rho0 dx^D over the lattice's kernel sum
-    const double sum = D == 2 ? sph::latticeDensitySum<2>(sph::CubicSplineKernel<2>(sph::Real(s.supportRadius)), sph::Real(b.spacing))
-                              : sph::latticeDensitySum<3>(sph::CubicSplineKernel<3>(sph::Real(s.supportRadius)), sph::Real(b.spacing));
+    const sph::KernelType kt = sph::kernelTypeOf(s);
+    const double sum = D == 2 ? sph::latticeDensitySum<2>(kt, sph::Real(s.supportRadius), sph::Real(b.spacing))
+                              : sph::latticeDensitySum<3>(kt, sph::Real(s.supportRadius), sph::Real(b.spacing));
     const double mass = b.restDensity * std::pow(b.spacing, D) / sum;
     std::printf("fluid %-3zu             %zu particles (%s, spacing %g m, particle mass %.6g kg%s)\n", i, counts[i],
                 b.shape == sph::FluidBlockDesc::Shape::Box ? "box" : (D == 2 ? "disc" : "sphere"), b.spacing, mass,

@@ -407,12 +407,18 @@ SceneDesc parseScene(std::string_view text, const std::string& source, const std
       s.beta = o.number("beta", SPH_DEFAULT(beta), kNonNegative);
       s.epsilon = o.number("epsilon", SPH_DEFAULT(epsilon), kPositive);
       s.clampNegativePressure = o.boolean("clamp_negative_pressure", is3 ? d3.clampNegativePressure : d2.clampNegativePressure);
+      s.continuityDensity = o.string("density", "summation", {"summation", "continuity"}) == "continuity";
+      s.densityDiffusion = o.number("density_diffusion", SPH_DEFAULT(densityDiffusion), kNonNegative);
+      if (s.densityDiffusion > 0 && !s.continuityDensity)
+        p.add(o.path("density_diffusion"), "needs /wcsph/density = \"continuity\" (delta-SPH diffuses the integrated density), got " +
+                                               fmt(s.densityDiffusion) + " with \"summation\"");
+      s.backgroundPressure = o.number("background_pressure", SPH_DEFAULT(backgroundPressure), kNonNegative);
       s.reorderInterval = o.integer("reorder_interval", is3 ? d3.reorderInterval : d2.reorderInterval, 0, 1 << 30);
       s.checkFinite = o.boolean("check_finite", is3 ? d3.checkFinite : d2.checkFinite);
     }
     {
       Obj o(p, root.get("kernel"), "/kernel");
-      s.kernel = o.string("type", "cubic_spline", {"cubic_spline"});
+      s.kernel = o.string("type", "cubic_spline", {"cubic_spline", "wendland_c2"});
       s.supportRadius = o.number("support_radius", 2 * dx, kPositive);
       if (dx > 0 && std::isfinite(s.supportRadius) && s.supportRadius > 0 && !(s.supportRadius > dx))
         p.add("/kernel/support_radius", "must be > /particle_spacing (" + fmt(dx) + "; 2 x spacing is usual), got " +
@@ -423,6 +429,19 @@ SceneDesc parseScene(std::string_view text, const std::string& source, const std
       o.string("type", "box", {"box"});
       s.restitution = o.number("restitution", 0.5, closed(0, 1));
       s.ghostWalls = o.boolean("ghost_walls", BoxBoundaryParams<2>{}.ghostWalls);
+      s.noSlip = o.string("wall", "free_slip", {"free_slip", "no_slip"}) == "no_slip";
+      if (const json* pj = o.get("periodic")) {
+        if (!pj->is_array() || pj->size() != static_cast<std::size_t>(dim)) {
+          p.add(o.path("periodic"), "must be an array of " + std::to_string(dim) + " booleans (one per axis), got " +
+                                        (pj->is_array() ? std::to_string(pj->size()) + " elements" : describe(*pj)));
+        } else {
+          for (int k = 0; k < dim; ++k) {
+            const json& e = (*pj)[static_cast<std::size_t>(k)];
+            if (!e.is_boolean()) p.add(o.path("periodic") + "/" + std::to_string(k), "must be true or false, got " + describe(e));
+            else s.periodic[static_cast<std::size_t>(k)] = e.get<bool>();
+          }
+        }
+      }
     }
     {
       Obj o(p, root.get("time"), "/time");
@@ -532,6 +551,14 @@ SceneDesc parseScene(std::string_view text, const std::string& source, const std
     for (std::size_t i = 0; i < s.emitters.size(); ++i)
       if (emitterLayerSize(s, s.emitters[i]) == 0)
         p.add("/emitters/" + std::to_string(i) + "/radius", "too small: the nozzle holds no particle at spacing " + fmt(dx));
+    // A periodic axis must hold two kernel supports (each particle sees one image across it).
+    for (int k = 0; k < dim; ++k) {
+      const auto u = static_cast<std::size_t>(k);
+      if (s.periodic[u] && domainOk && s.domainMax[u] - s.domainMin[u] < 2 * s.supportRadius)
+        p.add("/boundary/periodic/" + std::to_string(k), "the domain must be at least 2 x /kernel/support_radius (" +
+                                                             fmt(2 * s.supportRadius) + ") long on a periodic axis, got " +
+                                                             fmt(s.domainMax[u] - s.domainMin[u]));
+    }
     // The solver's own checks (a safety net: the ranges above should already cover them).
     for (const auto& m : dim == 2 ? solverParamProblems<2>(s) : solverParamProblems<3>(s)) p.add("/wcsph", m);
   }
@@ -585,8 +612,15 @@ SceneDesc parseScene(std::string_view text, const std::string& source, const std
                 {"clamp_negative_pressure", s.clampNegativePressure},
                 {"reorder_interval", s.reorderInterval},
                 {"check_finite", s.checkFinite}};
+  r["wcsph"]["density"] = s.continuityDensity ? "continuity" : "summation";
+  r["wcsph"]["density_diffusion"] = s.densityDiffusion;
+  r["wcsph"]["background_pressure"] = s.backgroundPressure;
   r["kernel"] = {{"type", s.kernel}, {"support_radius", s.supportRadius}};
-  r["boundary"] = {{"type", "box"}, {"restitution", s.restitution}, {"ghost_walls", s.ghostWalls}};
+  json periodic = json::array();
+  for (int k = 0; k < dim; ++k) periodic.push_back(s.periodic[static_cast<std::size_t>(k)]);
+  r["boundary"] = {{"type", "box"},       {"restitution", s.restitution},
+                   {"ghost_walls", s.ghostWalls}, {"wall", s.noSlip ? "no_slip" : "free_slip"},
+                   {"periodic", periodic}};
   r["time"] = {{"end", s.endTime}, {"fixed_dt", s.fixedTimeStep}, {"cfl_factor", s.cflFactor}, {"max_dt", s.maxTimeStep}};
   r["probes"] = {{"interval", s.probeInterval}, {"points", json::array()}};
   for (const auto& q : s.probes)
@@ -637,6 +671,10 @@ std::size_t countSphere(const FluidBlockDesc& b) {
 }
 
 }  // namespace
+
+KernelType kernelTypeOf(const SceneDesc& s) {
+  return s.kernel == "wendland_c2" ? KernelType::WendlandC2 : KernelType::CubicSpline;
+}
 
 std::vector<std::size_t> countBlockParticles(const SceneDesc& s) {
   std::vector<std::size_t> out;

@@ -28,6 +28,10 @@ WcsphParams<D> wcsphParamsOf(const SceneDesc& s) {
   WcsphParams<D> p;
   p.restDensity = s.fluids.empty() ? Real(1000) : r(s.fluids.front().restDensity);
   p.supportRadius = r(s.supportRadius);
+  p.kernel = kernelTypeOf(s);
+  p.density = s.continuityDensity ? DensityMethod::Continuity : DensityMethod::Summation;
+  p.densityDiffusion = r(s.densityDiffusion);
+  p.backgroundPressure = r(s.backgroundPressure);
   p.equationOfState = s.taitEquation ? EquationOfState::Tait : EquationOfState::Linear;
   p.stiffness = r(s.stiffness);
   p.taitExponent = r(s.taitExponent);
@@ -52,6 +56,8 @@ BoxBoundaryParams<D> boxOf(const SceneDesc& s) {
   b.max = toVec<D>(s.domainMax);
   b.restitution = r(s.restitution);
   b.ghostWalls = s.ghostWalls;
+  b.slip = s.noSlip ? WallSlip::NoSlip : WallSlip::FreeSlip;
+  for (int k = 0; k < D; ++k) b.periodic[static_cast<std::size_t>(k)] = s.periodic[static_cast<std::size_t>(k)];
   return b;
 }
 
@@ -65,7 +71,6 @@ Simulation<D>::Simulation(SceneDesc scene) : scene_(std::move(scene)) {
   std::size_t total = 0;
   for (auto c : countBlockParticles(scene_)) total += c;
   P.reserve(total);
-  const CubicSplineKernel<D> kernel(params.supportRadius);
   for (const auto& b : scene_.fluids) {
     const std::size_t first = P.size();
     if (b.shape == FluidBlockDesc::Shape::Box)
@@ -75,7 +80,7 @@ Simulation<D>::Simulation(SceneDesc scene) : scene_(std::move(scene)) {
     // a particle inside the block sums to exactly rho0
     solver_->normalizeLatticeMass(r(b.spacing), first);
   }
-  emitMass_ = params.restDensity * cellVolume<D>(r(scene_.particleSpacing)) / latticeDensitySum<D>(kernel, r(scene_.particleSpacing));
+  emitMass_ = params.restDensity * cellVolume<D>(r(scene_.particleSpacing)) / latticeDensitySum<D>(params.kernel, params.supportRadius, r(scene_.particleSpacing));
   if (scene_.hydrostaticStart && !P.empty()) {
     // the free surface: the top of the highest block along -g
     const Vec<D> g = params.gravity;
@@ -161,7 +166,8 @@ void Simulation<D>::sampleProbes() {
   std::vector<double> row{time()};
   for (const auto& q : scene_.probes) {
     const Vec<D> x = toVec<D>(q.position);
-    row.push_back(q.kind == ProbeDesc::Kind::Pressure ? probePressure<D>(P, x, h) : probeWaterHeight<D>(P, x, h, dx));
+    row.push_back(q.kind == ProbeDesc::Kind::Pressure ? probePressure<D>(P, x, h, solver_->kernelType())
+                                                     : probeWaterHeight<D>(P, x, h, dx, solver_->kernelType()));
   }
   probeRows_.push_back(std::move(row));
   const double dt = scene_.probeInterval;

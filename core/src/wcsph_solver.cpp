@@ -71,6 +71,11 @@ std::vector<std::string> WcsphParams<D>::validate() const {
   require(e, finite(maxTimeStep) && maxTimeStep > 0, "maxTimeStep", "> 0", maxTimeStep);
   require(e, gridSubdivision >= 1 && gridSubdivision <= 4, "gridSubdivision", "in 1..4", gridSubdivision);
   require(e, reorderInterval >= 0, "reorderInterval", ">= 0", reorderInterval);
+  require(e, finite(densityDiffusion) && densityDiffusion >= 0, "densityDiffusion", ">= 0", densityDiffusion);
+  if (densityDiffusion > 0 && density != DensityMethod::Continuity)
+    e.push_back("densityDiffusion: needs density = Continuity (the delta-SPH term diffuses the integrated density), got " +
+                formatValue(densityDiffusion) + " with density summation");
+  require(e, finite(backgroundPressure) && backgroundPressure >= 0, "backgroundPressure", ">= 0", backgroundPressure);
   return e;
 }
 
@@ -108,12 +113,14 @@ template <int D>
 void WcsphSolver<D>::initialize() {
   std::vector<std::string> problems = params_.validate();
   for (auto& s : validateBox(boundary_.params())) problems.push_back(std::move(s));
-  if (boundary_.params().ghostWalls && params_.supportRadius > 0)
+  if (params_.supportRadius > 0)
     for (int k = 0; k < D; ++k) {
+      const bool periodic = boundary_.params().periodic[k];
+      if (!periodic && !boundary_.params().ghostWalls) continue;
       const Real width = boundary_.params().max[k] - boundary_.params().min[k];
       if (width < 2 * params_.supportRadius)
-        problems.push_back("box: must be at least 2 supportRadius wide on axis " + std::to_string(k) + " for ghost walls, got " +
-                           formatValue(width));
+        problems.push_back("box: must be at least 2 supportRadius wide on axis " + std::to_string(k) +
+                           (periodic ? " (periodic)" : " for ghost walls") + ", got " + formatValue(width));
     }
   const auto& P = particles_;
   for (std::size_t i = 0; i < P.size() && problems.size() < 20; ++i) {
@@ -128,7 +135,11 @@ void WcsphSolver<D>::initialize() {
     throw std::invalid_argument(msg);
   }
 
-  kernel_.setSupportRadius(params_.supportRadius);
+  cubic_.setSupportRadius(params_.supportRadius);
+  wendland_.setSupportRadius(params_.supportRadius);
+  hydrostaticGravity_ = params_.gravity;
+  for (int k = 0; k < D; ++k)
+    if (boundary_.params().periodic[k]) hydrostaticGravity_[k] = 0;
 
   if (params_.stiffness > 0) {
     stiffness_ = params_.stiffness;
@@ -171,15 +182,18 @@ Real WcsphSolver<D>::pressureOf(Real rho) const {
     const Real B = rho0 * stiffness_ / gamma;
     p = B * (std::pow(rho / rho0, gamma) - Real(1));
   }
+  p += params_.backgroundPressure;
   return params_.clampNegativePressure ? std::max(p, Real(0)) : p;
 }
 
 template <int D>
   requires SupportedDim<D>
-Real WcsphSolver<D>::ghostFactor(const Mirror<D>& m, const Vec<D>& xj) const {
+Real WcsphSolver<D>::ghostFactor(const BoundaryImage<D>& m, const Vec<D>& xj) const {
   // rho_ghost / rho_j = 1 + dp / (k rho_j) with dp = rho_j g.(R x_j - x_j): the hydrostatic
   // pressure step to the image point, through the linearised equation of state.
-  return Real(1) + dot<D>(params_.gravity, m.image(xj) - xj) / stiffness_;
+  // Only the reflection counts: a periodic copy has j's own pressure.
+  if (!m.reflects) return Real(1);
+  return Real(1) + dot<D>(params_.gravity, m.reflected(xj) - xj) / stiffness_;
 }
 
 template <int D>
@@ -195,7 +209,7 @@ Real WcsphSolver<D>::densityForPressure(Real p) const {
 template <int D>
   requires SupportedDim<D>
 void WcsphSolver<D>::normalizeLatticeMass(Real spacing, std::size_t first) {
-  const Real f = latticeDensitySum<D>(CubicSplineKernel<D>(params_.supportRadius), spacing);
+  const Real f = latticeDensitySum<D>(params_.kernel, params_.supportRadius, spacing);
   for (std::size_t i = first; i < particles_.size(); ++i) particles_.mass[i] /= f;
 }
 
@@ -208,9 +222,12 @@ void WcsphSolver<D>::applyHydrostaticInitialState(Real surface) {
   const Vec<D> up = -params_.gravity / g;
   const Real rho0 = params_.restDensity;
   auto& P = particles_;
+  const bool continuity = params_.density == DensityMethod::Continuity;
   for (std::size_t i = 0; i < P.size(); ++i) {
     const Real depth = std::max(Real(0), surface - dot<D>(P.position[i], up));
-    P.mass[i] *= densityForPressure(rho0 * g * depth) / rho0;
+    const Real rho = densityForPressure(rho0 * g * depth);
+    P.mass[i] *= rho / rho0;
+    if (continuity) P.density[i] = rho;
   }
 }
 
@@ -250,32 +267,84 @@ void WcsphSolver<D>::gridSearch() {
 template <int D>
   requires SupportedDim<D>
 void WcsphSolver<D>::densityAndPressure() {
+  withSolverKernel([&](const auto& k) { densityPass(k); });
+  auto& P = particles_;
+  const Real rho0 = params_.restDensity;
+  lastMaxCompression_ =
+      parallelMax<Real>(P.size(), 0, [&](std::size_t i) { return (P.density[i] - rho0) / rho0; });
+  checkFinite(kDensity, "density", &P.density, nullptr);
+  checkFinite(kDensity, "pressure", &P.pressure, nullptr);
+}
+
+template <int D>
+  requires SupportedDim<D>
+template <class K>
+void WcsphSolver<D>::densityPass(const K& W) {
   auto& P = particles_;
   const std::size_t n = P.size();
   const std::span<const Vec<D>> x = P.position;
-  const Real rho0 = params_.restDensity;
   const Real h = params_.supportRadius;
   pOverRho2_.resize(n);
+  if (params_.density == DensityMethod::Summation) {
+    parallelFor(n, [&](std::size_t i) {
+      // seed eq. 3, the particle itself included
+      Real rho = P.mass[i] * W.selfValue();
+      const Vec<D> xi = x[i];
+      for (const std::uint32_t j : neighbors_.of(i)) rho += P.mass[j] * W.value(glm::length(xi - x[j]));
+      // ghosts beyond the walls: |x_i - R x_j| = |R x_i - x_j|
+      boundary_.forEachImage(x[i], h, [&](const BoundaryImage<D>& m) {
+        grid_.forEachNeighbor(m.image(x[i]), x, [&](const NeighborInfo<D>& nb) {
+          const auto j = static_cast<std::size_t>(nb.particleIndex);
+          rho += P.mass[j] * ghostFactor(m, x[j]) * W.value(nb.distance);
+        });
+      });
+      P.density[i] = rho;
+      P.pressure[i] = pressureOf(rho);
+      pOverRho2_[i] = P.pressure[i] / (rho * rho);
+    });
+    return;
+  }
+  // Continuity density: the rate d rho_i/dt from the state at the start of the step; moveStep
+  // integrates it together with the velocity.
+  //   d rho_i/dt = sum_j m_j (v_i - v_j).grad_i W_ij                       (Monaghan 1992, eq. 3.7)
+  //              + delta hs c0 sum_j (m_j/rho_j) psi_ij.grad_i W_ij          (delta-SPH)
+  // with psi_ij = 2 (rho_j - rho_i - rho^H_ji) (x_j - x_i)/|x_ij|^2: the diffusion term of
+  // Molteni & Colagrossi (2009, eq. 9) and Antuono et al. (2010), less the density difference
+  // rho^H_ji = rho0 g.(x_j - x_i)/c0^2 that hydrostatic equilibrium needs, so the term does not
+  // diffuse the hydrostatic stratification away (Antuono et al. 2012, Comput. Phys. Commun. 183;
+  // Fourtakis et al. 2019). hs = h/2 is the smoothing length.
+  densityRate_.resize(n);
+  const Real rho0 = params_.restDensity;
+  const Real diffusion = params_.densityDiffusion * (h / 2) * soundSpeed_;
+  const Vec<D> gH = hydrostaticGravity_ * (rho0 / stiffness_);  // rho^H_ji = -gH.r_ij
   parallelFor(n, [&](std::size_t i) {
-    // seed eq. 3, the particle itself included
-    Real rho = P.mass[i] * kernel_.selfValue();
-    const Vec<D> xi = x[i];
-    for (const std::uint32_t j : neighbors_.of(i)) rho += P.mass[j] * kernel_.value(glm::length(xi - x[j]));
-    // ghosts beyond the walls: |x_i - R x_j| = |R x_i - x_j|
-    boundary_.forEachMirror(x[i], h, [&](const Mirror<D>& m) {
-      grid_.forEachNeighbor(m.image(x[i]), x, [&](const NeighborInfo<D>& nb) {
+    const Vec<D> xi = x[i], vi = P.velocity[i];
+    const Real rhoi = P.density[i];
+    Real rate = 0, diff = 0;
+    auto pair = [&](const Vec<D>& r, Real d2, Real mj, Real rhoj, const Vec<D>& vj, const Vec<D>& gradW) {
+      rate += mj * dot<D>(vi - vj, gradW);
+      if (diffusion > 0) diff += (mj / rhoj) * Real(2) * (rhoj - rhoi + dot<D>(gH, r)) * -dot<D>(r, gradW) / d2;
+    };
+    for (const std::uint32_t j : neighbors_.of(i)) {
+      const Vec<D> r = xi - x[j];
+      const Real d2 = dot<D>(r, r);
+      if (d2 <= 0) continue;
+      pair(r, d2, P.mass[j], P.density[j], P.velocity[j], W.gradient(r, std::sqrt(d2)));
+    }
+    boundary_.forEachImage(xi, h, [&](const BoundaryImage<D>& m) {
+      grid_.forEachNeighbor(m.image(xi), x, [&](const NeighborInfo<D>& nb) {
+        if (nb.distance <= 0) return;
         const auto j = static_cast<std::size_t>(nb.particleIndex);
-        rho += P.mass[j] * ghostFactor(m, x[j]) * kernel_.value(nb.distance);
+        const Real f = ghostFactor(m, x[j]);
+        const Vec<D> r = m.linear(nb.radiusVector);
+        // the wall moves with the fluid's normal velocity mirrored: the free-slip image
+        pair(r, nb.distanceSquared, P.mass[j] * f, P.density[j] * f, m.linear(P.velocity[j]), W.gradient(r, nb.distance));
       });
     });
-    P.density[i] = rho;
-    P.pressure[i] = pressureOf(rho);
-    pOverRho2_[i] = P.pressure[i] / (rho * rho);
+    densityRate_[i] = rate + diffusion * diff;
+    P.pressure[i] = pressureOf(rhoi);
+    pOverRho2_[i] = P.pressure[i] / (rhoi * rhoi);
   });
-  lastMaxCompression_ =
-      parallelMax<Real>(n, 0, [&](std::size_t i) { return (P.density[i] - rho0) / rho0; });
-  checkFinite(kDensity, "density", &P.density, nullptr);
-  checkFinite(kDensity, "pressure", &P.pressure, nullptr);
 }
 
 // The pair terms of the two force stages, shared by the separate stages and the fused loop so
@@ -330,6 +399,13 @@ template <int D>
   requires SupportedDim<D>
 template <bool viscous, bool pressure>
 void WcsphSolver<D>::forceStages() {
+  withSolverKernel([&](const auto& k) { forcePass<viscous, pressure>(k); });
+}
+
+template <int D>
+  requires SupportedDim<D>
+template <bool viscous, bool pressure, class K>
+void WcsphSolver<D>::forcePass(const K& W) {
   auto& P = particles_;
   const std::span<const Vec<D>> x = P.position;
   const Real h = params_.supportRadius;
@@ -344,20 +420,20 @@ void WcsphSolver<D>::forceStages() {
       const Vec<D> r = xi - x[j];
       const Real d2 = dot<D>(r, r);
       if (d2 <= 0) continue;  // coincident particles exert no force (grad W(0) = 0)
-      const Vec<D> gradW = kernel_.gradient(r, std::sqrt(d2));
+      const Vec<D> gradW = W.gradient(r, std::sqrt(d2));
       if constexpr (viscous) accV += terms.viscosity(vi, rhoi, P.mass[j], P.density[j], r, d2, P.velocity[j], gradW);
       if constexpr (pressure) accP += terms.pressure(pi, P.mass[j], pOverRho2_[j], gradW);
     }
-    boundary_.forEachMirror(xi, h, [&](const Mirror<D>& m) {
+    boundary_.forEachImage(xi, h, [&](const BoundaryImage<D>& m) {
       grid_.forEachNeighbor(m.image(xi), x, [&](const NeighborInfo<D>& nb) {
         if (nb.distance <= 0) return;  // i on the wall: its own image coincides with it
         const auto j = static_cast<std::size_t>(nb.particleIndex);
         const Real f = ghostFactor(m, x[j]);
         const Vec<D> r = m.linear(nb.radiusVector);
-        const Vec<D> gradW = kernel_.gradient(r, nb.distance);
+        const Vec<D> gradW = W.gradient(r, nb.distance);
         if constexpr (viscous)
           accV += terms.viscosity(vi, rhoi, P.mass[j] * f, P.density[j] * f, r, nb.distanceSquared,
-                                  m.linear(P.velocity[j]), gradW);
+                                  m.ghostVelocity(P.velocity[j]), gradW);
         if constexpr (pressure) {
           // Ghost pressure continued hydrostatically to the image point (Adami et al. 2012,
           // eq. 27); its density and mass follow from the linearised equation of state.
@@ -408,10 +484,20 @@ Real WcsphSolver<D>::moveStep(Real dtCap) {
   dt = std::min(dt, dtCap);
   auto& P = particles_;
   // Symplectic Euler: v^{n+1} = v^n + dt a^n,  x^{n+1} = x^n + dt v^{n+1}.
-  parallelFor(P.size(), [&](std::size_t i) {
-    P.velocity[i] += dt * P.acceleration[i];
-    P.position[i] += dt * P.velocity[i];
-  });
+  if (params_.density == DensityMethod::Continuity) {
+    densityRate_.resize(P.size());  // 0 for particles added since the density stage
+    parallelFor(P.size(), [&](std::size_t i) {
+      P.velocity[i] += dt * P.acceleration[i];
+      P.position[i] += dt * P.velocity[i];
+      P.density[i] += dt * densityRate_[i];
+    });
+    checkFinite(kMove, "density", &P.density, nullptr);
+  } else {
+    parallelFor(P.size(), [&](std::size_t i) {
+      P.velocity[i] += dt * P.acceleration[i];
+      P.position[i] += dt * P.velocity[i];
+    });
+  }
   checkFinite(kMove, "velocity", nullptr, &P.velocity);
   checkFinite(kMove, "position", nullptr, &P.position);
   return dt;

@@ -31,7 +31,7 @@ TYPED_TEST(BoundaryTest, MirrorsCoverEveryCombinationOfNearbyWalls) {
   const Real h = 0.1f;
   auto images = [&](const Vec<D>& x) {
     std::vector<Vec<D>> out;
-    box.forEachMirror(x, h, [&](const Mirror<D>& m) { out.push_back(m.image(x)); });
+    box.forEachImage(x, h, [&](const BoundaryImage<D>& m) { out.push_back(m.image(x)); });
     return out;
   };
   EXPECT_TRUE(images(Vec<D>(0.5f)).empty());
@@ -56,7 +56,7 @@ TYPED_TEST(BoundaryTest, MirrorsCoverEveryCombinationOfNearbyWalls) {
   BoxBoundaryParams<D> off = box.params();
   off.ghostWalls = false;
   int n = 0;
-  BoxBoundary<D>(off).forEachMirror(corner, h, [&](const Mirror<D>&) { ++n; });
+  BoxBoundary<D>(off).forEachImage(corner, h, [&](const BoundaryImage<D>&) { ++n; });
   EXPECT_EQ(n, 0);
 }
 
@@ -66,7 +66,7 @@ TYPED_TEST(BoundaryTest, MirrorIsAnIsometry) {
   std::mt19937 rng(4);
   for (int t = 0; t < 200; ++t) {
     const Vec<D> xi = test::randomVec<D>(rng, 0, 0.08f), xj = test::randomVec<D>(rng, 0, 0.2f);
-    box.forEachMirror(xi, 0.1f, [&](const Mirror<D>& m) {
+    box.forEachImage(xi, 0.1f, [&](const BoundaryImage<D>& m) {
       // |x_i - R x_j| = |R x_i - x_j| and R(R x_i - x_j) = x_i - R x_j
       EXPECT_NEAR(glm::length(xi - m.image(xj)), glm::length(m.image(xi) - xj), 1e-6f);
       const Vec<D> a = m.linear(m.image(xi) - xj), b = xi - m.image(xj);

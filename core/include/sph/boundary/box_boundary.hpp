@@ -12,37 +12,74 @@
 // wall. Near an edge or corner, images across every combination of the nearby walls are used,
 // so the fluid sees a full neighbourhood there too.
 //
-// Ghosts are never stored: because a reflection R is an isometry, |x_i - R x_j| = |R x_i - x_j|,
-// so the ghosts around particle i are found by querying the neighbour grid at R x_i.
+// Walls are free-slip by default. With no-slip walls (Morris, Fox & Zhu 1997; Adami et al. 2012,
+// eq. 23: v_ghost = 2 v_wall - v_f) a ghost carries -v_j instead: the velocity continued
+// antisymmetrically through the wall, so it interpolates to zero on the wall (the viscous and
+// artificial-viscosity terms see it; density and pressure are the same as with free slip).
+//
+// Periodic axes have no walls: a particle that leaves through one side comes back through the
+// other, and the particles within h of the far side are seen across the seam as copies shifted
+// by the box length L (the minimum image). A periodic image is a translation, so it has j's
+// velocity, density and pressure unchanged. Images combine: near an edge of a channel that is
+// periodic in x and walled in y, the copy across the seam is mirrored in the wall too.
+//
+// Ghosts are never stored: an image T (a reflection, a translation or both) is an isometry,
+// |x_i - T^-1 x_j| = |T x_i - x_j|, so the ghosts around particle i are found by querying the
+// neighbour grid at T x_i; the radius vector x_i - T^-1 x_j is the linear part of T applied to
+// T x_i - x_j.
 #include <array>
+#include <cmath>
 
 #include "sph/math/vec.hpp"
 
 namespace sph {
 
-/// An axis-aligned box of walls.
+/// How walls treat the tangential velocity of the fluid next to them.
+enum class WallSlip {
+  FreeSlip,  ///< ghosts mirror the velocity: no friction at the wall
+  NoSlip,    ///< ghosts carry -v: the fluid sticks to the (resting) wall
+};
+
+/// An axis-aligned box of walls, some of whose axes may be periodic instead.
 template <int D>
 struct BoxBoundaryParams {
   Vec<D> min{0};           ///< m, lower corner of the fluid domain
   Vec<D> max{1};           ///< m, upper corner
   Real restitution = 0.5;  ///< [0, 1], share of the normal speed kept when a particle is reflected
   bool ghostWalls = true;  ///< walls act as mirrors for density and forces (see above)
+  WallSlip slip = WallSlip::FreeSlip;  ///< velocity of the wall ghosts
+  std::array<bool, D> periodic{};      ///< per axis: wrap around instead of walls
+
+  bool anyPeriodic() const {
+    for (bool p : periodic)
+      if (p) return true;
+    return false;
+  }
 };
 
-/// One reflection across a set of walls (at most one per axis).
+/// One image of the fluid across the boundary: reflections across at most one wall per axis
+/// and translations by the box length along periodic axes, T x = R x + shift.
 template <int D>
-struct Mirror {
-  Vec<D> sign{1};  ///< -1 on reflected axes, +1 elsewhere: the linear part of R
-  Vec<D> wall{0};  ///< wall coordinate on reflected axes
-  /// R x: the image of a point.
-  Vec<D> image(const Vec<D>& x) const {
+struct BoundaryImage {
+  Vec<D> sign{1};   ///< -1 on reflected axes, +1 elsewhere: the linear part of T
+  Vec<D> wall{0};   ///< wall coordinate on reflected axes
+  Vec<D> shift{0};  ///< translation on periodic axes (+-L), 0 elsewhere
+  Vec<D> velocitySign{1};  ///< what a ghost's velocity is multiplied by (componentwise)
+  bool reflects = false;   ///< true if any axis is reflected
+
+  /// R x: x reflected in this image's walls (no translation).
+  Vec<D> reflected(const Vec<D>& x) const {
     Vec<D> r = x;
     for (int k = 0; k < D; ++k)
       if (sign[k] < 0) r[k] = 2 * wall[k] - x[k];
     return r;
   }
-  /// R applied to a vector (velocities, radius vectors).
+  /// T x: where to query the grid for the ghosts around a particle at x.
+  Vec<D> image(const Vec<D>& x) const { return reflected(x) + shift; }
+  /// The linear part of T applied to a vector (radius vectors).
   Vec<D> linear(const Vec<D>& v) const { return sign * v; }
+  /// The velocity of the ghost of a particle moving with v.
+  Vec<D> ghostVelocity(const Vec<D>& v) const { return velocitySign * v; }
 };
 
 template <int D>
@@ -53,41 +90,63 @@ class BoxBoundary {
 
   const BoxBoundaryParams<D>& params() const { return params_; }
 
-  /// Calls f(mirror) for every non-empty combination of the walls closer than h to x (nothing
-  /// when ghost walls are off or x is farther than h from every wall). Per axis only the nearer
-  /// wall counts, so the box must be at least 2h wide.
+  /// Calls f(image) for every non-empty combination of the boundary sides closer than h to x:
+  /// walls (when ghost walls are on) and the seams of periodic axes. Nothing when x is farther
+  /// than h from every side. Per axis only the nearer side counts, so the box must be at least
+  /// 2h wide.
   template <class F>
-  void forEachMirror(const Vec<D>& x, Real h, F&& f) const {
-    if (!params_.ghostWalls) return;
+  void forEachImage(const Vec<D>& x, Real h, F&& f) const {
     std::array<int, D> axes{};
-    std::array<Real, D> walls{};
+    std::array<Real, D> at{};  // wall coordinate, or the shift of a periodic axis
     int count = 0;
     for (int k = 0; k < D; ++k) {
       const Real dLo = x[k] - params_.min[k], dHi = params_.max[k] - x[k];
-      if (dLo < h && dLo <= dHi) {
-        axes[count] = k, walls[count++] = params_.min[k];
-      } else if (dHi < h) {
-        axes[count] = k, walls[count++] = params_.max[k];
+      if (params_.periodic[k]) {
+        // near the lower seam: the particles near the upper side, seen shifted down by L, are
+        // found by querying at x + L
+        const Real L = params_.max[k] - params_.min[k];
+        if (dLo < h && dLo <= dHi) axes[count] = k, at[count++] = L;
+        else if (dHi < h) axes[count] = k, at[count++] = -L;
+      } else if (params_.ghostWalls) {
+        if (dLo < h && dLo <= dHi) axes[count] = k, at[count++] = params_.min[k];
+        else if (dHi < h) axes[count] = k, at[count++] = params_.max[k];
       }
     }
+    const bool noSlip = params_.slip == WallSlip::NoSlip;
     for (int subset = 1; subset < (1 << count); ++subset) {
-      Mirror<D> m;
-      for (int b = 0; b < count; ++b)
-        if (subset & (1 << b)) {
-          m.sign[axes[b]] = -1;
-          m.wall[axes[b]] = walls[b];
+      BoundaryImage<D> m;
+      int walls = 0;
+      for (int b = 0; b < count; ++b) {
+        if (!(subset & (1 << b))) continue;
+        const int k = axes[b];
+        if (params_.periodic[k]) {
+          m.shift[k] = at[b];
+        } else {
+          m.sign[k] = -1;
+          m.wall[k] = at[b];
+          ++walls;
         }
+      }
+      m.reflects = walls > 0;
+      m.velocitySign = noSlip ? Vec<D>(walls % 2 ? -1 : 1) : m.sign;
       f(m);
     }
   }
 
-  /// Puts a particle that left the box back on the wall and reverses its outward normal
-  /// velocity, scaled by the restitution (seed eq. 8). Returns true if it was outside.
+  /// Keeps a particle in the box after a move: on a periodic axis it is wrapped to the other
+  /// side; on a walled axis a particle that left is put back on the wall and its outward normal
+  /// velocity reversed, scaled by the restitution (seed eq. 8). Returns true if it hit a wall.
   bool reflect(Vec<D>& x, Vec<D>& v) const {
     bool hit = false;
     const Real e = params_.restitution;
     for (int k = 0; k < D; ++k) {
-      if (x[k] < params_.min[k]) {
+      if (params_.periodic[k]) {
+        const Real lo = params_.min[k], L = params_.max[k] - lo;
+        if (x[k] < lo || x[k] >= params_.max[k]) {
+          x[k] -= L * std::floor((x[k] - lo) / L);
+          if (!(x[k] < params_.max[k])) x[k] = lo;  // rounding of x just below lo
+        }
+      } else if (x[k] < params_.min[k]) {
         x[k] = params_.min[k];
         if (v[k] < 0) v[k] = -e * v[k];
         hit = true;

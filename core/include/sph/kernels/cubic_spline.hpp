@@ -19,6 +19,8 @@ template <int D>
   requires SupportedDim<D>
 class CubicSplineKernel {
  public:
+  static constexpr int kDimension = D;
+
   CubicSplineKernel() : CubicSplineKernel(Real(1)) {}
   explicit CubicSplineKernel(Real supportRadius) { setSupportRadius(supportRadius); }
 
@@ -62,30 +64,6 @@ class CubicSplineKernel {
  private:
   Real h_ = 1, invH_ = 1, sigma_ = 0;
 };
-
-/// dx^D sum_j W(x_j) over the infinite square (cubic) lattice of spacing dx around a lattice
-/// point: the density a lattice particle of mass rho0 dx^D sees, divided by rho0. Not exactly
-/// 1 (1.0009 in 2D and 0.99997 in 3D for h = 2 dx); the difference, times the stiffness, is a
-/// pressure offset that pushes the free surface outwards, so fluid blocks divide their mass by it.
-template <int D>
-Real latticeDensitySum(const CubicSplineKernel<D>& kernel, Real spacing) {
-  const int n = static_cast<int>(kernel.supportRadius() / spacing) + 1;
-  const int side = 2 * n + 1;
-  int total = 1;
-  for (int k = 0; k < D; ++k) total *= side;
-  double sum = 0;
-  for (int m = 0; m < total; ++m) {
-    int rest = m;
-    double r2 = 0;
-    for (int k = 0; k < D; ++k) {
-      const double c = (rest % side - n) * static_cast<double>(spacing);
-      r2 += c * c;
-      rest /= side;
-    }
-    sum += kernel.value(static_cast<Real>(std::sqrt(r2)));
-  }
-  return static_cast<Real>(sum * std::pow(static_cast<double>(spacing), D));
-}
 
 using CubicSplineKernel2D = CubicSplineKernel<2>;
 using CubicSplineKernel3D = CubicSplineKernel<3>;

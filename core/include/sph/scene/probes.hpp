@@ -19,15 +19,15 @@
 #include <limits>
 #include <vector>
 
-#include "sph/kernels/cubic_spline.hpp"
+#include "sph/kernels/kernel.hpp"
 #include "sph/particles/particle_set.hpp"
 
 namespace sph {
 
-/// p at point x, Pa (see above). h: kernel support radius, m.
+/// p at point x, Pa (see above). h: kernel support radius, m; kernel: the run's kernel.
 template <int D>
-double probePressure(const ParticleSet<D>& P, const Vec<D>& x, Real h) {
-  const CubicSplineKernel<D> W(h);
+double probePressure(const ParticleSet<D>& P, const Vec<D>& x, Real h, KernelType kernel = KernelType::CubicSpline) {
+  return withKernel<D>(kernel, h, [&](const auto& W) {
   double num = 0, den = 0;
   const double h2 = double(h) * double(h);
   for (std::size_t j = 0; j < P.size(); ++j) {
@@ -42,13 +42,15 @@ double probePressure(const ParticleSet<D>& P, const Vec<D>& x, Real h) {
     den += w;
   }
   return den > 0 ? num / den : 0.0;
+  });
 }
 
 /// Water height over the bed at the vertical line through `x` (its last coordinate is the bed
-/// height), m. h: support radius, dx: particle spacing, both m.
+/// height), m. h: support radius, dx: particle spacing, both m; kernel: the run's kernel.
 template <int D>
-double probeWaterHeight(const ParticleSet<D>& P, const Vec<D>& x, Real h, Real dx) {
-  const CubicSplineKernel<D> W(h);
+double probeWaterHeight(const ParticleSet<D>& P, const Vec<D>& x, Real h, Real dx,
+                        KernelType kernel = KernelType::CubicSpline) {
+  return withKernel<D>(kernel, h, [&](const auto& W) {
   const double h2 = double(h) * double(h);
   // particles within h of the line, horizontally
   std::vector<std::size_t> near;
@@ -99,6 +101,7 @@ double probeWaterHeight(const ParticleSet<D>& P, const Vec<D>& x, Real h, Real d
     y = next, cPrev = cy;
   }
   return 0.0;
+  });
 }
 
 /// The surge front of a dam break flowing along +axis 0 on a bed at height `bed`: the largest

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "sph/kernels/kernel.hpp"
+
 namespace sph {
 
 using Vec3d = std::array<double, 3>;
@@ -81,14 +83,19 @@ struct SceneDesc {
   double viscosity = 1e-6;     ///< m^2/s
   double alpha = 0.02, beta = 0, epsilon = 0.01;
   bool clampNegativePressure = true;
+  bool continuityDensity = false;  ///< density "continuity" (else "summation")
+  double densityDiffusion = 0;     ///< delta-SPH coefficient (continuity only)
+  double backgroundPressure = 0;   ///< Pa
   int reorderInterval = 16;
   bool checkFinite = true;
 
-  std::string kernel = "cubic_spline";
+  std::string kernel = "cubic_spline";  ///< "cubic_spline" or "wendland_c2" (kernelTypeOf)
   double supportRadius = 0;    ///< m (resolved: 2 x spacing when the file has none)
 
   double restitution = 0.5;
   bool ghostWalls = true;  ///< walls mirror the fluid (BoxBoundaryParams::ghostWalls)
+  bool noSlip = false;     ///< wall "no_slip" (else "free_slip")
+  std::array<bool, 3> periodic{};  ///< per axis (the first `dimension` are used)
 
   double endTime = 1;          ///< s
   double fixedTimeStep = 0;    ///< s; 0: adaptive
@@ -103,6 +110,9 @@ struct SceneDesc {
   /// and what checkpoints store to recognise their scene.
   std::string resolvedJson;
 };
+
+/// The kernel a scene asks for.
+KernelType kernelTypeOf(const SceneDesc& scene);
 
 /// Particles the fluid blocks of a scene produce (exact, without building them), per block.
 std::vector<std::size_t> countBlockParticles(const SceneDesc& scene);

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "sph/boundary/box_boundary.hpp"
-#include "sph/kernels/cubic_spline.hpp"
+#include "sph/kernels/kernel.hpp"
 #include "sph/neighbors/compact_neighbor_list.hpp"
 #include "sph/neighbors/uniform_grid.hpp"
 #include "sph/solvers/solver.hpp"
@@ -23,12 +23,24 @@ enum class EquationOfState {
   Tait,    ///< P = B ((rho/rho0)^gamma - 1), B = rho0 k / gamma   (Monaghan 1994; Becker & Teschner 2007)
 };
 
+/// How particles get their density.
+enum class DensityMethod {
+  Summation,   ///< rho_i = sum_j m_j W_ij every step (seed eq. 3)
+  Continuity,  ///< d rho_i/dt = sum_j m_j (v_i - v_j).grad W_ij, integrated (Monaghan 1992),
+               ///< optionally with the delta-SPH diffusion term (densityDiffusion)
+};
+
 /// Parameters of the WCSPH solver. In both equations of state the stiffness k = c0^2 is the
 /// slope dP/drho at rest density, so c0 = sqrt(k) is the numerical speed of sound.
 template <int D>
 struct WcsphParams {
   Real restDensity = 1000;     ///< rho0, kg/m^3
   Real supportRadius = 0;      ///< h, m: kernel support and grid cell size (usually 2 x spacing)
+  KernelType kernel = KernelType::CubicSpline;
+  DensityMethod density = DensityMethod::Summation;
+  Real densityDiffusion = 0;   ///< delta of the delta-SPH term (0.1 is usual; continuity only)
+  Real backgroundPressure = 0; ///< p_b, Pa, added to the equation of state (keeps P > 0 where
+                               ///< the flow has suction: against the tensile instability)
   EquationOfState equationOfState = EquationOfState::Linear;
   Real stiffness = 0;          ///< k, m^2/s^2 (= c0^2). 0: chosen at initialize() so that
                                ///< c0 = 10 sqrt(2 |g| H), H the fluid's height (Mach ~0.1, ~1 % compression)
@@ -81,7 +93,7 @@ class WcsphSolver final : public Solver<D> {
   const Params& params() const { return params_; }
   /// Changes parameters between steps (the viewer edits them live); re-validated on next step.
   void setParams(const Params& p);
-  const CubicSplineKernel<D>& kernel() const { return kernel_; }
+  KernelType kernelType() const { return params_.kernel; }
   const UniformGrid<D>& grid() const { return grid_; }
   /// Neighbours of every particle, rebuilt by gridSearch().
   const CompactNeighborList<D>& neighbors() const { return neighbors_; }
@@ -92,12 +104,14 @@ class WcsphSolver final : public Solver<D> {
   /// Divides the mass of particles [first, size()) by latticeDensitySum(kernel, spacing), so that
   /// a particle inside a block made on a lattice of this spacing sums to exactly rho0 at the start.
   void normalizeLatticeMass(Real spacing, std::size_t first = 0);
-  /// Density at which the equation of state gives pressure p (inverse of the EOS), kg/m^3.
+  /// Density at which the equation of state gives (gauge) pressure p, without the background
+  /// pressure: the inverse of the EOS, kg/m^3.
   Real densityForPressure(Real p) const;
   /// Starts the fluid at hydrostatic rest: scales each particle's mass by rho(P)/rho0 with
   /// P = rho0 |g| (surface - height), so density summation gives the compressed density the
   /// equation of state needs to hold the weight above, and the column does not ring with the
-  /// acoustic wave a release from uniform density would start. `surface` is the free surface's
+  /// acoustic wave a release from uniform density would start (with the continuity density the
+  /// density itself is set to that value). `surface` is the free surface's
   /// height along -g (m). Calls initialize().
   void applyHydrostaticInitialState(Real surface);
   /// The adaptive time step the current state allows, s.
@@ -123,19 +137,32 @@ class WcsphSolver final : public Solver<D> {
   void checkFinite(std::size_t stage, const char* field, const std::vector<Real>* s,
                    const std::vector<Vec<D>>* v) const;
   Real pressureOf(Real rho) const;
+  template <class K>
+  void densityPass(const K& kernel);
+  template <bool viscous, bool pressure, class K>
+  void forcePass(const K& kernel);
   template <bool viscous, bool pressure>
   void forceStages();
+  /// Calls f(kernel) with the kernel of params().kernel.
+  template <class F>
+  void withSolverKernel(F&& f) const {
+    if (params_.kernel == KernelType::WendlandC2) f(wendland_);
+    else f(cubic_);
+  }
   /// Density (and mass) ratio of the ghost R x_j to particle j, see box_boundary.hpp.
-  Real ghostFactor(const Mirror<D>& m, const Vec<D>& xj) const;
+  Real ghostFactor(const BoundaryImage<D>& m, const Vec<D>& xj) const;
 
   Params params_;
   BoxBoundary<D> boundary_;
   ParticleSet<D> particles_;
-  CubicSplineKernel<D> kernel_;
+  CubicSplineKernel<D> cubic_;
+  WendlandC2Kernel<D> wendland_;
   UniformGrid<D> grid_;
   CompactNeighborList<D> neighbors_;
   StageTimer timer_;
   std::vector<Real> pOverRho2_;  // P_i / rho_i^2, filled by densityAndPressure
+  std::vector<Real> densityRate_;  // d rho_i/dt (continuity density), filled by densityAndPressure
+  Vec<D> hydrostaticGravity_{0};   // gravity without its components along periodic axes
   bool initialized_ = false;
   Real stiffness_ = 0, soundSpeed_ = 0;
   Real lastMaxCompression_ = 0;
