@@ -351,7 +351,7 @@ void WcsphSolver<D>::densityPass(const K& W) {
 // that both give bitwise the same accelerations.
 template <int D>
 struct ForceTerms {
-  Real h, h2, laplacianFactor, alpha, beta, eps, cbar;
+  Real h, h2, nu, eta2, alpha, beta, eps, cbar;
 
   /// Viscous acceleration on i from j (or a ghost) of mass mj, density rhoj, velocity vj, at
   /// radius vector r = x_i - x_j (|r|^2 = dist2 > 0), with gradW = grad W(r).
@@ -359,19 +359,24 @@ struct ForceTerms {
                    const Vec<D>& gradW) const {
     const Vec<D> vij = vi - vj;
     const Real vr = dot<D>(vij, r);
-    const Real mOverRhoBar = Real(2) * mj / (rhoi + rhoj);
-    // Physical viscosity: the SPH Laplacian of Monaghan (2005, Rep. Prog. Phys. 68, sec. 6.2)
-    // and Morris et al. (1997), nu lap(v)_i = 2(d+2) nu sum_j m_j/rho_j (v_ij.r_ij)/(r^2 + 0.01h^2) gradW_ij,
-    // with rho_j replaced by the pair mean rhoBar so that the pair forces are equal and opposite
-    // (linear momentum is conserved exactly). It replaces the seed's garbled eq. 7, keeping its intent.
-    Real s = laplacianFactor * vr / (dist2 + Real(0.01) * h2);
+    // Physical viscosity, the SPH Laplacian of Morris, Fox & Zhu (1997, eq. 8) with mu = rho nu:
+    //   nu lap(v)_i = sum_j m_j nu (rho_i + rho_j)/(rho_i rho_j) (r_ij.gradW_ij)/(r^2 + 0.01 hs^2) v_ij,
+    // hs = h/2 the smoothing length. Symmetric in i and j, so linear momentum is conserved. It
+    // replaces the seed's garbled eq. 7, keeping its intent. (The other common form, 2(d+2) nu
+    // sum_j m_j/rho_j (v_ij.r_ij)/(r^2 + eta^2) gradW_ij (Monaghan 2005, sec. 6.2), is exact only
+    // for a well-sampled kernel: with the 8 neighbours of a 2D lattice at h = 2 dx it rests on the
+    // 4 diagonal ones alone and gives 0.65 nu; this form gives 0.98 nu. Measured with a decaying
+    // shear wave, see validation/findings.md.)
+    const Real rg = dot<D>(r, gradW);
+    Vec<D> acc = (mj * nu * (rhoi + rhoj) / (rhoi * rhoj) * rg / (dist2 + eta2)) * vij;
     // Monaghan (1992) artificial viscosity, seed eq. 11, only for approaching particles:
     // -m_j Pi_ij gradW with Pi_ij = (-alpha cbar mu + beta mu^2) / rhoBar, mu = h v.r / (r^2 + eps h^2).
     if (vr < 0) {
       const Real mu = h * vr / (dist2 + eps * h2);
-      s += mu * (alpha * cbar - beta * mu);
+      const Real mOverRhoBar = Real(2) * mj / (rhoi + rhoj);
+      acc += (mOverRhoBar * mu * (alpha * cbar - beta * mu)) * gradW;
     }
-    return (mOverRhoBar * s) * gradW;
+    return acc;
   }
 
   /// Pressure acceleration on i from j: symmetric gradient, seed eq. 6 (Monaghan 1992),
@@ -409,7 +414,7 @@ void WcsphSolver<D>::forcePass(const K& W) {
   auto& P = particles_;
   const std::span<const Vec<D>> x = P.position;
   const Real h = params_.supportRadius;
-  const ForceTerms<D> terms{h, h * h, Real(2 * (D + 2)) * params_.viscosity, params_.alpha, params_.beta,
+  const ForceTerms<D> terms{h, h * h, params_.viscosity, Real(0.01) * (h / 2) * (h / 2), params_.alpha, params_.beta,
                             params_.epsilon, soundSpeed_};
   const bool clamp = params_.clampNegativePressure;
   parallelFor(P.size(), [&](std::size_t i) {
