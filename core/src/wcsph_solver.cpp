@@ -304,15 +304,29 @@ void WcsphSolver<D>::densityPass(const K& W) {
     });
     return;
   }
-  // Continuity density: the rate d rho_i/dt from the state at the start of the step; moveStep
-  // integrates it together with the velocity.
-  //   d rho_i/dt = sum_j m_j (v_i - v_j).grad_i W_ij                       (Monaghan 1992, eq. 3.7)
-  //              + delta hs c0 sum_j (m_j/rho_j) psi_ij.grad_i W_ij          (delta-SPH)
+  // Continuity density: the density is state, integrated by moveStep; here only the pressure.
+  parallelFor(n, [&](std::size_t i) {
+    const Real rho = P.density[i];
+    P.pressure[i] = pressureOf(rho);
+    pOverRho2_[i] = P.pressure[i] / (rho * rho);
+  });
+}
+
+template <int D>
+  requires SupportedDim<D>
+template <class K>
+void WcsphSolver<D>::densityRatePass(const K& W) {
+  // d rho_i/dt = sum_j m_j (v_i - v_j).grad_i W_ij                       (Monaghan 1992, eq. 3.7)
+  //            + delta hs c0 sum_j (m_j/rho_j) psi_ij.grad_i W_ij          (delta-SPH)
   // with psi_ij = 2 (rho_j - rho_i - rho^H_ji) (x_j - x_i)/|x_ij|^2: the diffusion term of
   // Molteni & Colagrossi (2009, eq. 9) and Antuono et al. (2010), less the density difference
   // rho^H_ji = rho0 g.(x_j - x_i)/c0^2 that hydrostatic equilibrium needs, so the term does not
   // diffuse the hydrostatic stratification away (Antuono et al. 2012, Comput. Phys. Commun. 183;
   // Fourtakis et al. 2019). hs = h/2 is the smoothing length.
+  auto& P = particles_;
+  const std::size_t n = P.size();
+  const std::span<const Vec<D>> x = P.position;
+  const Real h = params_.supportRadius;
   densityRate_.resize(n);
   const Real rho0 = params_.restDensity;
   const Real diffusion = params_.densityDiffusion * (h / 2) * soundSpeed_;
@@ -342,8 +356,6 @@ void WcsphSolver<D>::densityPass(const K& W) {
       });
     });
     densityRate_[i] = rate + diffusion * diff;
-    P.pressure[i] = pressureOf(rhoi);
-    pOverRho2_[i] = P.pressure[i] / (rhoi * rhoi);
   });
 }
 
@@ -490,9 +502,13 @@ Real WcsphSolver<D>::moveStep(Real dtCap) {
   auto& P = particles_;
   // Symplectic Euler: v^{n+1} = v^n + dt a^n,  x^{n+1} = x^n + dt v^{n+1}.
   if (params_.density == DensityMethod::Continuity) {
-    densityRate_.resize(P.size());  // 0 for particles added since the density stage
+    // Symplectic Euler with the density treated like the positions: the rate is evaluated
+    // with the new velocities (at the old positions, on this step's neighbour lists). With the
+    // old velocities the pair (rho, v) would be integrated by forward Euler, which amplifies
+    // every acoustic wave a little each step (a Taylor-Green vortex blew up within 0.2 s).
+    parallelFor(P.size(), [&](std::size_t i) { P.velocity[i] += dt * P.acceleration[i]; });
+    withSolverKernel([&](const auto& k) { densityRatePass(k); });
     parallelFor(P.size(), [&](std::size_t i) {
-      P.velocity[i] += dt * P.acceleration[i];
       P.position[i] += dt * P.velocity[i];
       P.density[i] += dt * densityRate_[i];
     });

@@ -139,6 +139,8 @@ class WcsphSolver final : public Solver<D> {
   Real pressureOf(Real rho) const;
   template <class K>
   void densityPass(const K& kernel);
+  template <class K>
+  void densityRatePass(const K& kernel);
   template <bool viscous, bool pressure, class K>
   void forcePass(const K& kernel);
   template <bool viscous, bool pressure>
@@ -161,7 +163,7 @@ class WcsphSolver final : public Solver<D> {
   CompactNeighborList<D> neighbors_;
   StageTimer timer_;
   std::vector<Real> pOverRho2_;  // P_i / rho_i^2, filled by densityAndPressure
-  std::vector<Real> densityRate_;  // d rho_i/dt (continuity density), filled by densityAndPressure
+  std::vector<Real> densityRate_;  // d rho_i/dt (continuity density), filled by moveStep
   Vec<D> hydrostaticGravity_{0};   // gravity without its components along periodic axes
   bool initialized_ = false;
   Real stiffness_ = 0, soundSpeed_ = 0;
