@@ -5,6 +5,7 @@
 #include <random>
 #include <vector>
 
+#include "sph/neighbors/uniform_grid.hpp"
 #include "test_util.hpp"
 
 namespace sph {
@@ -97,6 +98,124 @@ TYPED_TEST(BoundaryTest, ReflectPutsParticleBackAndReversesNormalVelocity) {
   EXPECT_FALSE(box.reflect(inside, w));
   EXPECT_EQ(w[0], 3.0f);
   EXPECT_TRUE(box.contains(inside));
+}
+
+TYPED_TEST(BoundaryTest, PeriodicAxisGivesShiftedCopiesAndWraps) {
+  constexpr int D = TestFixture::D;
+  BoxBoundaryParams<D> p;
+  p.min = Vec<D>(0);
+  p.max = Vec<D>(1);
+  p.max[0] = 2;  // L = 2 along the periodic axis 0
+  p.periodic[0] = true;
+  const BoxBoundary<D> box(p);
+  const Real h = 0.1f;
+  // near the lower seam: one image, a translation by +L, with the velocity unchanged
+  Vec<D> x(0.5f);
+  x[0] = 0.04f;
+  std::vector<BoundaryImage<D>> imgs;
+  box.forEachImage(x, h, [&](const BoundaryImage<D>& m) { imgs.push_back(m); });
+  ASSERT_EQ(imgs.size(), 1u);
+  EXPECT_FALSE(imgs[0].reflects);
+  EXPECT_NEAR(imgs[0].image(x)[0], 2.04f, 1e-6f);
+  const Vec<D> v(0.3f);
+  EXPECT_EQ(imgs[0].ghostVelocity(v), v);
+  EXPECT_EQ(imgs[0].linear(v), v);
+  // near the upper seam and the floor: seam, wall, and both
+  x[0] = 1.97f;
+  x[D - 1] = 0.02f;
+  imgs.clear();
+  box.forEachImage(x, h, [&](const BoundaryImage<D>& m) { imgs.push_back(m); });
+  ASSERT_EQ(imgs.size(), 3u);
+  int both = 0;
+  for (const auto& m : imgs) {
+    const Vec<D> y = m.image(x);
+    if (m.reflects && m.shift[0] != 0) {
+      ++both;
+      EXPECT_NEAR(y[0], -0.03f, 1e-6f);
+      EXPECT_NEAR(y[D - 1], -0.02f, 1e-6f);
+    }
+  }
+  EXPECT_EQ(both, 1);
+  // leaving through a seam wraps around, velocity untouched; walls still reflect
+  Vec<D> out(0.5f), w(1.0f);
+  out[0] = 2.25f;
+  EXPECT_FALSE(box.reflect(out, w));
+  EXPECT_NEAR(out[0], 0.25f, 1e-6f);
+  EXPECT_EQ(w, Vec<D>(1.0f));
+  out[0] = -0.5f;
+  box.reflect(out, w);
+  EXPECT_NEAR(out[0], 1.5f, 1e-6f);
+  out[D - 1] = -0.1f;
+  w[D - 1] = -1;
+  EXPECT_TRUE(box.reflect(out, w));
+  EXPECT_EQ(out[D - 1], 0);
+}
+
+TYPED_TEST(BoundaryTest, NoSlipGhostsCarryTheReversedVelocity) {
+  constexpr int D = TestFixture::D;
+  BoxBoundaryParams<D> p;
+  p.slip = WallSlip::NoSlip;
+  const BoxBoundary<D> box(p);
+  Vec<D> v;
+  for (int k = 0; k < D; ++k) v[k] = Real(0.1) * (k + 1);
+  Vec<D> nearFloor(0.5f);
+  nearFloor[D - 1] = 0.01f;
+  int n = 0;
+  box.forEachImage(nearFloor, 0.1f, [&](const BoundaryImage<D>& m) {
+    ++n;
+    // v_ghost = 2 v_wall - v = -v (Adami et al. 2012, eq. 23), so (v + v_ghost)/2 = 0 on the wall
+    EXPECT_EQ(m.ghostVelocity(v), -v);
+  });
+  EXPECT_EQ(n, 1);
+  // the free-slip ghost only reverses the normal component
+  p.slip = WallSlip::FreeSlip;
+  BoxBoundary<D>(p).forEachImage(nearFloor, 0.1f, [&](const BoundaryImage<D>& m) {
+    Vec<D> expect = v;
+    expect[D - 1] = -v[D - 1];
+    EXPECT_EQ(m.ghostVelocity(v), expect);
+  });
+}
+
+// The grid plus the periodic images find exactly the minimum-image neighbours (brute force).
+TYPED_TEST(BoundaryTest, PeriodicImagesGiveTheMinimumImageNeighbours) {
+  constexpr int D = TestFixture::D;
+  BoxBoundaryParams<D> p;
+  p.min = Vec<D>(-0.3f);
+  p.max = Vec<D>(0.5f);
+  for (int k = 0; k < D; ++k) p.periodic[static_cast<std::size_t>(k)] = true;
+  const BoxBoundary<D> box(p);
+  const Real h = 0.1f, L = 0.8f;
+  std::mt19937 rng(21);
+  std::vector<Vec<D>> x(D == 2 ? 800 : 3000);
+  for (auto& xi : x) xi = test::randomVec<D>(rng, -0.3f, 0.5f);
+  UniformGrid<D> grid;
+  grid.build(x, h);
+  std::size_t pairs = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    std::vector<std::pair<int, double>> found, expected;
+    grid.forEachNeighbor(x[i], x, [&](const NeighborInfo<D>& nb) { found.emplace_back(nb.particleIndex, nb.distance); });
+    box.forEachImage(x[i], h, [&](const BoundaryImage<D>& m) {
+      grid.forEachNeighbor(m.image(x[i]), x, [&](const NeighborInfo<D>& nb) { found.emplace_back(nb.particleIndex, nb.distance); });
+    });
+    for (std::size_t j = 0; j < x.size(); ++j) {
+      double d2 = 0;
+      for (int k = 0; k < D; ++k) {
+        double d = double(x[i][k]) - double(x[j][k]);
+        d -= L * std::round(d / L);  // minimum image
+        d2 += d * d;
+      }
+      if (d2 < double(h) * h) expected.emplace_back(static_cast<int>(j), std::sqrt(d2));
+    }
+    std::sort(found.begin(), found.end());
+    std::sort(expected.begin(), expected.end());
+    ASSERT_EQ(found.size(), expected.size()) << "particle " << i;
+    for (std::size_t a = 0; a < found.size(); ++a) {
+      EXPECT_EQ(found[a].first, expected[a].first);
+      EXPECT_NEAR(found[a].second, expected[a].second, 1e-5);
+    }
+    pairs += found.size();
+  }
+  EXPECT_GT(pairs, x.size() * 3);  // not an empty check
 }
 
 }  // namespace

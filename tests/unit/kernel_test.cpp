@@ -1,4 +1,4 @@
-#include "sph/kernels/cubic_spline.hpp"
+#include "sph/kernels/kernel.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,12 +10,23 @@
 namespace sph {
 namespace {
 
-template <class T>
+// The properties every kernel must have, for both kernels in 2D and 3D.
+template <class K>
 class KernelTest : public ::testing::Test {
+ public:
+  static constexpr int D = K::kDimension;
+  using Kernel = K;
+};
+using Kernels = ::testing::Types<CubicSplineKernel<2>, CubicSplineKernel<3>, WendlandC2Kernel<2>, WendlandC2Kernel<3>>;
+TYPED_TEST_SUITE(KernelTest, Kernels);
+
+// Tests of the cubic spline's own formula.
+template <class T>
+class CubicSplineTest : public ::testing::Test {
  public:
   static constexpr int D = T::value;
 };
-TYPED_TEST_SUITE(KernelTest, test::Dims);
+TYPED_TEST_SUITE(CubicSplineTest, test::Dims);
 
 // Calls f(x, dV) on a lattice of step delta covering [-h, h]^D, shifted by `shift` steps so the
 // lattice is not symmetric about the kernel centre.
@@ -42,7 +53,7 @@ void overLattice(Real h, int perHalf, double shift, F&& f) {
 TYPED_TEST(KernelTest, IntegratesToOne) {
   constexpr int D = TestFixture::D;
   const Real h = 0.37f;
-  const CubicSplineKernel<D> W(h);
+  const typename TestFixture::Kernel W(h);
   double sum = 0;
   overLattice<D>(h, D == 2 ? 400 : 100, 0.31, [&](const Vec<D>& x, double dV) { sum += W.value(glm::length(x)) * dV; });
   EXPECT_NEAR(sum, 1.0, 1e-3);
@@ -51,7 +62,7 @@ TYPED_TEST(KernelTest, IntegratesToOne) {
 TYPED_TEST(KernelTest, GradientIntegratesToZero) {
   constexpr int D = TestFixture::D;
   const Real h = 0.37f;
-  const CubicSplineKernel<D> W(h);
+  const typename TestFixture::Kernel W(h);
   glm::vec<D, double> sum(0);
   double absSum = 0;
   overLattice<D>(h, D == 2 ? 400 : 100, 0.31, [&](const Vec<D>& x, double dV) {
@@ -65,7 +76,7 @@ TYPED_TEST(KernelTest, GradientIntegratesToZero) {
 
 TYPED_TEST(KernelTest, GradientIsOdd) {
   constexpr int D = TestFixture::D;
-  const CubicSplineKernel<D> W(0.5f);
+  const typename TestFixture::Kernel W(0.5f);
   std::mt19937 rng(7);
   for (int t = 0; t < 1000; ++t) {
     const Vec<D> r = test::randomVec<D>(rng, -0.5f, 0.5f);
@@ -78,17 +89,19 @@ TYPED_TEST(KernelTest, GradientIsOdd) {
 TYPED_TEST(KernelTest, CompactSupport) {
   constexpr int D = TestFixture::D;
   const Real h = 0.2f;
-  const CubicSplineKernel<D> W(h);
+  const typename TestFixture::Kernel W(h);
   for (Real r : {h, h * 1.0001f, 2 * h, 100 * h}) {
     EXPECT_EQ(W.value(r), 0) << r;
     EXPECT_EQ(W.derivative(r), 0) << r;
   }
   for (Real q : {0.0f, 0.1f, 0.5f, 0.9f, 0.999f}) EXPECT_GT(W.value(q * h), 0) << q;
-  // Continuous at the branch point q = 1/2: both branches give sigma/4.
-  EXPECT_NEAR(W.value(0.5f * h * (1 - 1e-6f)), W.value(0.5f * h), 1e-4f * W.selfValue());
+  // Continuous everywhere (the cubic spline at its branch point q = 1/2 too).
+  for (Real q : {0.25f, 0.5f, 0.75f}) EXPECT_NEAR(W.value(q * h * (1 - 1e-6f)), W.value(q * h), 1e-4f * W.selfValue()) << q;
+  // Decreasing in r.
+  for (Real q = 0.01f; q < 1; q += 0.01f) EXPECT_LT(W.value(q * h), W.value((q - 0.01f) * h)) << q;
 }
 
-TYPED_TEST(KernelTest, NormalisationMatchesSeed) {
+TYPED_TEST(CubicSplineTest, NormalisationMatchesSeed) {
   constexpr int D = TestFixture::D;
   const Real h = 0.3f;
   const CubicSplineKernel<D> W(h);
@@ -101,7 +114,7 @@ TYPED_TEST(KernelTest, NormalisationMatchesSeed) {
 TYPED_TEST(KernelTest, GradientMatchesFiniteDifferences) {
   constexpr int D = TestFixture::D;
   const Real h = 1.0f;
-  const CubicSplineKernel<D> W(h);
+  const typename TestFixture::Kernel W(h);
   std::mt19937 rng(11);
   const double step = 1e-3;
   for (int t = 0; t < 500; ++t) {
@@ -117,6 +130,43 @@ TYPED_TEST(KernelTest, GradientMatchesFiniteDifferences) {
       EXPECT_NEAR(g[k], fd, 2e-3 * W.selfValue()) << "r = " << d << " axis " << k;
     }
   }
+}
+
+}  // namespace
+}  // namespace sph
+
+namespace sph {
+namespace {
+
+template <class T>
+class WendlandTest : public ::testing::Test {
+ public:
+  static constexpr int D = T::value;
+};
+TYPED_TEST_SUITE(WendlandTest, test::Dims);
+
+TYPED_TEST(WendlandTest, MatchesDehnenAly2012) {
+  constexpr int D = TestFixture::D;
+  const Real h = 0.3f;
+  const WendlandC2Kernel<D> W(h);
+  // Dehnen & Aly (2012), table 1: C2 in 2D 7/pi, in 3D 21/(2 pi), times (1-q)^4 (1+4q) / h^D
+  const double sigma = D == 2 ? 7.0 / (M_PI * h * h) : 21.0 / (2.0 * M_PI * h * h * h);
+  EXPECT_NEAR(W.value(0), sigma, 1e-5 * sigma);
+  // q = 1/2: (1/2)^4 * 3 = 3/16
+  EXPECT_NEAR(W.value(0.5f * h), sigma * 3 / 16, 1e-5 * sigma);
+  // dW/dr at q = 1/2: -20 sigma/h * 1/2 * 1/8 = -5/4 sigma/h
+  EXPECT_NEAR(W.derivative(0.5f * h), -1.25 * sigma / h, 1e-5 * sigma / h);
+}
+
+TYPED_TEST(WendlandTest, LatticeSumAndDispatchAgree) {
+  constexpr int D = TestFixture::D;
+  const Real h = 0.02f, dx = 0.01f;
+  // the run-time dispatch picks the same kernel as the static type
+  EXPECT_EQ(latticeDensitySum<D>(KernelType::WendlandC2, h, dx), latticeDensitySum(WendlandC2Kernel<D>(h), dx));
+  EXPECT_EQ(latticeDensitySum<D>(KernelType::CubicSpline, h, dx), latticeDensitySum(CubicSplineKernel<D>(h), dx));
+  EXPECT_NE(latticeDensitySum<D>(KernelType::WendlandC2, h, dx), latticeDensitySum<D>(KernelType::CubicSpline, h, dx));
+  // a well-resolved lattice sums to the integral, 1
+  EXPECT_NEAR(latticeDensitySum(WendlandC2Kernel<D>(h), h / 8), 1.0, 1e-3);
 }
 
 }  // namespace
