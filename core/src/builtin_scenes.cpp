@@ -23,10 +23,12 @@ std::unique_ptr<WcsphSolver<2>> makeDamBreak2D(const DamBreak2DOptions& o) {
 }
 
 template <int D>
-std::unique_ptr<WcsphSolver<D>> makeHydrostaticColumn(Real width, Real height, Real spacing) {
-  WcsphParams<D> p;
-  p.supportRadius = 2 * spacing;
+std::unique_ptr<WcsphSolver<D>> makeHydrostaticColumn(Real width, Real height, Real spacing,
+                                                      const WcsphParams<D>& params, WallSlip slip) {
+  WcsphParams<D> p = params;
+  if (!(p.supportRadius > 0)) p.supportRadius = 2 * spacing;
   BoxBoundaryParams<D> box;
+  box.slip = slip;
   box.min = Vec<D>(0);
   box.max = Vec<D>(width);
   box.max[D - 1] = 1.5f * height;
@@ -39,8 +41,8 @@ std::unique_ptr<WcsphSolver<D>> makeHydrostaticColumn(Real width, Real height, R
   return solver;
 }
 
-template std::unique_ptr<WcsphSolver<2>> makeHydrostaticColumn<2>(Real, Real, Real);
-template std::unique_ptr<WcsphSolver<3>> makeHydrostaticColumn<3>(Real, Real, Real);
+template std::unique_ptr<WcsphSolver<2>> makeHydrostaticColumn<2>(Real, Real, Real, const WcsphParams<2>&, WallSlip);
+template std::unique_ptr<WcsphSolver<3>> makeHydrostaticColumn<3>(Real, Real, Real, const WcsphParams<3>&, WallSlip);
 
 }  // namespace sph
 

@@ -17,12 +17,37 @@ class HydrostaticTest : public ::testing::Test {
 };
 TYPED_TEST_SUITE(HydrostaticTest, test::Dims);
 
-// A column of water at rest on the defaults settles to p(y) = rho0 g (H - y) with about
-// gH/c0^2 = 0.5 % compression (c0 = 10 sqrt(2gH)), and nothing leaves the box.
-TYPED_TEST(HydrostaticTest, ColumnSettlesToHydrostaticPressure) {
-  constexpr int D = TestFixture::D;
+// The solver options a column must stay hydrostatic with.
+enum class Variant { Defaults, ContinuityDeltaSph, WendlandC2, NoSlip };
+const char* variantName(Variant v) {
+  switch (v) {
+    case Variant::Defaults: return "defaults";
+    case Variant::ContinuityDeltaSph: return "continuity density + delta-SPH 0.1";
+    case Variant::WendlandC2: return "Wendland C2";
+    case Variant::NoSlip: return "no-slip walls";
+  }
+  return "";
+}
+
+template <int D>
+void checkColumnSettles(Variant variant) {
+  SCOPED_TRACE(variantName(variant));
   const Real H = D == 2 ? 0.2f : 0.1f, dx = 0.01f, rho0 = 1000, g = 9.81f;
-  auto s = makeHydrostaticColumn<D>(D == 2 ? 0.2f : 0.1f, H, dx);
+  WcsphParams<D> params;
+  if (variant == Variant::ContinuityDeltaSph) {
+    params.density = DensityMethod::Continuity;
+    params.densityDiffusion = 0.1f;  // with the hydrostatic part subtracted it must not drain the column
+  }
+  if (variant == Variant::WendlandC2) {
+    // A kernel for wider supports: at h = 2 dx its lattice gradient moment is 5-6 % short of the
+    // integral and the column settles 8 % too steep (2D). Measured slopes / (-rho0 g): 2D at 3 dx
+    // 1.064, at 4 dx 1.031; 3D at 3 dx 0.992. (Defaults: 1.048 in 2D, 0.991 in 3D; continuity +
+    // delta-SPH 1.012 and 0.994; no-slip 1.015 and 0.998.)
+    params.kernel = KernelType::WendlandC2;
+    params.supportRadius = (D == 2 ? 4 : 3) * dx;
+  }
+  auto s = makeHydrostaticColumn<D>(D == 2 ? 0.2f : 0.1f, H, dx, params,
+                                    variant == Variant::NoSlip ? WallSlip::NoSlip : WallSlip::FreeSlip);
   while (s->time() < 1.0) s->step();
   const auto& P = s->particles();
   std::vector<double> layerP(2, 0), layerY(2, 0);
@@ -37,7 +62,6 @@ TYPED_TEST(HydrostaticTest, ColumnSettlesToHydrostaticPressure) {
     layerY[b] += y;
     ++layerN[b];
   }
-  this->RecordProperty("max_compression", std::to_string(maxCompression));
   EXPECT_LT(maxCompression, 0.01);
   EXPECT_GT(maxCompression, 0.0);
   // bottom layer: mean pressure against rho0 g (H - y) at the layer's mean height
@@ -63,6 +87,14 @@ TYPED_TEST(HydrostaticTest, ColumnSettlesToHydrostaticPressure) {
     potentialScale += P.mass[i] * g * H;
   }
   EXPECT_LT(kinetic, 1e-3 * potentialScale);
+}
+
+// A column of water at rest settles to p(y) = rho0 g (H - y) with about gH/c0^2 = 0.5 %
+// compression (c0 = 10 sqrt(2gH)), and nothing leaves the box: on the defaults and with each
+// density, kernel and wall option.
+TYPED_TEST(HydrostaticTest, ColumnSettlesToHydrostaticPressure) {
+  for (Variant v : {Variant::Defaults, Variant::ContinuityDeltaSph, Variant::WendlandC2, Variant::NoSlip})
+    checkColumnSettles<TestFixture::D>(v);
 }
 
 }  // namespace

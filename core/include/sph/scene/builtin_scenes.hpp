@@ -24,9 +24,12 @@ struct DamBreak2DOptions {
 std::unique_ptr<WcsphSolver<2>> makeDamBreak2D(const DamBreak2DOptions& options = {});
 
 /// A resting column of water of width w and height H (and depth w in 3D) filling the bottom
-/// of a box of the same width; used to check hydrostatics.
+/// of a box of the same width; used to check hydrostatics. `params` sets the solver (its
+/// support radius 0: 2 x spacing); `slip` the walls.
 template <int D>
-std::unique_ptr<WcsphSolver<D>> makeHydrostaticColumn(Real width, Real height, Real spacing);
+std::unique_ptr<WcsphSolver<D>> makeHydrostaticColumn(Real width, Real height, Real spacing,
+                                                      const WcsphParams<D>& params = {},
+                                                      WallSlip slip = WallSlip::FreeSlip);
 
 }  // namespace sph
 
