@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <string>
 
 #include "sph/validation/validation.hpp"
@@ -85,6 +87,55 @@ TEST(Lobovsky, SurgeArrivesAtTheWallSensorWhenMeasured) {
   record(r);
   // measured arrival at sensor 1: T = 2.444; simulated 2.457 (H/dx = 20)
   EXPECT_LT(std::abs(r.metric("p1_arrival_dev")), 0.1);
+}
+
+// Poiseuille start-up (Morris, Fox & Zhu 1997): the analytic reference first. The series the
+// runner compares with reproduces the published-style table (validation/data/, 6 decimals).
+TEST(Poiseuille, SeriesReproducesTheReferenceTable) {
+  const Table t = readTable(defaultValidationDir() / "data" / "analytic_poiseuille_startup_morris1997.csv");
+  const auto& eta = t.column("eta");
+  int checked = 0;
+  for (double s : poiseuilleTimes()) {
+    char name[64];
+    std::snprintf(name, sizeof name, "u_over_umax_s%g", s);
+    const auto& u = t.column(name);
+    for (std::size_t i = 0; i < eta.size(); ++i, ++checked) EXPECT_NEAR(poiseuilleSeries(eta[i], s), u[i], 2e-6) << name << " eta " << eta[i];
+  }
+  const auto& steady = t.column("u_over_umax_steady");
+  for (std::size_t i = 0; i < eta.size(); ++i)
+    EXPECT_NEAR(poiseuilleSeries(eta[i], std::numeric_limits<double>::infinity()), steady[i], 2e-6);
+  EXPECT_EQ(checked, 7 * 21);
+}
+
+// The layer-mean velocity profile against the series at s = nu t / L^2 = 0.02 ... 1 and at
+// steady state. Measured (high resolution, docs/validation/report.md): L2 error at steady state
+// 0.15 % (L/dx = 20), 0.29 % (40), 0.32 % (80); the largest over the reference times 0.73 %
+// (L/dx = 20, at s = 0.02), 0.28 % (40), 0.31 % (80). The target is 5 % at steady state.
+void checkPoiseuille(const RunResult& r, double maxAtTimes) {
+  record(r);
+  EXPECT_LT(r.metric("l2_steady"), 1.0);
+  EXPECT_LT(r.metric("l2_max"), maxAtTimes);
+  // the centre line (measured -0.12 % at L/dx = 20, -0.31 % at 40)
+  EXPECT_LT(std::abs(r.metric("umax_steady_dev")), 1.0);
+}
+
+TEST(Poiseuille, StartUpProfilesL20) { checkPoiseuille(runPoiseuille({}, 20, 1.0), 1.5); }
+TEST(Poiseuille, StartUpProfilesL40) { checkPoiseuille(runPoiseuille({}, 40, 1.0), 1.0); }
+
+// Taylor-Green vortex, Re = 100, 100 x 100 particles, Wendland C2 with support 10 dx (the scene),
+// delta-SPH, to t = 1; decay rates fitted over 0.1 <= t <= 1 against b = -8 pi^2 nu. Measured
+// at N = 100 (N = 200 in the report): decay rate of the kinetic energy +0.58 % (+1.40 %), of the
+// mode amplitude +0.08 % (+1.17 %), of the particle maximum max|v| +3.9 % (+3.5 %); max|v|
+// within 3.0 % (2.0 %) of U exp(b t), the mode within 0.7 % (0.8 %). With the usual support of
+// 4 dx the vortex decays 27-40 % too fast at both resolutions (not tested: findings.md).
+TEST(TaylorGreen, DecayRateRe100) {
+  const RunResult r = runTaylorGreen({}, 100, 1.0);
+  record(r);
+  EXPECT_LT(std::abs(r.metric("decay_ke_dev")), 3.0);
+  EXPECT_LT(std::abs(r.metric("decay_mode_dev")), 3.0);
+  EXPECT_LT(std::abs(r.metric("decay_umax_dev")), 5.0);  // the target
+  EXPECT_LT(r.metric("umax_max_rel"), 5.0);
+  EXPECT_LT(r.metric("mode_max_rel"), 2.0);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 
@@ -13,6 +14,7 @@
 #include "sph/io/atomic_file.hpp"
 #include "sph/parallel/parallel_for.hpp"
 #include "sph/scene/probes.hpp"
+#include "sph/scene/scene_loader.hpp"
 #include "sph/scene/simulation.hpp"
 
 namespace fs = std::filesystem;
@@ -486,6 +488,280 @@ RunResult runLobovsky(const Options& o, int layers, double endT) {
 }
 
 // ----------------------------------------------------------------------------------------------
+// Case 3: Poiseuille start-up (Morris, Fox & Zhu 1997)
+
+double poiseuilleSeries(double eta, double s) {
+  // u/u_max = 4 eta (1 - eta) - sum_n 32/(pi^3 (2n+1)^3) sin((2n+1) pi eta) exp(-(2n+1)^2 pi^2 s),
+  // u_max = F L^2 / (8 nu): the series of the reference table's header, 200 terms as there.
+  const double pi = std::numbers::pi;
+  double u = 4 * eta * (1 - eta);
+  if (!std::isfinite(s)) return u;
+  for (int n = 0; n < 200; ++n) {
+    const double k = 2 * n + 1;
+    u -= 32 / (pi * pi * pi * k * k * k) * std::sin(k * pi * eta) * std::exp(-k * k * pi * pi * s);
+  }
+  return u;
+}
+
+const std::vector<double>& poiseuilleTimes() {
+  // the reference table's columns (s = nu t / L^2), in time order
+  static const std::vector<double> kTimes = {0.02, 0.0225, 0.045, 0.1, 0.1125, 0.2, 1.0};
+  return kTimes;
+}
+
+namespace {
+
+std::string sTag(double s) {
+  std::string t = fmt(s, "%g");
+  return t;
+}
+
+}  // namespace
+
+RunResult runPoiseuille(const Options& o, int layers, double endS) {
+  // The scene's channel: plates at y = 0 and y = L, periodic along x (the box width).
+  const fs::path dir = o.validationDir.empty() ? defaultValidationDir() : o.validationDir;
+  const SceneDesc base = loadSceneFile(dir / "scenes" / "poiseuille_2d.json", o.overrides);
+  const double L = base.domainMax[1] - base.domainMin[1], y0 = base.domainMin[1];
+  const double nu = base.viscosity, F = base.gravity[0];
+  const double dx = L / layers, tScale = L * L / nu;  // t = s L^2 / nu
+  const double umax = F * L * L / (8 * nu);
+  auto sim = load<2>(o, "poiseuille_2d.json", resolutionOverrides(dx, endS * tScale));
+  RunResult r;
+  r.label = "L/dx = " + std::to_string(layers);
+  r.resolution = layers;
+  r.spacing = dx;
+  const double xLen = base.domainMax[0] - base.domainMin[0];
+  const int columns = static_cast<int>(std::lround(xLen / dx));
+
+  // Layer means of vx over the columns (the particles stay on their rows in laminar flow; binned
+  // by y in any case), compared with the series at the layer's mean height.
+  struct Profile {
+    std::vector<double> eta, u, exact;
+  };
+  auto profile = [&](double s) {
+    const auto& P = sim->solver().particles();
+    std::vector<double> sy(static_cast<std::size_t>(layers), 0), su(sy.size(), 0), n(sy.size(), 0);
+    for (std::size_t i = 0; i < P.size(); ++i) {
+      const auto b = static_cast<std::size_t>(std::clamp(static_cast<int>(std::floor((P.position[i][1] - y0) / dx)), 0, layers - 1));
+      sy[b] += P.position[i][1] - y0, su[b] += P.velocity[i][0], n[b] += 1;
+    }
+    Profile p;
+    for (std::size_t b = 0; b < sy.size(); ++b) {
+      if (n[b] == 0) continue;
+      p.eta.push_back(sy[b] / n[b] / L);
+      p.u.push_back(su[b] / n[b] / umax);
+      p.exact.push_back(poiseuilleSeries(p.eta.back(), s));
+    }
+    return p;
+  };
+  auto l2 = [](const Profile& p) {
+    double e = 0, n = 0;
+    for (std::size_t i = 0; i < p.u.size(); ++i) e += (p.u[i] - p.exact[i]) * (p.u[i] - p.exact[i]), n += p.exact[i] * p.exact[i];
+    return std::sqrt(e / n);
+  };
+
+  // Step exactly onto the reference times (and every ds for the centre-line series).
+  const double ds = 0.0025;
+  std::vector<double> stops = poiseuilleTimes();
+  for (double s = ds; s < endS + 1e-12; s += ds) stops.push_back(s);
+  stops.push_back(endS);
+  std::sort(stops.begin(), stops.end());
+  stops.erase(std::unique(stops.begin(), stops.end(), [](double a, double b) { return std::abs(a - b) < 1e-9; }), stops.end());
+  stops.erase(std::remove_if(stops.begin(), stops.end(), [&](double s) { return s > endS + 1e-12; }), stops.end());
+
+  CsvWriter series({"s", "t", "u_centre_over_umax", "u_centre_exact", "l2"});
+  series.comment("Poiseuille start-up (Morris et al. 1997), sphkit, L/dx = " + std::to_string(layers) + ", L = " + fmt(L) +
+                 " m, nu = " + fmt(nu) + " m^2/s, F = " + fmt(F) + " m/s^2, u_max = F L^2/(8 nu) = " + fmt(umax) + " m/s");
+  series.comment("s = nu t / L^2; u_centre = mean vx of the two middle layers / u_max; l2 = ||u - u_exact|| / ||u_exact|| over the layers");
+  std::vector<std::pair<double, Profile>> atRef;
+  auto record = [&](double s) {
+    const Profile p = profile(s);
+    // centre: the mean of the layers nearest to eta = 1/2 (both, for an even layer count)
+    double uc = 0, ec = 0;
+    int nc = 0;
+    for (std::size_t i = 0; i < p.eta.size(); ++i)
+      if (std::abs(p.eta[i] - 0.5) < 0.5 / layers + 1e-9) uc += p.u[i], ec += p.exact[i], ++nc;
+    series.row({s, s * tScale, nc ? uc / nc : kNaN, nc ? ec / nc : kNaN, s > 0 ? l2(p) : kNaN});
+    for (double sr : poiseuilleTimes())
+      if (std::abs(s - sr) < 1e-9) atRef.emplace_back(sr, p);
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  record(0);
+  for (double s : stops) {
+    const double tStop = s * tScale;
+    while (sim->time() < tStop - 1e-9 * tScale) sim->step(tStop - sim->time());
+    record(s);
+  }
+  r.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.steps = sim->stepCount();
+  r.simTime = sim->time();
+  r.particles = sim->particleCount();
+  r.soundSpeed = sim->wcsph().soundSpeed();
+  const fs::path cdir = caseDir(o, "poiseuille");
+  const std::string tag = "_n" + std::to_string(layers);
+  series.save(cdir, "centre" + tag + ".csv", r.csv);
+
+  const Profile fin = profile(std::numeric_limits<double>::infinity());  // the final state against the steady profile
+  std::vector<std::string> head{"eta"};
+  for (const auto& [s, p] : atRef) head.push_back("u_s" + sTag(s)), head.push_back("exact_s" + sTag(s));
+  head.push_back("u_end"), head.push_back("exact_steady");
+  CsvWriter prof(head);
+  prof.comment("Poiseuille start-up, sphkit, L/dx = " + std::to_string(layers) + " (" + std::to_string(columns) +
+               " columns): layer means of vx / u_max at s = nu t/L^2 (u_s*), the series (exact_s*), and the end state (s = " +
+               fmt(endS) + ") against the steady profile 4 eta (1 - eta)");
+  for (std::size_t i = 0; i < fin.eta.size(); ++i) {
+    std::vector<double> row{fin.eta[i]};
+    for (const auto& [s, p] : atRef) {
+      row.push_back(i < p.u.size() ? p.u[i] : kNaN);
+      row.push_back(i < p.exact.size() ? p.exact[i] : kNaN);
+    }
+    row.push_back(fin.u[i]), row.push_back(fin.exact[i]);
+    prof.row(row);
+  }
+  prof.save(cdir, "profiles" + tag + ".csv", r.csv);
+
+  double worst = 0;
+  for (const auto& [s, p] : atRef) {
+    const double e = 100 * l2(p);
+    worst = std::max(worst, e);
+    addMetric(r, "l2_s" + sTag(s), e, "%", "||u - u_exact|| / ||u_exact|| over the " + std::to_string(p.u.size()) +
+                                             " layers at s = nu t/L^2 = " + sTag(s));
+  }
+  addMetric(r, "l2_max", worst, "%", "largest of the above");
+  addMetric(r, "l2_steady", 100 * l2(fin), "%", "the same at the end (s = " + fmt(endS) + ") against the steady profile 4 eta (1 - eta)");
+  std::size_t fastest = 0;
+  for (std::size_t i = 0; i < fin.eta.size(); ++i)
+    if (fin.u[i] > fin.u[fastest]) fastest = i;
+  addMetric(r, "umax_steady_dev", 100 * (fin.u[fastest] / fin.exact[fastest] - 1), "%",
+            "fastest layer at the end relative to the steady profile at its height");
+  addMetric(r, "max_compression", 100 * sim->counters().maxCompression, "%", "largest (rho - rho0)/rho0 during the run");
+  logLine(o, "  poiseuille " + r.label + ": " + std::to_string(r.particles) + " particles, " + std::to_string(r.steps) +
+                 " steps, " + fmt(r.wallSeconds, "%.1f") + " s; L2 error max " + fmt(worst, "%.2f") + " %, steady " +
+                 fmt(100 * l2(fin), "%.2f") + " %");
+  return r;
+}
+
+// ----------------------------------------------------------------------------------------------
+// Case 4: Taylor-Green vortex 2D
+
+namespace {
+
+/// Least-squares slope of y(x) over lo <= x <= hi.
+double fitSlope(const std::vector<double>& x, const std::vector<double>& y, double lo, double hi) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (x[i] < lo - 1e-9 || x[i] > hi + 1e-9 || !std::isfinite(y[i])) continue;
+    sx += x[i], sy += y[i], sxx += x[i] * x[i], sxy += x[i] * y[i], ++n;
+  }
+  if (n < 2) return kNaN;
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+}  // namespace
+
+RunResult runTaylorGreen(const Options& o, int n, double endTime, double supportRatio, double fitFrom, double fitTo) {
+  const fs::path dir = o.validationDir.empty() ? defaultValidationDir() : o.validationDir;
+  const std::string scene = "taylor_green_2d.json";
+  // The kernel support as a multiple of the spacing: supportRatio, or the scene's
+  // (support_radius / particle_spacing); n sets the spacing.
+  const SceneDesc base = loadSceneFile(dir / "scenes" / scene, o.overrides);
+  const double L = base.domainMax[0] - base.domainMin[0];
+  const double ratio = supportRatio > 0 ? supportRatio : base.supportRadius / base.particleSpacing;
+  const double dx = L / n;
+  const double U = 1;  // the velocity scale of the initial field (set below)
+  auto sim = load<2>(o, scene, {"particle_spacing=" + fmt(dx, "%.17g"), "kernel.support_radius=" + fmt(ratio * dx, "%.17g"),
+                                "time.end=" + fmt(endTime, "%.17g")});
+  const double nu = sim->wcsph().params().viscosity;
+  const double rho0 = sim->wcsph().restDensity();
+  const double b = -8 * std::numbers::pi * std::numbers::pi * nu / (L * L);
+  const double k = 2 * std::numbers::pi / L;
+  RunResult r;
+  r.label = "N = " + std::to_string(n) + ", h = " + fmt(ratio, "%g") + " dx";
+  r.resolution = n;
+  r.spacing = dx;
+
+  // Initial state: the analytic velocity at the particles, and (with the continuity density,
+  // where density is state) the density the equation of state needs for the analytic pressure
+  // p = -(rho0 U^2/4)(cos 2kx + cos 2ky). Summation recomputes the density every step, so there
+  // the flow starts at p = 0 (the pressure field forms within a few acoustic times).
+  auto& P = sim->solver().particles();
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const double x = P.position[i][0] - base.domainMin[0], y = P.position[i][1] - base.domainMin[1];
+    P.velocity[i] = Vec<2>(static_cast<Real>(-U * std::cos(k * x) * std::sin(k * y)), static_cast<Real>(U * std::sin(k * x) * std::cos(k * y)));
+  }
+  sim->wcsph().initialize();
+  const bool continuity = sim->wcsph().params().density == DensityMethod::Continuity;
+  if (continuity)
+    for (std::size_t i = 0; i < P.size(); ++i) {
+      const double x = P.position[i][0] - base.domainMin[0], y = P.position[i][1] - base.domainMin[1];
+      const double p = -rho0 * U * U / 4 * (std::cos(2 * k * x) + std::cos(2 * k * y));
+      P.density[i] = sim->wcsph().densityForPressure(static_cast<Real>(p));
+    }
+
+  std::vector<double> T, umax, amp, ke;
+  CsvWriter csv({"t", "umax_over_U", "mode_over_U", "ke_over_ke0", "exact_umax", "exact_ke", "noise_over_mode", "max_density_dev"});
+  csv.comment("Taylor-Green vortex 2D, sphkit, " + std::to_string(n) + "^2 particles, kernel support " + fmt(ratio, "%g") +
+              " dx, L = " + fmt(L) + ", U = " + fmt(U) + ", nu = " + fmt(nu) + " (Re = " + fmt(U * L / nu) + "), c0 = " +
+              fmt(sim->wcsph().soundSpeed()));
+  csv.comment("umax = max |v| over the particles; mode = amplitude of the Taylor-Green mode in the velocity field (mass-weighted "
+              "projection); ke = kinetic energy; exact: exp(b t), exp(2 b t), b = -8 pi^2 nu / L^2; noise = RMS of the velocity "
+              "left after subtracting the mode / mode amplitude; max_density_dev = max |rho - rho0| / rho0");
+  double ke0 = 0;
+  runSampled(*sim, 0.01, r, [&] {
+    const auto& Q = sim->solver().particles();
+    double vmax = 0, e = 0, m = 0, proj = 0, dmax = 0;
+    for (std::size_t i = 0; i < Q.size(); ++i) {
+      const double x = Q.position[i][0] - base.domainMin[0], y = Q.position[i][1] - base.domainMin[1];
+      const double vx = Q.velocity[i][0], vy = Q.velocity[i][1];
+      const double v2 = vx * vx + vy * vy;
+      vmax = std::max(vmax, std::sqrt(v2));
+      e += 0.5 * Q.mass[i] * v2, m += Q.mass[i];
+      // the mode (-cos kx sin ky, sin kx cos ky) has mean square 1/2 over the box
+      proj += Q.mass[i] * (vx * -std::cos(k * x) * std::sin(k * y) + vy * std::sin(k * x) * std::cos(k * y));
+      dmax = std::max(dmax, std::abs(Q.density[i] - rho0) / rho0);
+    }
+    const double A = 2 * proj / m;
+    double noise = 0;
+    for (std::size_t i = 0; i < Q.size(); ++i) {
+      const double x = Q.position[i][0] - base.domainMin[0], y = Q.position[i][1] - base.domainMin[1];
+      const double dvx = Q.velocity[i][0] - A * -std::cos(k * x) * std::sin(k * y);
+      const double dvy = Q.velocity[i][1] - A * std::sin(k * x) * std::cos(k * y);
+      noise += Q.mass[i] * (dvx * dvx + dvy * dvy);
+    }
+    if (T.empty()) ke0 = e;
+    const double t = sim->time();
+    T.push_back(t), umax.push_back(vmax / U), amp.push_back(A / U), ke.push_back(e / ke0);
+    csv.row({t, vmax / U, A / U, e / ke0, std::exp(b * t), std::exp(2 * b * t), std::sqrt(noise / m) / std::abs(A), dmax});
+  });
+  csv.save(caseDir(o, "taylor_green"), "decay_n" + std::to_string(n) + "_h" + fmt(ratio, "%g") + ".csv", r.csv);
+
+  std::vector<double> lu(T.size()), la(T.size()), lk(T.size());
+  for (std::size_t i = 0; i < T.size(); ++i) lu[i] = std::log(umax[i]), la[i] = std::log(amp[i]), lk[i] = std::log(ke[i]);
+  const double hi = std::min(fitTo, T.back());
+  const std::string range = fmt(fitFrom, "%g") + " <= t <= " + fmt(hi, "%g");
+  const double bu = fitSlope(T, lu, fitFrom, hi), ba = fitSlope(T, la, fitFrom, hi), bk = fitSlope(T, lk, fitFrom, hi) / 2;
+  addMetric(r, "decay_umax_dev", 100 * (bu / b - 1), "%", "decay rate of max|v| (least squares of log umax over " + range + ") relative to b = -8 pi^2 nu / L^2 = " + fmt(b, "%.4g"));
+  addMetric(r, "decay_ke_dev", 100 * (bk / b - 1), "%", "decay rate of the kinetic energy (half the slope of log E_k over the same range) relative to b");
+  addMetric(r, "decay_mode_dev", 100 * (ba / b - 1), "%", "decay rate of the Taylor-Green mode's amplitude (projection of the velocity field) relative to b");
+  double maxRel = 0, maxRelMode = 0;
+  for (std::size_t i = 0; i < T.size(); ++i) {
+    maxRel = std::max(maxRel, std::abs(umax[i] / std::exp(b * T[i]) - 1));
+    maxRelMode = std::max(maxRelMode, std::abs(amp[i] / std::exp(b * T[i]) - 1));
+  }
+  addMetric(r, "umax_max_rel", 100 * maxRel, "%", "max over t <= " + fmt(T.back(), "%g") + " of |umax - U exp(b t)| / (U exp(b t))");
+  addMetric(r, "umax_end_ratio", umax.back() / std::exp(b * T.back()), "", "umax / (U exp(b t)) at the end");
+  addMetric(r, "mode_max_rel", 100 * maxRelMode, "%", "max of |A - U exp(b t)| / (U exp(b t)), A the mode amplitude");
+  addMetric(r, "ke_end_ratio", ke.back() / std::exp(2 * b * T.back()), "", "E_k / (E_k0 exp(2 b t)) at the end");
+  addMetric(r, "max_compression", 100 * sim->counters().maxCompression, "%", "largest (rho - rho0)/rho0 during the run");
+  logLine(o, "  taylor_green " + r.label + ": " + std::to_string(r.particles) + " particles, " + std::to_string(r.steps) + " steps, " +
+                 fmt(r.wallSeconds, "%.1f") + " s; decay rate of umax " + fmt(100 * (bu / b - 1), "%+.2f") + " %, of E_k " +
+                 fmt(100 * (bk / b - 1), "%+.2f") + " %; umax/exact at the end " + fmt(umax.back() / std::exp(b * T.back()), "%.3f"));
+  return r;
+}
+
+// ----------------------------------------------------------------------------------------------
 // The case table
 
 namespace {
@@ -520,6 +796,21 @@ const std::vector<CaseInfo>& cases() {
        [](const Options& o) {
          CaseResult c{"lobovsky", "Dam break 2D against Lobovsky et al. (2014), H = 0.3 m", {}, {}};
          for (int n : pick(o, {20}, {20, 40})) c.runs.push_back(runLobovsky(o, n, 8.0));
+         return c;
+       }},
+      {"poiseuille", "Poiseuille start-up 2D (Morris, Fox & Zhu 1997)",
+       [](const Options& o) {
+         CaseResult c{"poiseuille", "Poiseuille start-up 2D (Morris, Fox & Zhu 1997)", {}, {}};
+         for (int n : pick(o, {20, 40}, {20, 40, 80})) c.runs.push_back(runPoiseuille(o, n, 1.0));
+         return c;
+       }},
+      {"taylor_green", "Taylor-Green vortex 2D, Re = 100",
+       [](const Options& o) {
+         CaseResult c{"taylor_green", "Taylor-Green vortex 2D, Re = 100", {}, {}};
+         // the scene's support (10 dx), and 4 dx, the usual delta-SPH set-up (h/dx = 2, support 2h),
+         // for comparison
+         const std::vector<std::pair<int, double>> low{{100, 4}, {100, 10}}, high{{100, 4}, {200, 4}, {100, 10}, {200, 10}};
+         for (auto [n, ratio] : o.resolution == Resolution::Low ? low : high) c.runs.push_back(runTaylorGreen(o, n, 1.0, ratio));
          return c;
        }},
   };

@@ -90,6 +90,33 @@ RunResult runHydrostatic(const Options& o, int dimension, int layers, double end
 /// p1_post_level, p1_post_dev (mean p/(rho g H) over 3 <= T <= 5), gauge_rms_H2..H4.
 RunResult runLobovsky(const Options& o, int layers, double endT);
 
+/// Case 3: start-up of plane Poiseuille flow (Morris, Fox & Zhu 1997), 2D, plates at y = 0 and
+/// y = L (no-slip), periodic along x, body force F along x from rest, L / dx = layers, run to
+/// s = nu t / L^2 = endS. The velocity is compared layer by layer (rows of height dx, mean vx
+/// over the columns) with the series solution (poiseuilleSeries) at the layer's mean height.
+/// Metrics: l2_s<S> (||u - u_exact|| / ||u_exact|| over the layers, %, at each reference time S
+/// of validation/data/analytic_poiseuille_startup_morris1997.csv: 0.02, 0.0225, 0.045, 0.1,
+/// 0.1125, 0.2, 1), l2_max (the largest of them), l2_steady (the end state against the steady
+/// profile 4 eta (1 - eta)), umax_steady_dev (fastest layer at the end against the steady
+/// profile there, %).
+RunResult runPoiseuille(const Options& o, int layers, double endS = 1.0);
+/// u / u_max of the start-up series at eta = y/L and s = nu t / L^2 (200 terms; s = infinity:
+/// the steady profile 4 eta (1 - eta)).
+double poiseuilleSeries(double eta, double s);
+/// The reference times s of the Poiseuille table, in increasing order.
+const std::vector<double>& poiseuilleTimes();
+/// Case 4: Taylor-Green vortex 2D, periodic [0, L]^2, n x n particles, U = 1, run to endTime
+/// seconds; the scene (validation/scenes/taylor_green_2d.json) gives nu, c0, the kernel and its
+/// support as a multiple of the spacing (supportRatio > 0 replaces that multiple). The runner sets the analytic velocity field (and, with
+/// the continuity density, the density of the analytic pressure field) after loading the scene.
+/// Metrics: decay_umax_dev, decay_ke_dev, decay_mode_dev (decay rate fitted by least squares to
+/// log max|v|, to half of log E_k and to log of the amplitude of the Taylor-Green mode (the
+/// mass-weighted projection of the velocity field onto it) over fitFrom <= t <= fitTo, relative
+/// to the exact b = -8 pi^2 nu / L^2, %), umax_max_rel (max over the run of
+/// |umax - U exp(b t)| / (U exp(b t)), %), umax_end_ratio, mode_max_rel, ke_end_ratio.
+RunResult runTaylorGreen(const Options& o, int n, double endTime, double supportRatio = 0, double fitFrom = 0.1,
+                         double fitTo = 1.0);
+
 /// A case: runs its resolutions and collects the results.
 struct CaseInfo {
   std::string name;   ///< as given to `sphkit validate`
