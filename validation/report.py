@@ -183,6 +183,83 @@ def plot_lobovsky(case, indir, outdir):
     return "lobovsky.png"
 
 
+def poiseuille_series(eta, s, terms=200):
+    """u/u_max of the start-up series (the header of analytic_poiseuille_startup_morris1997.csv)."""
+    u = 4 * eta * (1 - eta)
+    if s is None or not math.isfinite(s):
+        return u
+    for n in range(terms):
+        k = 2 * n + 1
+        u = u - 32 / (math.pi ** 3 * k ** 3) * np.sin(k * math.pi * eta) * math.exp(-k * k * math.pi ** 2 * s)
+    return u
+
+
+def plot_poiseuille(case, indir, outdir):
+    fig, ax = plt.subplots(1, 3, figsize=(16, 4.6))
+    runs = case["runs"]
+    last = runs[-1]
+    prof = load_csv(os.path.join(indir, "poiseuille", next(c for c in last["csv"] if c.startswith("profiles"))))
+    times = sorted(float(k[len("u_s"):]) for k in prof if k.startswith("u_s"))
+    every = max(1, len(prof["eta"]) // 40)  # markers: at most about 40 per profile
+    eta = np.linspace(0, 1, 201)
+    colors = plt.cm.viridis(np.linspace(0, 0.9, len(times) + 1))
+    for c, s in zip(colors, times):
+        key = f"u_s{s:g}"
+        ax[0].plot(eta, poiseuille_series(eta, s), "-", color=c, lw=1)
+        ax[0].plot(prof["eta"][::every], prof[key][::every], "o", color=c, ms=3.5, mfc="none", label=f"s = {s:g}")
+    ax[0].plot(eta, poiseuille_series(eta, None), "-", color=colors[-1], lw=1)
+    ax[0].plot(prof["eta"][::every], prof["u_end"][::every], "s", color=colors[-1], ms=3, mfc="none",
+               label="end (s = 1) / steady")
+    ax[0].plot([], [], "k-", lw=1, label="series (Morris et al. 1997)")
+    ax[0].set(xlabel=r"$y / L$", ylabel=r"$u / u_{max}$", title=f"velocity profiles, sphkit {last['label']} (markers)",
+              xlim=(0, 1), ylim=(0, 1.32))
+    for r in runs:
+        cen = load_csv(os.path.join(indir, "poiseuille", next(c for c in r["csv"] if c.startswith("centre"))))
+        ax[1].plot(cen["s"], cen["u_centre_over_umax"], "-", label=f"sphkit {r['label']}")
+        ax[2].semilogy(cen["s"][1:], 100 * cen["l2"][1:], "-", label=r["label"])
+    s = np.linspace(0, 1, 401)
+    ax[1].plot(s, [poiseuille_series(0.5, x) for x in s], "k--", lw=1, label="series at y = L/2")
+    ax[1].set(xlabel=r"$s = \nu t / L^2$", ylabel=r"$u(L/2) / u_{max}$", title="centre-line velocity (middle layers)")
+    ax[2].set(xlabel=r"$s = \nu t / L^2$", ylabel=r"$\|u - u_{exact}\| / \|u_{exact}\|$  [%]", title="L2 error of the profile")
+    ax[0].legend(fontsize=7, ncol=3, loc="upper center")
+    for a in ax:
+        a.grid(alpha=0.3)
+    for a in ax[1:]:
+        a.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(outdir, "poiseuille.png"), dpi=110)
+    plt.close(fig)
+    return "poiseuille.png"
+
+
+def plot_taylor_green(case, indir, outdir):
+    tg = load_csv(os.path.join(DATA, "analytic_taylor_green_2d_Re100.csv"))
+    fig, ax = plt.subplots(1, 3, figsize=(16, 4.6))
+    tend = 0
+    for r in case["runs"]:
+        d = load_csv(os.path.join(indir, "taylor_green", r["csv"][0]))
+        tend = max(tend, d["t"][-1])
+        l, = ax[0].semilogy(d["t"], d["umax_over_U"], "-", label=f"sphkit {r['label']}: max |v|")
+        ax[0].semilogy(d["t"], d["mode_over_U"], ":", color=l.get_color(), label=f"{r['label']}: mode amplitude")
+        ax[1].semilogy(d["t"], d["ke_over_ke0"], "-", color=l.get_color(), label=f"sphkit {r['label']}")
+        ax[2].plot(d["t"], d["umax_over_U"] / d["exact_umax"], "-", color=l.get_color(), label=f"{r['label']}: max |v|")
+        ax[2].plot(d["t"], d["mode_over_U"] / d["exact_umax"], ":", color=l.get_color(), label=f"{r['label']}: mode")
+    keep = tg["t"] <= tend + 1e-9
+    ax[0].semilogy(tg["t"][keep], tg["umax_over_U"][keep], "ko", mfc="none", ms=4, label=r"exact $e^{bt}$, $b = -8\pi^2/Re$")
+    ax[1].semilogy(tg["t"][keep], tg["Ek_over_Ek0"][keep], "ko", mfc="none", ms=4, label=r"exact $e^{2bt}$")
+    ax[2].axhline(1, color="k", lw=0.8)
+    ax[0].set(xlabel=r"$t U / L$", ylabel=r"$u_{max} / U$", title="maximum velocity")
+    ax[1].set(xlabel=r"$t U / L$", ylabel=r"$E_k / E_{k0}$", title="kinetic energy")
+    ax[2].set(xlabel=r"$t U / L$", ylabel=r"$u / (U e^{bt})$", title="relative to the exact decay")
+    for a in ax:
+        a.grid(alpha=0.3, which="both")
+        a.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(outdir, "taylor_green.png"), dpi=110)
+    plt.close(fig)
+    return "taylor_green.png"
+
+
 # ------------------------------------------------------------------------------------------------
 
 INTRO = {
@@ -208,6 +285,26 @@ sensor points on the right wall (`probePressure`), water heights come from the c
 gauges (`probeWaterHeight`), sampled every 0.005 in t√(g/H). Single impact peaks scatter
 strongly between repetitions of the experiment, so the metrics are the arrival time and the
 mean post-impact level (3 ≤ T ≤ 5) at sensor 1, and the RMS deviation of the gauge heights.""",
+    "poiseuille": """Start-up of plane Poiseuille flow (Morris, Fox & Zhu 1997): plates at y = 0 and y = L = 1 mm,
+periodic along x (0.5 mm), ν = 1e-6 m²/s, body force F = 1e-4 m/s² along x switched on at t = 0 on fluid
+at rest, so u_max = F L²/(8ν) = 1.25e-5 m/s, Re = 0.0125 and s = νt/L² = t in seconds
+(`validation/scenes/poiseuille_2d.json`: no-slip walls by antisymmetric mirror ghosts, cubic spline
+with support 2 dx, density summation, α = 0, c0 = 1e-3 m/s = 80 u_max). The particles are binned into
+rows of height dx; each row's mean vx is compared with the series solution (the header of
+`validation/data/analytic_poiseuille_startup_morris1997.csv`, 200 terms, evaluated at the row's mean
+height) at the table's times, and the end state (s = 1) with the steady profile 4η(1 − η). Metric:
+the L2 error ‖u − u_exact‖/‖u_exact‖ over the rows.""",
+    "taylor_green": """Taylor–Green vortex, periodic [0, 1]², U = L = ρ0 = 1, ν = 0.01 (Re = 100), c0 = 10 U
+(`validation/scenes/taylor_green_2d.json`: continuity density with δ-SPH diffusion δ = 0.1, Wendland C2
+kernel, α = 0, no background pressure, negative pressures kept). The runner sets the analytic velocity
+u = −U cos 2πx sin 2πy, v = U sin 2πx cos 2πy on the square lattice and the density of the analytic
+pressure p = −(ρU²/4)(cos 4πx + cos 4πy). Exact decay: U e^{bt} with b = −8π²ν/L². Three measures of
+the decay: the particle maximum max|v| (what the reference table gives), the kinetic energy
+(∝ e^{2bt}) and the amplitude of the Taylor–Green mode (the mass-weighted projection of the particle
+velocities onto it, which ignores the velocity noise of a disordered particle arrangement); decay
+rates are least-squares fits of their logarithms over 0.1 ≤ t ≤ 1. The support radius h is given in
+particle spacings: 4 dx is the usual δ-SPH set-up (Wendland with h/dx = 2), 10 dx the scene's
+default (see the findings).""",
 }
 
 
@@ -215,9 +312,84 @@ def git_commit():
     if os.environ.get("SPH_COMMIT"):
         return os.environ["SPH_COMMIT"]
     try:
-        return subprocess.check_output(["git", "-C", HERE, "rev-parse", "--short", "HEAD"], text=True).strip()
+        c = subprocess.check_output(["git", "-C", HERE, "rev-parse", "--short", "HEAD"], text=True).strip()
+        # uncommitted changes to what the results depend on (the solver, the command, the cases)
+        dirty = subprocess.check_output(["git", "-C", os.path.dirname(HERE), "status", "--porcelain", "--", "core",
+                                         "apps", "validation/src", "validation/include", "validation/scenes",
+                                         "validation/data"], text=True).strip()
+        return c + (" (with uncommitted changes)" if dirty else "")
     except Exception:
         return "unknown"
+
+
+# The order of the sections in the report; cases not listed here follow in the order they come.
+CASE_ORDER = ["dam_break", "hydrostatic_2d", "hydrostatic_3d", "lobovsky", "poiseuille", "taylor_green"]
+PLOTTERS = {"dam_break": plot_dam_break, "hydrostatic_2d": plot_hydrostatic, "hydrostatic_3d": plot_hydrostatic,
+            "lobovsky": plot_lobovsky, "poiseuille": plot_poiseuille, "taylor_green": plot_taylor_green}
+
+
+def headline(c):
+    r = c["runs"][-1]
+    m = {x["key"]: x for x in r["metrics"]}
+    if c["name"] == "dam_break":
+        return (f"front (no shift): RMS dev {fmt(m['front_rms_dev']['value'])} in Z, max "
+                f"{fmt(m['front_max_rel_T25']['value'], '%')} for T ≤ 2.5; with the gate-release shift +0.175: RMS "
+                f"{fmt(m['front_gate_rms_rel']['value'], '%')}; against the MPS computation: max "
+                f"{fmt(m['front_mps_max_rel']['value'], '%')}; residual height RMS {fmt(m['height_rms_dev']['value'])}, "
+                f"max {fmt(m['height_max_dev']['value'])}")
+    if c["name"].startswith("hydrostatic"):
+        return (f"profile slope {fmt(m['pressure_fit_slope_dev']['value'], '%')}, bottom value "
+                f"{fmt(m['pressure_fit_bottom_dev']['value'], '%')}; pointwise: layers up to "
+                f"{fmt(m['pressure_interior_max_rel']['value'], '%')}, sensor up to "
+                f"{fmt(m['pressure_probe_max_rel']['value'], '%')}; KE/MgH at end {fmt(m['ke_final']['value'])}; "
+                f"surface std {fmt(m['surface_std']['value'], 'dx')}")
+    if c["name"] == "lobovsky":
+        return (f"sensor 1 arrival {fmt(m['p1_arrival_T']['value'])} (dev {fmt(m['p1_arrival_dev']['value'])}), "
+                f"post-impact level dev {fmt(m['p1_post_dev']['value'], '%')}")
+    if c["name"] == "poiseuille":
+        return (f"profile L2 error at the reference times up to {fmt(m['l2_max']['value'], '%')}, at steady state "
+                f"{fmt(m['l2_steady']['value'], '%')}")
+    if c["name"] == "taylor_green":
+        return (f"decay rate of max |v| {fmt(m['decay_umax_dev']['value'], '%')}, of E_k "
+                f"{fmt(m['decay_ke_dev']['value'], '%')}, of the mode {fmt(m['decay_mode_dev']['value'], '%')} "
+                f"(relative to b); max |v| within {fmt(m['umax_max_rel']['value'], '%')} of U e^(bt)")
+    return ""
+
+
+def legacy_sections(report_md):
+    """The case sections of an earlier report.md (written before summary.json was kept beside it):
+    {name: (summary-table row, section text, provenance)}. Lets a run of a subset of the cases keep
+    the others' sections, whose CSVs are gone, verbatim."""
+    if not os.path.exists(report_md):
+        return {}
+    with open(report_md) as f:
+        lines = f.read().split("\n")
+    prov = next((l for l in lines if l.startswith("Produced by ")), "")
+    prov = prov.split("; plots and tables")[0].replace("Produced by ", "")
+    rows, out = {}, {}
+    for l in lines:
+        if l.startswith("| [") and "](#" in l:
+            rows[l.split("](#")[1].split(")")[0]] = l
+    i = 0
+    while i < len(lines):
+        if lines[i].startswith("## ") and i + 1 < len(lines) and lines[i + 1].startswith('<a id="'):
+            name = lines[i + 1].split('"')[1]
+            j = i + 1
+            while j < len(lines) and not lines[j].startswith("## "):
+                j += 1
+            body, own = [], prov
+            for b in lines[i:j]:
+                if b.startswith("*Section from "):  # written by this script: re-added by main()
+                    own = b[len("*Section from "):].rstrip("*").rstrip(".")
+                elif b.strip() or (body and body[-1].strip()):  # no runs of blank lines
+                    body.append(b)
+            while body and not body[-1].strip():
+                body.pop()
+            out[name] = (rows.get(name, ""), "\n".join(body), own)
+            i = j
+        else:
+            i += 1
+    return out
 
 
 def main():
@@ -226,75 +398,102 @@ def main():
     ap.add_argument("--out", dest="outdir", default=os.path.join(os.path.dirname(HERE), "docs", "validation"))
     ap.add_argument("--findings", default=os.path.join(HERE, "findings.md"),
                     help="hand-written findings appended to the report")
+    ap.add_argument("--replace", action="store_true",
+                    help="report only the cases of this run (default: keep the other cases' sections from the "
+                         "earlier report, docs/validation/summary.json)")
     a = ap.parse_args()
     with open(os.path.join(a.indir, "summary.json")) as f:
         summary = json.load(f)
     os.makedirs(a.outdir, exist_ok=True)
-    plotters = {"dam_break": plot_dam_break, "hydrostatic_2d": plot_hydrostatic, "hydrostatic_3d": plot_hydrostatic,
-                "lobovsky": plot_lobovsky}
+    commit = git_commit()
+    stamp = datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%d %H:%M UTC')
+    for c in summary["cases"]:
+        c["provenance"] = {"command": summary["command"], "threads": summary["threads"], "commit": commit,
+                           "date": stamp, "overrides": summary.get("overrides", [])}
+
+    # The cases of this run replace their earlier results; the others are kept: from the merged
+    # summary beside the report (summary.json), or, for sections older than that file, verbatim
+    # from the earlier report.md.
+    merged_path = os.path.join(a.outdir, "summary.json")
+    kept, legacy = {}, {}
+    if not a.replace:
+        if os.path.exists(merged_path):
+            with open(merged_path) as f:
+                kept = {c["name"]: c for c in json.load(f)["cases"]}
+        legacy = legacy_sections(os.path.join(a.outdir, "report.md"))
+    fresh = {c["name"] for c in summary["cases"]}
+    for c in summary["cases"]:
+        kept[c["name"]] = c
+        legacy.pop(c["name"], None)
+    for n in kept:
+        legacy.pop(n, None)
+    names = [n for n in CASE_ORDER if n in kept or n in legacy]
+    names += [n for n in list(kept) + list(legacy) if n not in names]
+    with open(merged_path, "w") as f:
+        json.dump({"cases": [kept[n] for n in names if n in kept]}, f, indent=1)
+        f.write("\n")
+
+    def provenance_line(n):
+        if n in kept:
+            p = kept[n]["provenance"]
+            wall = sum(r["wall_time_s"] for r in kept[n]["runs"]) / 60
+            ov = (", overrides " + ", ".join(f"`{x}`" for x in p["overrides"])) if p.get("overrides") else ""
+            return (f"*Section from `{p['command']}` ({p['threads']} threads{ov}) at commit {p['commit']}, {p['date']}; "
+                    f"{wall:.1f} minutes of wall time.*")
+        return f"*Section from {legacy[n][2]}.*"
+
     md = ["# sphkit validation report", ""]
-    md.append(f"Produced by `{summary['command']}` ({summary['threads']} threads) at commit {git_commit()}, "
-              f"{datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%d %H:%M UTC')}; plots and tables by "
-              "`validation/report.py`. Reproduce with `make validate` (high resolution) or "
-              "`sphkit validate [CASE ...] --resolution low|high`.")
-    wall = sum(r["wall_time_s"] for c in summary["cases"] for r in c["runs"])
+    md.append("Produced by `sphkit validate` and `validation/report.py`; each case's section names the run it comes "
+              "from (command, commit, date), as a run of some of the cases keeps the other cases' sections. "
+              f"Report written {stamp}. Reproduce with `make validate` (high resolution) or "
+              "`sphkit validate [CASE ...] --resolution low|high`. The resolutions are chosen so that no single run "
+              "takes much more than a few minutes (on a shared machine; wall times in each section's cost table).")
     md.append("")
-    md.append(f"The runs took {wall / 60:.1f} minutes of wall time in all (on a shared machine); the resolutions are "
-              "chosen so that no single run takes much more than a few minutes.")
-    if summary.get("overrides"):
-        md.append("")
-        md.append("Overrides applied to every scene: " + ", ".join(f"`{x}`" for x in summary["overrides"]))
-    md.append("")
-    md.append("Solver: WCSPH as in the README (cubic spline, support h = 2 dx, linear equation of state with "
-              "c0 = 10 √(2 g H_fluid), Monaghan artificial viscosity α = 0.02 plus ν = 1e-6 m²/s, mirror ghost "
-              "walls, symplectic Euler, CFL 0.4), with the defaults of the scene files: nothing is tuned per case.")
+    md.append("Solver: WCSPH as in the README. The free-surface cases (dam breaks, hydrostatic tanks) use its defaults: "
+              "cubic spline, support h = 2 dx, linear equation of state with c0 = 10 √(2 g H_fluid), Monaghan "
+              "artificial viscosity α = 0.02 plus ν = 1e-6 m²/s, mirror ghost walls, symplectic Euler, CFL 0.4. "
+              "The Poiseuille and Taylor–Green scenes set their own options (periodic axes, no-slip walls, kernel, "
+              "density method), listed in their sections; nothing is tuned per resolution.")
     md.append("")
     md.append("## Summary")
     md.append("")
     md.append("| case | finest run | headline |\n|---|---|---|")
-    for c in summary["cases"]:
-        r = c["runs"][-1]
-        m = {x["key"]: x for x in r["metrics"]}
-        if c["name"] == "dam_break":
-            head = (f"front (no shift): RMS dev {fmt(m['front_rms_dev']['value'])} in Z, max "
-                    f"{fmt(m['front_max_rel_T25']['value'], '%')} for T ≤ 2.5; with the gate-release shift +0.175: RMS "
-                    f"{fmt(m['front_gate_rms_rel']['value'], '%')}; against the MPS computation: max "
-                    f"{fmt(m['front_mps_max_rel']['value'], '%')}; residual height RMS {fmt(m['height_rms_dev']['value'])}, "
-                    f"max {fmt(m['height_max_dev']['value'])}")
-        elif c["name"].startswith("hydrostatic"):
-            head = (f"profile slope {fmt(m['pressure_fit_slope_dev']['value'], '%')}, bottom value "
-                    f"{fmt(m['pressure_fit_bottom_dev']['value'], '%')}; pointwise: layers up to "
-                    f"{fmt(m['pressure_interior_max_rel']['value'], '%')}, sensor up to "
-                    f"{fmt(m['pressure_probe_max_rel']['value'], '%')}; KE/MgH at end {fmt(m['ke_final']['value'])}; "
-                    f"surface std {fmt(m['surface_std']['value'], 'dx')}")
-        elif c["name"] == "lobovsky":
-            head = (f"sensor 1 arrival {fmt(m['p1_arrival_T']['value'])} (dev {fmt(m['p1_arrival_dev']['value'])}), "
-                    f"post-impact level dev {fmt(m['p1_post_dev']['value'], '%')}")
-        else:
-            head = ""
-        md.append(f"| [{c['title']}](#{c['name']}) | {r['label']} | {head} |")
+    for n in names:
+        if n in kept:
+            c = kept[n]
+            md.append(f"| [{c['title']}](#{n}) | {c['runs'][-1]['label']} | {headline(c)} |")
+        elif legacy[n][0]:
+            md.append(legacy[n][0])
     md.append("")
-    for c in summary["cases"]:
+    for n in names:
+        if n not in kept:
+            text = legacy[n][1].split("\n")
+            md += text[:2] + ["", provenance_line(n)] + text[2:] + [""]
+            continue
+        c = kept[n]
         md.append(f"## {c['title']}")
-        md.append(f'<a id="{c["name"]}"></a>')
+        md.append(f'<a id="{n}"></a>')
         md.append("")
-        md.append(INTRO.get(c["name"], ""))
+        md.append(provenance_line(n))
         md.append("")
-        if c["name"] in plotters:
-            fn = plotters[c["name"]](c, a.indir, a.outdir)
+        md.append(INTRO.get(n, ""))
+        md.append("")
+        if n in PLOTTERS:
+            # a case of this run is plotted from its CSVs; a kept case keeps its earlier plot
+            fn = PLOTTERS[n](c, a.indir, a.outdir) if n in fresh else f"{n}.png"
             md.append(f"![{c['title']}]({fn})")
             md.append("")
         md.append(metric_table(c))
         md.append(cost_table(c))
-        for n in c.get("notes", []):
-            md.append(n)
+        for note in c.get("notes", []):
+            md.append(note)
             md.append("")
     if os.path.exists(a.findings):
         with open(a.findings) as f:
             md.append(f.read())
     with open(os.path.join(a.outdir, "report.md"), "w") as f:
         f.write("\n".join(md) + "\n")
-    print(f"wrote {os.path.join(a.outdir, 'report.md')}")
+    print(f"wrote {os.path.join(a.outdir, 'report.md')} and {merged_path}")
 
 
 if __name__ == "__main__":
