@@ -511,10 +511,7 @@ const std::vector<double>& poiseuilleTimes() {
 
 namespace {
 
-std::string sTag(double s) {
-  std::string t = fmt(s, "%g");
-  return t;
-}
+std::string sTag(double s) { return fmt(s, "%g"); }
 
 }  // namespace
 
@@ -625,8 +622,7 @@ RunResult runPoiseuille(const Options& o, int layers, double endS) {
   for (const auto& [s, p] : atRef) {
     const double e = 100 * l2(p);
     worst = std::max(worst, e);
-    addMetric(r, "l2_s" + sTag(s), e, "%", "||u - u_exact|| / ||u_exact|| over the " + std::to_string(p.u.size()) +
-                                             " layers at s = nu t/L^2 = " + sTag(s));
+    addMetric(r, "l2_s" + sTag(s), e, "%", "||u - u_exact|| / ||u_exact|| over the layers (L/dx of them) at s = nu t/L^2 = " + sTag(s));
   }
   addMetric(r, "l2_max", worst, "%", "largest of the above");
   addMetric(r, "l2_steady", 100 * l2(fin), "%", "the same at the end (s = " + fmt(endS) + ") against the steady profile 4 eta (1 - eta)");
