@@ -5,6 +5,12 @@ docs/validation/report.md with one plot per case.
     .venv/bin/python validation/report.py --in out/validation --out docs/validation
 
 Reference data: validation/data/ (copies of the published tables, provenance in their headers).
+
+A run of some of the cases updates their sections and keeps the others: the results of every case
+reported so far are kept in docs/validation/summary.json beside the report (with the command, commit
+and date of the run each came from, shown in its section), and the plots of the cases not run stay
+as they are. Sections written before summary.json existed are kept verbatim from report.md.
+--replace reports only the cases of this run.
 """
 import argparse
 import datetime
