@@ -60,7 +60,7 @@ std::unique_ptr<WcsphSolver<D>> makeBenchDamBreak(std::size_t particles) {
   p.viscosity = 1e-6f;
   // The peer's fixed dt = 5e-4 s, shortened where the CFL bound 0.4 h / (c0 + sqrt(2 g H))
   // would be exceeded (fine resolutions): a fixed step above it is unstable.
-  p.fixedTimeStep = std::min(5e-4f, 0.4f * p.supportRadius / (std::sqrt(p.stiffness) + std::sqrt(2 * 9.81f * 1.0f)));
+  p.fixedTimeStep = std::min<Real>(5e-4f, 0.4f * p.supportRadius / (std::sqrt(p.stiffness) + std::sqrt(2 * 9.81f * 1.0f)));
   BoxBoundaryParams<D> box;
   Vec<D> lo(0), hi(1);
   if constexpr (D == 2) {

@@ -75,10 +75,19 @@ std::unique_ptr<Simulation<D>> load(const Options& o, const std::string& scene, 
   return std::move(*p);
 }
 
-std::vector<std::string> resolutionOverrides(double dx, double endTime) {
-  return {"particle_spacing=" + fmt(dx, "%.17g"), "kernel.support_radius=" + fmt(2 * dx, "%.17g"),
-          "time.end=" + fmt(endTime, "%.17g")};
+std::vector<std::string> resolutionOverrides(double dx, double endTime, Scheme scheme = Scheme::Default) {
+  std::vector<std::string> v{"particle_spacing=" + fmt(dx, "%.17g"), "kernel.support_radius=" + fmt(2 * dx, "%.17g"),
+                             "time.end=" + fmt(endTime, "%.17g")};
+  if (scheme == Scheme::DeltaSph) {
+    v.push_back("wcsph.density=continuity");
+    v.push_back("wcsph.density_diffusion=0.1");
+  }
+  return v;
 }
+
+// Run labels and CSV suffixes name the scheme when it is not the scene's own.
+std::string schemeLabel(Scheme s) { return s == Scheme::DeltaSph ? ", delta-SPH" : ""; }
+std::string schemeTag(Scheme s) { return s == Scheme::DeltaSph ? "_delta" : ""; }
 
 /// Steps `sim` to its end time, calling sample() at the start and after the first step past
 /// each multiple of `interval` seconds (and at the end).
@@ -268,13 +277,13 @@ RunResult runMartinMoyce(const Options& o, int particlesAcross, double endT) {
 namespace {
 
 template <int D>
-RunResult hydrostatic(const Options& o, int layers, double endTime) {
+RunResult hydrostatic(const Options& o, int layers, double endTime, Scheme scheme) {
   const double Hf = D == 2 ? 0.2 : 0.1;  // the scenes' water depth, m
   const double dx = Hf / layers;
-  auto sim = load<D>(o, D == 2 ? "hydrostatic_2d.json" : "hydrostatic_3d.json", resolutionOverrides(dx, endTime));
+  auto sim = load<D>(o, D == 2 ? "hydrostatic_2d.json" : "hydrostatic_3d.json", resolutionOverrides(dx, endTime, scheme));
   const std::string name = D == 2 ? "hydrostatic_2d" : "hydrostatic_3d";
   RunResult r;
-  r.label = "H/dx = " + std::to_string(layers);
+  r.label = "H/dx = " + std::to_string(layers) + schemeLabel(scheme);
   r.resolution = layers;
   r.spacing = dx;
   const auto& scene = sim->scene();
@@ -309,7 +318,7 @@ RunResult hydrostatic(const Options& o, int layers, double endTime) {
     ts.row({sim->time(), ke / energyScale, vmax, comp, gap / dx, pMid});
   });
   const fs::path cdir = caseDir(o, name);
-  const std::string tag = "_n" + std::to_string(layers);
+  const std::string tag = "_n" + std::to_string(layers) + schemeTag(scheme);
   ts.save(cdir, "timeseries" + tag + ".csv", r.csv);
 
   // Final state: layer means of the pressure against rho0 g (H - y).
@@ -383,6 +392,20 @@ RunResult hydrostatic(const Options& o, int layers, double endTime) {
   for (double t : top)
     if (t > -1e29) sm += t, s2 += t * t, ++nc;
   const double mean = sm / nc, sd = std::sqrt(std::max(0.0, s2 / nc - mean * mean));
+  // The same surface as wave gauges see it (probeWaterHeight: the colour function's 1/2 level),
+  // on lines every dx at least h from the side walls; unlike the top particle per lattice
+  // column it does not depend on how the particles are packed under the surface.
+  double gs = 0, gs2 = 0;
+  int gn = 0;
+  for (double gx = lo[0] + 2 * dx; gx <= hi[0] - 2 * dx + 1e-12; gx += dx) {
+    Vec<D> foot;
+    for (int k = 0; k < D - 1; ++k) foot[k] = static_cast<Real>(0.5 * (lo[k] + hi[k]));
+    foot[0] = static_cast<Real>(gx);
+    foot[D - 1] = lo[D - 1];
+    const double g = probeWaterHeight<D>(P, foot, static_cast<Real>(h), static_cast<Real>(dx));
+    gs += g, gs2 += g * g, ++gn;
+  }
+  const double gmean = gs / gn, gsd = std::sqrt(std::max(0.0, gs2 / gn - gmean * gmean));
   const double keEnd = [&] {
     double ke = 0;
     for (std::size_t i = 0; i < P.size(); ++i) ke += 0.5 * P.mass[i] * glm::dot(P.velocity[i], P.velocity[i]);
@@ -399,6 +422,7 @@ RunResult hydrostatic(const Options& o, int layers, double endTime) {
   addMetric(r, "ke_final", keEnd, "", "kinetic energy / (M g H) at the end");
   addMetric(r, "ke_max_late", keMaxLate, "", "largest kinetic energy / (M g H) in the second half of the run");
   addMetric(r, "surface_std", sd / dx, "dx", "standard deviation of the free-surface height across the tank");
+  addMetric(r, "surface_gauge_std", gsd / dx, "dx", "standard deviation of the water height a gauge measures (colour function 1/2) across the tank's centre line");
   addMetric(r, "surface_offset", (mean - Hf) / dx, "dx", "mean free-surface height - H (compression lowers it by about H gH/(2 c0^2))");
   addMetric(r, "wall_min_gap", wallGap, "dx", "closest approach of a particle to the bottom or a side wall over the run (starts at 0.5)");
   addMetric(r, "max_compression", 100 * sim->counters().maxCompression, "%", "largest (rho - rho0)/rho0 during the run");
@@ -409,20 +433,20 @@ RunResult hydrostatic(const Options& o, int layers, double endTime) {
 
 }  // namespace
 
-RunResult runHydrostatic(const Options& o, int dimension, int layers, double endTime) {
-  return dimension == 2 ? hydrostatic<2>(o, layers, endTime) : hydrostatic<3>(o, layers, endTime);
+RunResult runHydrostatic(const Options& o, int dimension, int layers, double endTime, Scheme scheme) {
+  return dimension == 2 ? hydrostatic<2>(o, layers, endTime, scheme) : hydrostatic<3>(o, layers, endTime, scheme);
 }
 
 // ----------------------------------------------------------------------------------------------
 // Case 5: Lobovsky et al. 2014
 
-RunResult runLobovsky(const Options& o, int layers, double endT) {
+RunResult runLobovsky(const Options& o, int layers, double endT, Scheme scheme) {
   const double H = 0.3, L = 1.61;
   const double dx = H / layers;
   const double Tscale = std::sqrt(kG / H);
-  auto sim = load<2>(o, "lobovsky_2d.json", resolutionOverrides(dx, endT / Tscale));
+  auto sim = load<2>(o, "lobovsky_2d.json", resolutionOverrides(dx, endT / Tscale, scheme));
   RunResult r;
-  r.label = "H/dx = " + std::to_string(layers);
+  r.label = "H/dx = " + std::to_string(layers) + schemeLabel(scheme);
   r.resolution = layers;
   r.spacing = dx;
   const Real h = static_cast<Real>(2 * dx);
@@ -448,7 +472,7 @@ RunResult runLobovsky(const Options& o, int layers, double endT) {
     }
     csv.row(row);
   });
-  csv.save(caseDir(o, "lobovsky"), "probes_n" + std::to_string(layers) + ".csv", r.csv);
+  csv.save(caseDir(o, "lobovsky"), "probes_n" + std::to_string(layers) + schemeTag(scheme) + ".csv", r.csv);
 
   const fs::path dir = o.validationDir.empty() ? defaultValidationDir() : o.validationDir;
   const Table pe = readTable(dir / "data" / "lobovsky2014_H300_pressure_event5.csv");
@@ -780,18 +804,21 @@ const std::vector<CaseInfo>& cases() {
        [](const Options& o) {
          CaseResult c{"hydrostatic_2d", "Hydrostatic tank 2D", {}, {}};
          for (int n : pick(o, {20, 40}, {20, 40, 60})) c.runs.push_back(runHydrostatic(o, 2, n, 3.0));
+         for (int n : pick(o, {40}, {40, 60})) c.runs.push_back(runHydrostatic(o, 2, n, 3.0, Scheme::DeltaSph));
          return c;
        }},
       {"hydrostatic_3d", "Hydrostatic tank 3D",
        [](const Options& o) {
          CaseResult c{"hydrostatic_3d", "Hydrostatic tank 3D", {}, {}};
          for (int n : pick(o, {10}, {10, 15})) c.runs.push_back(runHydrostatic(o, 3, n, 3.0));
+         for (int n : pick(o, {10}, {15})) c.runs.push_back(runHydrostatic(o, 3, n, 3.0, Scheme::DeltaSph));
          return c;
        }},
       {"lobovsky", "Dam break 2D against Lobovsky et al. (2014), H = 0.3 m",
        [](const Options& o) {
          CaseResult c{"lobovsky", "Dam break 2D against Lobovsky et al. (2014), H = 0.3 m", {}, {}};
          for (int n : pick(o, {20}, {20, 40})) c.runs.push_back(runLobovsky(o, n, 8.0));
+         for (int n : pick(o, {20}, {40})) c.runs.push_back(runLobovsky(o, n, 8.0, Scheme::DeltaSph));
          return c;
        }},
       {"poiseuille", "Poiseuille start-up 2D (Morris, Fox & Zhu 1997)",

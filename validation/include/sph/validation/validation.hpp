@@ -59,6 +59,11 @@ struct CaseResult {
 
 enum class Resolution { Low, High };
 
+/// The density scheme of a run: the scene's own (density summation, the solver's default), or
+/// the continuity density with delta-SPH diffusion 0.1 (`wcsph.density = continuity`,
+/// `wcsph.density_diffusion = 0.1`) on top of it.
+enum class Scheme { Default, DeltaSph };
+
 struct Options {
   Resolution resolution = Resolution::Low;
   std::filesystem::path validationDir;  ///< holds scenes/ and data/ (default: the source tree's)
@@ -84,11 +89,11 @@ RunResult runMartinMoyce(const Options& o, int particlesAcross, double endT);
 /// (max |rho - rho_EOS(p_exact)| / rho0 in the interior, %), ke_final (kinetic energy / (M g H)),
 /// surface_std (std of the free surface height across the tank / dx), surface_offset
 /// (mean surface height - H, / dx), wall_min_gap (closest approach of a particle to a wall / dx).
-RunResult runHydrostatic(const Options& o, int dimension, int layers, double endTime);
+RunResult runHydrostatic(const Options& o, int dimension, int layers, double endTime, Scheme scheme = Scheme::Default);
 /// Case 5: Lobovsky et al. (2014) dam break, H = 0.3 m, H / dx = layers, to endT in units of
 /// t sqrt(g/H). Metrics: p1_arrival_T, p1_arrival_dev (simulated - measured arrival at sensor 1),
 /// p1_post_level, p1_post_dev (mean p/(rho g H) over 3 <= T <= 5), gauge_rms_H2..H4.
-RunResult runLobovsky(const Options& o, int layers, double endT);
+RunResult runLobovsky(const Options& o, int layers, double endT, Scheme scheme = Scheme::Default);
 
 /// Case 3: start-up of plane Poiseuille flow (Morris, Fox & Zhu 1997), 2D, plates at y = 0 and
 /// y = L (no-slip), periodic along x, body force F along x from rest, L / dx = layers, run to
