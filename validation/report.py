@@ -282,7 +282,11 @@ simulation; `front_shift_T` reports the shift that would fit best, as a diagnost
 binned into layers of height dx; each layer's mean pressure is compared with ρ0 g (H − y) at the
 layer's mean height; a least-squares line through the particles gives the profile's slope and bottom value, and the
 interpolated pressure on the centre line (`probePressure`) what a sensor would read. Density deviation is measured against the density the equation of state
-needs for the exact pressure. Surface flatness: the top particle of each lattice column.""",
+needs for the exact pressure. Surface flatness: the water height the colour-function gauge
+(`probeWaterHeight`) reads every dx along the centre line (`surface_gauge_std`), and the top particle of each
+lattice column (`surface_std`, which also counts how the particles are packed under the surface).
+Runs labelled "delta-SPH" use the continuity density with δ-SPH diffusion δ = 0.1
+(`--set wcsph.density=continuity --set wcsph.density_diffusion=0.1`); the others the default density summation.""",
     "hydrostatic_3d": """The same in 3D: a 0.1 × 0.1 m tank filled 0.1 m deep
 (`validation/scenes/hydrostatic_3d.json`), 3 s.""",
     "lobovsky": """Lobovsky et al. (2014), H = 0.3 m: tank 1.61 m × 0.6 m, column 0.6 m × 0.3 m at the left wall
@@ -290,7 +294,8 @@ needs for the exact pressure. Surface flatness: the top particle of each lattice
 sensor points on the right wall (`probePressure`), water heights come from the colour-function
 gauges (`probeWaterHeight`), sampled every 0.005 in t√(g/H). Single impact peaks scatter
 strongly between repetitions of the experiment, so the metrics are the arrival time and the
-mean post-impact level (3 ≤ T ≤ 5) at sensor 1, and the RMS deviation of the gauge heights.""",
+mean post-impact level (3 ≤ T ≤ 5) at sensor 1, and the RMS deviation of the gauge heights.
+Runs labelled "delta-SPH" use the continuity density with δ-SPH diffusion δ = 0.1; the others density summation.""",
     "poiseuille": """Start-up of plane Poiseuille flow (Morris, Fox & Zhu 1997): plates at y = 0 and y = L = 1 mm,
 periodic along x (0.5 mm), ν = 1e-6 m²/s, body force F = 1e-4 m/s² along x switched on at t = 0 on fluid
 at rest, so u_max = F L²/(8ν) = 1.25e-5 m/s, Re = 0.0125 and s = νt/L² = t in seconds
@@ -335,7 +340,16 @@ PLOTTERS = {"dam_break": plot_dam_break, "hydrostatic_2d": plot_hydrostatic, "hy
 
 
 def headline(c):
-    r = c["runs"][-1]
+    # cases run with both density schemes: the finest run of each
+    if c["name"].startswith("hydrostatic") or c["name"] == "lobovsky":
+        plain = [r for r in c["runs"] if "delta-SPH" not in r["label"]]
+        delta = [r for r in c["runs"] if "delta-SPH" in r["label"]]
+        parts = [f"{r['label']}: {run_headline(c, r)}" for r in (plain[-1:] + delta[-1:])]
+        return "; ".join(parts)
+    return run_headline(c, c["runs"][-1])
+
+
+def run_headline(c, r):
     m = {x["key"]: x for x in r["metrics"]}
     if c["name"] == "dam_break":
         return (f"front (no shift): RMS dev {fmt(m['front_rms_dev']['value'])} in Z, max "
@@ -344,11 +358,13 @@ def headline(c):
                 f"{fmt(m['front_mps_max_rel']['value'], '%')}; residual height RMS {fmt(m['height_rms_dev']['value'])}, "
                 f"max {fmt(m['height_max_dev']['value'])}")
     if c["name"].startswith("hydrostatic"):
+        surface = (f"surface std {fmt(m['surface_gauge_std']['value'], 'dx')} (gauges)" if "surface_gauge_std" in m
+                   else f"surface std {fmt(m['surface_std']['value'], 'dx')}")
         return (f"profile slope {fmt(m['pressure_fit_slope_dev']['value'], '%')}, bottom value "
                 f"{fmt(m['pressure_fit_bottom_dev']['value'], '%')}; pointwise: layers up to "
                 f"{fmt(m['pressure_interior_max_rel']['value'], '%')}, sensor up to "
                 f"{fmt(m['pressure_probe_max_rel']['value'], '%')}; KE/MgH at end {fmt(m['ke_final']['value'])}; "
-                f"surface std {fmt(m['surface_std']['value'], 'dx')}")
+                + surface)
     if c["name"] == "lobovsky":
         return (f"sensor 1 arrival {fmt(m['p1_arrival_T']['value'])} (dev {fmt(m['p1_arrival_dev']['value'])}), "
                 f"post-impact level dev {fmt(m['p1_post_dev']['value'], '%')}")
@@ -458,6 +474,7 @@ def main():
     md.append("Solver: WCSPH as in the README. The free-surface cases (dam breaks, hydrostatic tanks) use its defaults: "
               "cubic spline, support h = 2 dx, linear equation of state with c0 = 10 √(2 g H_fluid), Monaghan "
               "artificial viscosity α = 0.02 plus ν = 1e-6 m²/s, mirror ghost walls, symplectic Euler, CFL 0.4. "
+              "The hydrostatic and Lobovsky cases also run with δ-SPH (continuity density, δ = 0.1; runs labelled so). "
               "The Poiseuille and Taylor–Green scenes set their own options (periodic axes, no-slip walls, kernel, "
               "density method), listed in their sections; nothing is tuned per resolution.")
     md.append("")
