@@ -80,8 +80,8 @@ void checkHydrostaticProfile(const RunResult& r, double probeBound) {
 }
 
 // 2D with delta-SPH (continuity density, delta = 0.1), H/dx = 40: measured slope 2.06 %, bottom
-// 1.68 %, layer RMS 0.88 %, sensor max 3.2 % (the 3 % is just missed at single points),
-// and the same within 0.5 % when the run is perturbed (viscosity 0 to 1e-5).
+// 1.68 %, layer RMS 0.88 %, sensor max 3.2 % (the 3 % is just missed at single points);
+// runs perturbed by a viscosity of 0 to 1e-5 give slopes of 1.4-2.1 % and sensors 3.0-3.2 %.
 TEST(Hydrostatic, Tank2D) {
   const RunResult r = runHydrostatic({}, 2, 40, 3.0, Scheme::DeltaSph);
   record(r);
