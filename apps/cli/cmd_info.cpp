@@ -62,6 +62,16 @@ int info(const InfoOptions& o) {
   std::printf("sinks                 %zu\n", s.sinks.size());
   std::printf("particles             %.0f at the start, at most %.0f\n", total, total + emitted);
   std::printf("support radius h      %g m (%.3g x spacing)\n", s.supportRadius, s.supportRadius / s.particleSpacing);
+  std::printf("kernel                %s\n", s.kernel.c_str());
+  std::printf("density               %s", s.continuityDensity ? "continuity" : "summation");
+  if (s.continuityDensity && s.densityDiffusion > 0) std::printf(" + delta-SPH diffusion %g", s.densityDiffusion);
+  if (s.backgroundPressure > 0) std::printf(", background pressure %g Pa", s.backgroundPressure);
+  std::printf("\n");
+  std::string axes;
+  for (int k = 0; k < D; ++k)
+    if (s.periodic[static_cast<std::size_t>(k)]) axes += std::string(axes.empty() ? "" : ", ") + "xyz"[k];
+  std::printf("walls                 %s%s%s\n", !s.ghostWalls ? "reflective only (no ghosts)" : s.noSlip ? "no-slip" : "free-slip",
+              axes.empty() ? "" : "; periodic along ", axes.c_str());
 
   // Time step the solver would take at the start (builds the particles; steps nothing).
   const double need = sph::estimateMemoryBytes(D, total + emitted), avail = sph::availableMemoryBytes();
