@@ -69,7 +69,10 @@ int info(const InfoOptions& o) {
   std::printf("\n");
   std::string axes;
   for (int k = 0; k < D; ++k)
-    if (s.periodic[static_cast<std::size_t>(k)]) axes += std::string(axes.empty() ? "" : ", ") + "xyz"[k];
+    if (s.periodic[static_cast<std::size_t>(k)]) {
+      if (!axes.empty()) axes += ", ";
+      axes += "xyz"[k];
+    }
   std::printf("walls                 %s%s%s\n", !s.ghostWalls ? "reflective only (no ghosts)" : s.noSlip ? "no-slip" : "free-slip",
               axes.empty() ? "" : "; periodic along ", axes.c_str());
 

@@ -167,6 +167,7 @@ void WcsphSolver<D>::initialize() {
   }
   soundSpeed_ = std::sqrt(stiffness_);
   pOverRho2_.resize(P.size());
+  invRho_.resize(P.size());
   initialized_ = true;
 }
 
@@ -285,6 +286,7 @@ void WcsphSolver<D>::densityPass(const K& W) {
   const std::span<const Vec<D>> x = P.position;
   const Real h = params_.supportRadius;
   pOverRho2_.resize(n);
+  invRho_.resize(n);
   if (params_.density == DensityMethod::Summation) {
     parallelFor(n, [&](std::size_t i) {
       // seed eq. 3, the particle itself included
@@ -300,7 +302,8 @@ void WcsphSolver<D>::densityPass(const K& W) {
       });
       P.density[i] = rho;
       P.pressure[i] = pressureOf(rho);
-      pOverRho2_[i] = P.pressure[i] / (rho * rho);
+      invRho_[i] = Real(1) / rho;
+      pOverRho2_[i] = P.pressure[i] * invRho_[i] * invRho_[i];
     });
     return;
   }
@@ -308,7 +311,8 @@ void WcsphSolver<D>::densityPass(const K& W) {
   parallelFor(n, [&](std::size_t i) {
     const Real rho = P.density[i];
     P.pressure[i] = pressureOf(rho);
-    pOverRho2_[i] = P.pressure[i] / (rho * rho);
+    invRho_[i] = Real(1) / rho;
+    pOverRho2_[i] = P.pressure[i] * invRho_[i] * invRho_[i];
   });
 }
 
@@ -367,8 +371,9 @@ struct ForceTerms {
 
   /// Viscous acceleration on i from j (or a ghost) of mass mj, density rhoj, velocity vj, at
   /// radius vector r = x_i - x_j (|r|^2 = dist2 > 0), with gradW = grad W(r).
-  Vec<D> viscosity(const Vec<D>& vi, Real rhoi, Real mj, Real rhoj, const Vec<D>& r, Real dist2, const Vec<D>& vj,
-                   const Vec<D>& gradW) const {
+  /// invRhoi, invRhoj: 1/rho; rg = r.gradW (= |r| dW/dr).
+  Vec<D> viscosity(const Vec<D>& vi, Real rhoi, Real invRhoi, Real mj, Real rhoj, Real invRhoj, const Vec<D>& r,
+                   Real dist2, const Vec<D>& vj, const Vec<D>& gradW, Real rg) const {
     const Vec<D> vij = vi - vj;
     const Real vr = dot<D>(vij, r);
     // Physical viscosity, the SPH Laplacian of Morris, Fox & Zhu (1997, eq. 8) with mu = rho nu:
@@ -379,8 +384,8 @@ struct ForceTerms {
     // for a well-sampled kernel: with the 8 neighbours of a 2D lattice at h = 2 dx it rests on the
     // 4 diagonal ones alone and gives 0.65 nu; this form gives 0.98 nu. Measured with a decaying
     // shear wave, see validation/findings.md.)
-    const Real rg = dot<D>(r, gradW);
-    Vec<D> acc = (mj * nu * (rhoi + rhoj) / (rhoi * rhoj) * rg / (dist2 + eta2)) * vij;
+    // (rho_i + rho_j)/(rho_i rho_j) = 1/rho_i + 1/rho_j: no division but the one below
+    Vec<D> acc = (mj * nu * (invRhoi + invRhoj) * rg / (dist2 + eta2)) * vij;
     // Monaghan (1992) artificial viscosity, seed eq. 11, only for approaching particles:
     // -m_j Pi_ij gradW with Pi_ij = (-alpha cbar mu + beta mu^2) / rhoBar, mu = h v.r / (r^2 + eps h^2).
     if (vr < 0) {
@@ -432,13 +437,15 @@ void WcsphSolver<D>::forcePass(const K& W) {
   parallelFor(P.size(), [&](std::size_t i) {
     Vec<D> accV(0), accP(0);
     const Vec<D> xi = x[i], vi = P.velocity[i];
-    const Real rhoi = P.density[i], pi = pOverRho2_[i];
+    const Real rhoi = P.density[i], pi = pOverRho2_[i], invRhoi = invRho_[i];
     for (const std::uint32_t j : neighbors_.of(i)) {
       const Vec<D> r = xi - x[j];
       const Real d2 = dot<D>(r, r);
       if (d2 <= 0) continue;  // coincident particles exert no force (grad W(0) = 0)
-      const Vec<D> gradW = W.gradient(r, std::sqrt(d2));
-      if constexpr (viscous) accV += terms.viscosity(vi, rhoi, P.mass[j], P.density[j], r, d2, P.velocity[j], gradW);
+      const Real d = std::sqrt(d2), dW = W.derivative(d);
+      const Vec<D> gradW = r * (dW / d);  // W.gradient(r, d)
+      if constexpr (viscous)
+        accV += terms.viscosity(vi, rhoi, invRhoi, P.mass[j], P.density[j], invRho_[j], r, d2, P.velocity[j], gradW, dW * d);
       if constexpr (pressure) accP += terms.pressure(pi, P.mass[j], pOverRho2_[j], gradW);
     }
     boundary_.forEachImage(xi, h, [&](const BoundaryImage<D>& m) {
@@ -447,10 +454,13 @@ void WcsphSolver<D>::forcePass(const K& W) {
         const auto j = static_cast<std::size_t>(nb.particleIndex);
         const Real f = ghostFactor(m, x[j]);
         const Vec<D> r = m.linear(nb.radiusVector);
-        const Vec<D> gradW = W.gradient(r, nb.distance);
-        if constexpr (viscous)
-          accV += terms.viscosity(vi, rhoi, P.mass[j] * f, P.density[j] * f, r, nb.distanceSquared,
-                                  m.ghostVelocity(P.velocity[j]), gradW);
+        const Real dW = W.derivative(nb.distance);
+        const Vec<D> gradW = r * (dW / nb.distance);
+        if constexpr (viscous) {
+          const Real rhog = P.density[j] * f;
+          accV += terms.viscosity(vi, rhoi, invRhoi, P.mass[j] * f, rhog, Real(1) / rhog, r, nb.distanceSquared,
+                                  m.ghostVelocity(P.velocity[j]), gradW, dW * nb.distance);
+        }
         if constexpr (pressure) {
           // Ghost pressure continued hydrostatically to the image point (Adami et al. 2012,
           // eq. 27); its density and mass follow from the linearised equation of state.

@@ -163,6 +163,7 @@ class WcsphSolver final : public Solver<D> {
   CompactNeighborList<D> neighbors_;
   StageTimer timer_;
   std::vector<Real> pOverRho2_;  // P_i / rho_i^2, filled by densityAndPressure
+  std::vector<Real> invRho_;     // 1 / rho_i, filled by densityAndPressure
   std::vector<Real> densityRate_;  // d rho_i/dt (continuity density), filled by moveStep
   Vec<D> hydrostaticGravity_{0};   // gravity without its components along periodic axes
   bool initialized_ = false;
