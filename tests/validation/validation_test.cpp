@@ -79,9 +79,11 @@ void checkHydrostaticProfile(const RunResult& r, double probeBound) {
   EXPECT_LT(r.metric("pressure_probe_max_rel"), probeBound);
 }
 
-// 2D with delta-SPH (continuity density, delta = 0.1), H/dx = 40: measured slope 2.06 %, bottom
-// 1.68 %, layer RMS 0.88 %, sensor max 3.2 % (the 3 % is just missed at single points);
-// runs perturbed by a viscosity of 0 to 1e-5 give slopes of 1.4-2.1 % and sensors 3.0-3.2 %.
+// 2D with delta-SPH (continuity density, delta = 0.1), H/dx = 40: measured slope 0.99 %, bottom 0.49 %,
+// layer RMS 0.28 %, sensor max 4.65 % (the 3 % is missed at single points). Less
+// chaotic than summation but not insensitive: before a change that only moved the rounding of
+// the viscosity term it gave 2.06 % and 3.2 %, and runs perturbed by a viscosity of 0 to 1e-5
+// slopes of 1.4-2.1 % and sensors of 3.0-3.2 %.
 TEST(Hydrostatic, Tank2D) {
   const RunResult r = runHydrostatic({}, 2, 40, 3.0, Scheme::DeltaSph);
   record(r);
@@ -101,8 +103,8 @@ TEST(Hydrostatic, Tank2DSummation) {
   checkHydrostaticAtRest(r);
 }
 
-// 3D, H/dx = 10. Summation: slope 0.68 %, bottom 0.64 %, RMS 0.97 %, sensor 2.5 %. delta-SPH:
-// 0.24 %, 0.28 %, 0.18 %, 1.0 % (the 3 % at every point).
+// 3D, H/dx = 10. Summation: slope 0.44-0.68 %, RMS 0.97-1.16 %, sensor 2.5-2.9 %. delta-SPH:
+// slope 0.24 %, RMS 0.18 %, sensor 1.0 % (the 3 % at every point).
 TEST(Hydrostatic, Tank3D) {
   const RunResult r = runHydrostatic({}, 3, 10, 3.0);
   record(r);
