@@ -284,7 +284,6 @@ void WcsphSolver<D>::densityPass(const K& W) {
   auto& P = particles_;
   const std::size_t n = P.size();
   const std::span<const Vec<D>> x = P.position;
-  const Real h = params_.supportRadius;
   pOverRho2_.resize(n);
   invRho_.resize(n);
   if (params_.density == DensityMethod::Summation) {
@@ -294,11 +293,8 @@ void WcsphSolver<D>::densityPass(const K& W) {
       const Vec<D> xi = x[i];
       for (const std::uint32_t j : neighbors_.of(i)) rho += P.mass[j] * W.value(glm::length(xi - x[j]));
       // ghosts beyond the walls: |x_i - R x_j| = |R x_i - x_j|
-      boundary_.forEachImage(x[i], h, [&](const BoundaryImage<D>& m) {
-        grid_.forEachNeighbor(m.image(x[i]), x, [&](const NeighborInfo<D>& nb) {
-          const auto j = static_cast<std::size_t>(nb.particleIndex);
-          rho += P.mass[j] * ghostFactor(m, x[j]) * W.value(nb.distance);
-        });
+      forEachGhost(xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
+        rho += P.mass[j] * ghostFactor(m, x[j]) * W.value(nb.distance);
       });
       P.density[i] = rho;
       P.pressure[i] = pressureOf(rho);
@@ -349,15 +345,12 @@ void WcsphSolver<D>::densityRatePass(const K& W) {
       if (d2 <= 0) continue;
       pair(r, d2, P.mass[j], P.density[j], P.velocity[j], W.gradient(r, std::sqrt(d2)));
     }
-    boundary_.forEachImage(xi, h, [&](const BoundaryImage<D>& m) {
-      grid_.forEachNeighbor(m.image(xi), x, [&](const NeighborInfo<D>& nb) {
-        if (nb.distance <= 0) return;
-        const auto j = static_cast<std::size_t>(nb.particleIndex);
-        const Real f = ghostFactor(m, x[j]);
-        const Vec<D> r = m.linear(nb.radiusVector);
-        // the wall moves with the fluid's normal velocity mirrored: the free-slip image
-        pair(r, nb.distanceSquared, P.mass[j] * f, P.density[j] * f, m.linear(P.velocity[j]), W.gradient(r, nb.distance));
-      });
+    forEachGhost(xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
+      if (nb.distance <= 0) return;
+      const Real f = ghostFactor(m, x[j]);
+      const Vec<D> r = m.linear(nb.radiusVector);
+      // the wall moves with the fluid's normal velocity mirrored: the free-slip image
+      pair(r, nb.distanceSquared, P.mass[j] * f, P.density[j] * f, m.linear(P.velocity[j]), W.gradient(r, nb.distance));
     });
     densityRate_[i] = rate + diffusion * diff;
   });
@@ -448,29 +441,26 @@ void WcsphSolver<D>::forcePass(const K& W) {
         accV += terms.viscosity(vi, rhoi, invRhoi, P.mass[j], P.density[j], invRho_[j], r, d2, P.velocity[j], gradW, dW * d);
       if constexpr (pressure) accP += terms.pressure(pi, P.mass[j], pOverRho2_[j], gradW);
     }
-    boundary_.forEachImage(xi, h, [&](const BoundaryImage<D>& m) {
-      grid_.forEachNeighbor(m.image(xi), x, [&](const NeighborInfo<D>& nb) {
-        if (nb.distance <= 0) return;  // i on the wall: its own image coincides with it
-        const auto j = static_cast<std::size_t>(nb.particleIndex);
-        const Real f = ghostFactor(m, x[j]);
-        const Vec<D> r = m.linear(nb.radiusVector);
-        const Real dW = W.derivative(nb.distance);
-        const Vec<D> gradW = r * (dW / nb.distance);
-        if constexpr (viscous) {
-          const Real rhog = P.density[j] * f;
-          accV += terms.viscosity(vi, rhoi, invRhoi, P.mass[j] * f, rhog, Real(1) / rhog, r, nb.distanceSquared,
-                                  m.ghostVelocity(P.velocity[j]), gradW, dW * nb.distance);
-        }
-        if constexpr (pressure) {
-          // Ghost pressure continued hydrostatically to the image point (Adami et al. 2012,
-          // eq. 27); its density and mass follow from the linearised equation of state.
-          const Real rhoj = P.density[j];
-          Real pg = P.pressure[j] + rhoj * (f - 1) * stiffness_;
-          if (clamp) pg = std::max(pg, Real(0));
-          const Real rhog = rhoj * f;
-          accP += terms.pressure(pi, P.mass[j] * f, pg / (rhog * rhog), gradW);
-        }
-      });
+    forEachGhost(xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
+      if (nb.distance <= 0) return;  // i on the wall: its own image coincides with it
+      const Real f = ghostFactor(m, x[j]);
+      const Vec<D> r = m.linear(nb.radiusVector);
+      const Real dW = W.derivative(nb.distance);
+      const Vec<D> gradW = r * (dW / nb.distance);
+      if constexpr (viscous) {
+        const Real rhog = P.density[j] * f;
+        accV += terms.viscosity(vi, rhoi, invRhoi, P.mass[j] * f, rhog, Real(1) / rhog, r, nb.distanceSquared,
+                                m.ghostVelocity(P.velocity[j]), gradW, dW * nb.distance);
+      }
+      if constexpr (pressure) {
+        // Ghost pressure continued hydrostatically to the image point (Adami et al. 2012,
+        // eq. 27); its density and mass follow from the linearised equation of state.
+        const Real rhoj = P.density[j];
+        Real pg = P.pressure[j] + rhoj * (f - 1) * stiffness_;
+        if (clamp) pg = std::max(pg, Real(0));
+        const Real rhog = rhoj * f;
+        accP += terms.pressure(pi, P.mass[j] * f, pg / (rhog * rhog), gradW);
+      }
     });
     // same order as the separate stages: viscosity first, then pressure
     if constexpr (viscous) P.acceleration[i] += accV;

@@ -11,58 +11,41 @@
 // (The seed's eq. (2) drops the 1/h of the outer branch; the form here is the derivative of (1).)
 #include <cmath>
 
-#include "sph/math/vec.hpp"
+#include "sph/kernels/radial_kernel.hpp"
 
 namespace sph {
 
 template <int D>
   requires SupportedDim<D>
-class CubicSplineKernel {
+class CubicSplineKernel : public RadialKernel<CubicSplineKernel<D>, D> {
  public:
-  static constexpr int kDimension = D;
-
   CubicSplineKernel() : CubicSplineKernel(Real(1)) {}
-  explicit CubicSplineKernel(Real supportRadius) { setSupportRadius(supportRadius); }
+  explicit CubicSplineKernel(Real supportRadius) { this->setSupportRadius(supportRadius); }
 
-  void setSupportRadius(Real h) {
-    h_ = h;
-    invH_ = Real(1) / h;
+  static Real normalisation(Real h) {
     if constexpr (D == 2)
-      sigma_ = Real(40) / (Real(7) * kPi * h * h);
+      return Real(40) / (Real(7) * kPi * h * h);
     else
-      sigma_ = Real(8) / (kPi * h * h * h);
+      return Real(8) / (kPi * h * h * h);
   }
-  Real supportRadius() const { return h_; }
 
   /// W at distance r >= 0.
   Real value(Real r) const {
-    const Real q = r * invH_;
+    const Real q = r * this->invH_;
     if (q >= Real(1)) return 0;
-    if (q < Real(0.5)) return sigma_ * (Real(1) - Real(6) * q * q + Real(6) * q * q * q);
+    if (q < Real(0.5)) return this->sigma_ * (Real(1) - Real(6) * q * q + Real(6) * q * q * q);
     const Real t = Real(1) - q;
-    return sigma_ * Real(2) * t * t * t;
+    return this->sigma_ * Real(2) * t * t * t;
   }
 
   /// dW/dr at distance r >= 0 (<= 0 everywhere).
   Real derivative(Real r) const {
-    const Real q = r * invH_;
+    const Real q = r * this->invH_;
     if (q >= Real(1)) return 0;
-    if (q < Real(0.5)) return sigma_ * invH_ * (Real(-12) * q + Real(18) * q * q);
+    if (q < Real(0.5)) return this->sigma_ * this->invH_ * (Real(-12) * q + Real(18) * q * q);
     const Real t = Real(1) - q;
-    return Real(-6) * sigma_ * invH_ * t * t;
+    return Real(-6) * this->sigma_ * this->invH_ * t * t;
   }
-
-  /// grad_i W(x_i - x_j) for radius vector r = x_i - x_j of length dist (0 gives 0).
-  Vec<D> gradient(const Vec<D>& r, Real dist) const {
-    if (dist <= Real(0)) return Vec<D>(0);
-    return r * (derivative(dist) / dist);
-  }
-
-  /// W(0): a particle's contribution to its own density sum.
-  Real selfValue() const { return sigma_; }
-
- private:
-  Real h_ = 1, invH_ = 1, sigma_ = 0;
 };
 
 using CubicSplineKernel2D = CubicSplineKernel<2>;

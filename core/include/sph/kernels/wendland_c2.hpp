@@ -8,56 +8,39 @@
 // Unlike the cubic spline it has a positive Fourier transform, so particles do not pair up
 // (no pairing instability) at large neighbour numbers, and its smoother profile damps the
 // pressure noise of weakly compressible runs (Dehnen & Aly 2012; Macia et al. 2011).
-#include "sph/math/vec.hpp"
+#include "sph/kernels/radial_kernel.hpp"
 
 namespace sph {
 
 template <int D>
   requires SupportedDim<D>
-class WendlandC2Kernel {
+class WendlandC2Kernel : public RadialKernel<WendlandC2Kernel<D>, D> {
  public:
-  static constexpr int kDimension = D;
-
   WendlandC2Kernel() : WendlandC2Kernel(Real(1)) {}
-  explicit WendlandC2Kernel(Real supportRadius) { setSupportRadius(supportRadius); }
+  explicit WendlandC2Kernel(Real supportRadius) { this->setSupportRadius(supportRadius); }
 
-  void setSupportRadius(Real h) {
-    h_ = h;
-    invH_ = Real(1) / h;
+  static Real normalisation(Real h) {
     if constexpr (D == 2)
-      sigma_ = Real(7) / (kPi * h * h);
+      return Real(7) / (kPi * h * h);
     else
-      sigma_ = Real(21) / (Real(2) * kPi * h * h * h);
+      return Real(21) / (Real(2) * kPi * h * h * h);
   }
-  Real supportRadius() const { return h_; }
 
   /// W at distance r >= 0.
   Real value(Real r) const {
-    const Real q = r * invH_;
+    const Real q = r * this->invH_;
     if (q >= Real(1)) return 0;
     const Real t = Real(1) - q, t2 = t * t;
-    return sigma_ * t2 * t2 * (Real(1) + Real(4) * q);
+    return this->sigma_ * t2 * t2 * (Real(1) + Real(4) * q);
   }
 
   /// dW/dr at distance r >= 0 (<= 0 everywhere).
   Real derivative(Real r) const {
-    const Real q = r * invH_;
+    const Real q = r * this->invH_;
     if (q >= Real(1)) return 0;
     const Real t = Real(1) - q;
-    return Real(-20) * sigma_ * invH_ * q * t * t * t;
+    return Real(-20) * this->sigma_ * this->invH_ * q * t * t * t;
   }
-
-  /// grad_i W(x_i - x_j) for radius vector r = x_i - x_j of length dist (0 gives 0).
-  Vec<D> gradient(const Vec<D>& r, Real dist) const {
-    if (dist <= Real(0)) return Vec<D>(0);
-    return r * (derivative(dist) / dist);
-  }
-
-  /// W(0): a particle's contribution to its own density sum.
-  Real selfValue() const { return sigma_; }
-
- private:
-  Real h_ = 1, invH_ = 1, sigma_ = 0;
 };
 
 using WendlandC2Kernel2D = WendlandC2Kernel<2>;

@@ -151,6 +151,16 @@ class WcsphSolver final : public Solver<D> {
     if (params_.kernel == KernelType::WendlandC2) f(wendland_);
     else f(cubic_);
   }
+  /// Calls f(image, j, nb) for every ghost within h of x: particle j seen across the boundary
+  /// through `image`, nb the neighbour record of j from the query point image.image(x).
+  template <class F>
+  void forEachGhost(const Vec<D>& x, F&& f) const {
+    const std::span<const Vec<D>> positions = particles_.position;
+    boundary_.forEachImage(x, params_.supportRadius, [&](const BoundaryImage<D>& m) {
+      grid_.forEachNeighbor(m.image(x), positions,
+                            [&](const NeighborInfo<D>& nb) { f(m, static_cast<std::size_t>(nb.particleIndex), nb); });
+    });
+  }
   /// Density (and mass) ratio of the ghost R x_j to particle j, see box_boundary.hpp.
   Real ghostFactor(const BoundaryImage<D>& m, const Vec<D>& xj) const;
 
