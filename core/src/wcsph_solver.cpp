@@ -135,8 +135,6 @@ void WcsphSolver<D>::initialize() {
     throw std::invalid_argument(msg);
   }
 
-  cubic_.setSupportRadius(params_.supportRadius);
-  wendland_.setSupportRadius(params_.supportRadius);
   hydrostaticGravity_ = params_.gravity;
   for (int k = 0; k < D; ++k)
     if (boundary_.params().periodic[k]) hydrostaticGravity_[k] = 0;
@@ -297,19 +295,12 @@ void WcsphSolver<D>::densityPass(const K& W) {
         rho += P.mass[j] * ghostFactor(m, x[j]) * W.value(nb.distance);
       });
       P.density[i] = rho;
-      P.pressure[i] = pressureOf(rho);
-      invRho_[i] = Real(1) / rho;
-      pOverRho2_[i] = P.pressure[i] * invRho_[i] * invRho_[i];
+      setPressure(i, rho);
     });
     return;
   }
   // Continuity density: the density is state, integrated by moveStep; here only the pressure.
-  parallelFor(n, [&](std::size_t i) {
-    const Real rho = P.density[i];
-    P.pressure[i] = pressureOf(rho);
-    invRho_[i] = Real(1) / rho;
-    pOverRho2_[i] = P.pressure[i] * invRho_[i] * invRho_[i];
-  });
+  parallelFor(n, [&](std::size_t i) { setPressure(i, P.density[i]); });
 }
 
 template <int D>
@@ -375,7 +366,7 @@ struct ForceTerms {
     // replaces the seed's garbled eq. 7, keeping its intent. (The other common form, 2(d+2) nu
     // sum_j m_j/rho_j (v_ij.r_ij)/(r^2 + eta^2) gradW_ij (Monaghan 2005, sec. 6.2), is exact only
     // for a well-sampled kernel: with the 8 neighbours of a 2D lattice at h = 2 dx it rests on the
-    // 4 diagonal ones alone and gives 0.65 nu; this form gives 0.98 nu. Measured with a decaying
+    // 4 diagonal ones alone and gives 0.65 nu; this form gives 1.002 nu. Measured with a decaying
     // shear wave, see validation/findings.md.)
     // (rho_i + rho_j)/(rho_i rho_j) = 1/rho_i + 1/rho_j: no division but the one below
     Vec<D> acc = (mj * nu * (invRhoi + invRhoj) * rg / (dist2 + eta2)) * vij;

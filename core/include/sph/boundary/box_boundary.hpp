@@ -100,17 +100,16 @@ class BoxBoundary {
     std::array<Real, D> at{};  // wall coordinate, or the shift of a periodic axis
     int count = 0;
     for (int k = 0; k < D; ++k) {
+      const bool periodic = params_.periodic[k];
+      if (!periodic && !params_.ghostWalls) continue;
       const Real dLo = x[k] - params_.min[k], dHi = params_.max[k] - x[k];
-      if (params_.periodic[k]) {
-        // near the lower seam: the particles near the upper side, seen shifted down by L, are
-        // found by querying at x + L
-        const Real L = params_.max[k] - params_.min[k];
-        if (dLo < h && dLo <= dHi) axes[count] = k, at[count++] = L;
-        else if (dHi < h) axes[count] = k, at[count++] = -L;
-      } else if (params_.ghostWalls) {
-        if (dLo < h && dLo <= dHi) axes[count] = k, at[count++] = params_.min[k];
-        else if (dHi < h) axes[count] = k, at[count++] = params_.max[k];
-      }
+      const bool nearLo = dLo < h && dLo <= dHi;
+      if (!nearLo && !(dHi < h)) continue;
+      // A wall is at its coordinate. Near the lower seam of a periodic axis, the particles near
+      // the upper side, seen shifted down by L, are found by querying at x + L (and vice versa).
+      const Real L = params_.max[k] - params_.min[k];
+      axes[count] = k;
+      at[count++] = periodic ? (nearLo ? L : -L) : (nearLo ? params_.min[k] : params_.max[k]);
     }
     const bool noSlip = params_.slip == WallSlip::NoSlip;
     for (int subset = 1; subset < (1 << count); ++subset) {

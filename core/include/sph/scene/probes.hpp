@@ -24,10 +24,11 @@
 
 namespace sph {
 
-/// p at point x, Pa (see above). h: kernel support radius, m; kernel: the run's kernel.
-template <int D>
-double probePressure(const ParticleSet<D>& P, const Vec<D>& x, Real h, KernelType kernel = KernelType::CubicSpline) {
-  return withKernel<D>(kernel, h, [&](const auto& W) {
+namespace detail {
+
+template <int D, class K>
+double probePressure(const ParticleSet<D>& P, const Vec<D>& x, const K& W) {
+  const Real h = W.supportRadius();
   double num = 0, den = 0;
   const double h2 = double(h) * double(h);
   for (std::size_t j = 0; j < P.size(); ++j) {
@@ -42,15 +43,11 @@ double probePressure(const ParticleSet<D>& P, const Vec<D>& x, Real h, KernelTyp
     den += w;
   }
   return den > 0 ? num / den : 0.0;
-  });
 }
 
-/// Water height over the bed at the vertical line through `x` (its last coordinate is the bed
-/// height), m. h: support radius, dx: particle spacing, both m; kernel: the run's kernel.
-template <int D>
-double probeWaterHeight(const ParticleSet<D>& P, const Vec<D>& x, Real h, Real dx,
-                        KernelType kernel = KernelType::CubicSpline) {
-  return withKernel<D>(kernel, h, [&](const auto& W) {
+template <int D, class K>
+double probeWaterHeight(const ParticleSet<D>& P, const Vec<D>& x, Real dx, const K& W) {
+  const Real h = W.supportRadius();
   const double h2 = double(h) * double(h);
   // particles within h of the line, horizontally
   std::vector<std::size_t> near;
@@ -101,7 +98,22 @@ double probeWaterHeight(const ParticleSet<D>& P, const Vec<D>& x, Real h, Real d
     y = next, cPrev = cy;
   }
   return 0.0;
-  });
+}
+
+}  // namespace detail
+
+/// p at point x, Pa (see above). h: kernel support radius, m; kernel: the run's kernel.
+template <int D>
+double probePressure(const ParticleSet<D>& P, const Vec<D>& x, Real h, KernelType kernel = KernelType::CubicSpline) {
+  return withKernel<D>(kernel, h, [&](const auto& W) { return detail::probePressure<D>(P, x, W); });
+}
+
+/// Water height over the bed at the vertical line through `x` (its last coordinate is the bed
+/// height), m. h: support radius, dx: particle spacing, both m; kernel: the run's kernel.
+template <int D>
+double probeWaterHeight(const ParticleSet<D>& P, const Vec<D>& x, Real h, Real dx,
+                        KernelType kernel = KernelType::CubicSpline) {
+  return withKernel<D>(kernel, h, [&](const auto& W) { return detail::probeWaterHeight<D>(P, x, dx, W); });
 }
 
 /// The surge front of a dam break flowing along +axis 0 on a bed at height `bed`: the largest

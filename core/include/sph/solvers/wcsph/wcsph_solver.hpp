@@ -145,11 +145,16 @@ class WcsphSolver final : public Solver<D> {
   void forcePass(const K& kernel);
   template <bool viscous, bool pressure>
   void forceStages();
-  /// Calls f(kernel) with the kernel of params().kernel.
+  /// Calls f(kernel) with the kernel of params(): type and support radius.
   template <class F>
   void withSolverKernel(F&& f) const {
-    if (params_.kernel == KernelType::WendlandC2) f(wendland_);
-    else f(cubic_);
+    withKernel<D>(params_.kernel, params_.supportRadius, f);
+  }
+  /// Stores P_i = EOS(rho), 1/rho_i and P_i/rho_i^2 for particle i of density rho.
+  void setPressure(std::size_t i, Real rho) {
+    particles_.pressure[i] = pressureOf(rho);
+    invRho_[i] = Real(1) / rho;
+    pOverRho2_[i] = particles_.pressure[i] * invRho_[i] * invRho_[i];
   }
   /// Calls f(image, j, nb) for every ghost within h of x: particle j seen across the boundary
   /// through `image`, nb the neighbour record of j from the query point image.image(x).
@@ -167,8 +172,6 @@ class WcsphSolver final : public Solver<D> {
   Params params_;
   BoxBoundary<D> boundary_;
   ParticleSet<D> particles_;
-  CubicSplineKernel<D> cubic_;
-  WendlandC2Kernel<D> wendland_;
   UniformGrid<D> grid_;
   CompactNeighborList<D> neighbors_;
   StageTimer timer_;
