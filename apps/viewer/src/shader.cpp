@@ -17,6 +17,17 @@ std::string readFile(const std::filesystem::path& path) {
   if (s.str().empty()) throw ShaderError(path.string() + ": shader file is empty");
   return s.str();
 }
+
+// The info log of a shader (glGetShaderiv, glGetShaderInfoLog) or a program (glGetProgramiv,
+// glGetProgramInfoLog).
+template <class GetIv, class GetLog>
+std::string infoLog(GLuint object, GetIv getiv, GetLog getLog) {
+  GLint len = 0;
+  getiv(object, GL_INFO_LOG_LENGTH, &len);
+  std::vector<char> log(static_cast<std::size_t>(std::max(len, 1)));
+  getLog(object, len, nullptr, log.data());
+  return std::string(log.data());
+}
 }  // namespace
 
 GLuint compileShaderFile(GLenum stage, const std::filesystem::path& path) {
@@ -28,12 +39,9 @@ GLuint compileShaderFile(GLenum stage, const std::filesystem::path& path) {
   GLint ok = 0;
   glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
   if (!ok) {
-    GLint len = 0;
-    glGetShaderiv(s, GL_INFO_LOG_LENGTH, &len);
-    std::vector<char> log(static_cast<std::size_t>(std::max(len, 1)));
-    glGetShaderInfoLog(s, len, nullptr, log.data());
+    const std::string log = infoLog(s, glGetShaderiv, glGetShaderInfoLog);
     glDeleteShader(s);
-    throw ShaderError(path.string() + ": shader compilation failed:\n" + std::string(log.data()));
+    throw ShaderError(path.string() + ": shader compilation failed:\n" + log);
   }
   return s;
 }
@@ -56,14 +64,10 @@ ShaderProgram::ShaderProgram(const std::filesystem::path& vertexPath, const std:
   GLint ok = 0;
   glGetProgramiv(id_, GL_LINK_STATUS, &ok);
   if (!ok) {
-    GLint len = 0;
-    glGetProgramiv(id_, GL_INFO_LOG_LENGTH, &len);
-    std::vector<char> log(static_cast<std::size_t>(std::max(len, 1)));
-    glGetProgramInfoLog(id_, len, nullptr, log.data());
+    const std::string log = infoLog(id_, glGetProgramiv, glGetProgramInfoLog);
     glDeleteProgram(id_);
     id_ = 0;
-    throw ShaderError(vertexPath.string() + " + " + fragmentPath.string() + ": shader program link failed:\n" +
-                      std::string(log.data()));
+    throw ShaderError(vertexPath.string() + " + " + fragmentPath.string() + ": shader program link failed:\n" + log);
   }
 }
 
