@@ -135,10 +135,6 @@ void WcsphSolver<D>::initialize() {
     throw std::invalid_argument(msg);
   }
 
-  hydrostaticGravity_ = params_.gravity;
-  for (int k = 0; k < D; ++k)
-    if (boundary_.params().periodic[k]) hydrostaticGravity_[k] = 0;
-
   if (params_.stiffness > 0) {
     stiffness_ = params_.stiffness;
   } else if (stiffness_ <= 0) {
@@ -321,7 +317,11 @@ void WcsphSolver<D>::densityRatePass(const K& W) {
   densityRate_.resize(n);
   const Real rho0 = params_.restDensity;
   const Real diffusion = params_.densityDiffusion * (h / 2) * soundSpeed_;
-  const Vec<D> gH = hydrostaticGravity_ * (rho0 / stiffness_);  // rho^H_ji = -gH.r_ij
+  // rho^H_ji = -gH.r_ij; along a periodic axis gravity is a body force with no hydrostatic
+  // pressure gradient
+  Vec<D> gH = params_.gravity * (rho0 / stiffness_);
+  for (int k = 0; k < D; ++k)
+    if (boundary_.params().periodic[k]) gH[k] = 0;
   parallelFor(n, [&](std::size_t i) {
     const Vec<D> xi = x[i], vi = P.velocity[i];
     const Real rhoi = P.density[i];

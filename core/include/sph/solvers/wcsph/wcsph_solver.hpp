@@ -178,7 +178,6 @@ class WcsphSolver final : public Solver<D> {
   std::vector<Real> pOverRho2_;  // P_i / rho_i^2, filled by densityAndPressure
   std::vector<Real> invRho_;     // 1 / rho_i, filled by densityAndPressure
   std::vector<Real> densityRate_;  // d rho_i/dt (continuity density), filled by moveStep
-  Vec<D> hydrostaticGravity_{0};   // gravity without its components along periodic axes
   bool initialized_ = false;
   Real stiffness_ = 0, soundSpeed_ = 0;
   Real lastMaxCompression_ = 0;
