@@ -114,6 +114,26 @@ void addMetric(RunResult& r, std::string key, double v, std::string unit, std::s
   r.metrics.push_back({std::move(key), v, std::move(unit), std::move(what)});
 }
 
+/// Least-squares line y = intercept + slope x through the points with lo <= x <= hi (NaN
+/// where fewer than two).
+struct Line {
+  double slope = kNaN, intercept = kNaN;
+};
+Line fitLine(const std::vector<double>& x, const std::vector<double>& y, double lo = -INFINITY, double hi = INFINITY) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (x[i] < lo - 1e-9 || x[i] > hi + 1e-9 || !std::isfinite(y[i])) continue;
+    sx += x[i], sy += y[i], sxx += x[i] * x[i], sxy += x[i] * y[i], ++n;
+  }
+  if (n < 2) return {};
+  const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  return {slope, (sy - slope * sx) / n};
+}
+double fitSlope(const std::vector<double>& x, const std::vector<double>& y, double lo, double hi) {
+  return fitLine(x, y, lo, hi).slope;
+}
+
 struct Deviation {
   double rms = kNaN, maxAbs = kNaN, maxRel = kNaN, rmsRel = kNaN;
   int points = 0;
@@ -341,14 +361,14 @@ RunResult hydrostatic(const Options& o, int layers, double endTime, Scheme schem
   }
   // Least-squares line p = p0 + s y through the particles deeper than h: the profile's slope
   // against -rho0 g and its bottom value against rho0 g H.
-  double sy = 0, sp = 0, syy = 0, syp = 0;
-  int nfit = 0;
+  std::vector<double> fitY, fitP;
   for (std::size_t i = 0; i < P.size(); ++i) {
     const double y = P.position[i][D - 1];
     if (Hf - y <= h) continue;
-    sy += y, sp += P.pressure[i], syy += y * y, syp += y * P.pressure[i], ++nfit;
+    fitY.push_back(y), fitP.push_back(P.pressure[i]);
   }
-  const double slope = (nfit * syp - sy * sp) / (nfit * syy - sy * sy), p0 = (sp - slope * sy) / nfit;
+  const Line fit = fitLine(fitY, fitP);
+  const double slope = fit.slope, p0 = fit.intercept;
   CsvWriter prof({"y_over_H", "p_over_rho0gH", "p_exact_over_rho0gH", "particles"});
   prof.comment("hydrostatic tank " + std::to_string(D) + "D at t = " + fmt(sim->time()) + " s: mean pressure of each layer of height dx");
   double interiorMax = 0, l2 = 0;
@@ -664,22 +684,6 @@ RunResult runPoiseuille(const Options& o, int layers, double endS) {
 
 // ----------------------------------------------------------------------------------------------
 // Case 4: Taylor-Green vortex 2D
-
-namespace {
-
-/// Least-squares slope of y(x) over lo <= x <= hi.
-double fitSlope(const std::vector<double>& x, const std::vector<double>& y, double lo, double hi) {
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  int n = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    if (x[i] < lo - 1e-9 || x[i] > hi + 1e-9 || !std::isfinite(y[i])) continue;
-    sx += x[i], sy += y[i], sxx += x[i] * x[i], sxy += x[i] * y[i], ++n;
-  }
-  if (n < 2) return kNaN;
-  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
-}
-
-}  // namespace
 
 RunResult runTaylorGreen(const Options& o, int n, double endTime, double supportRatio, double fitFrom, double fitTo) {
   const fs::path dir = o.validationDir.empty() ? defaultValidationDir() : o.validationDir;
