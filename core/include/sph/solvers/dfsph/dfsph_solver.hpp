@@ -1,0 +1,131 @@
+#pragma once
+// Divergence-free SPH (Bender & Koschier 2015, "Divergence-Free Smoothed Particle Hydrodynamics",
+// SCA; 2017, "Divergence-Free SPH for Incompressible and Viscous Fluids", IEEE TVCG 23(3)).
+// Incompressibility is enforced by two pressure solves per step instead of a stiff equation of
+// state, so the step is bounded by the particles' motion (CFL), not by a sound speed:
+//
+//   resetAcceleration -> gridSearch -> densityAndFactors -> divergenceSolve -> viscosity
+//   -> timeStep -> predictVelocity -> densitySolve -> moveStep -> checkBoundary
+//
+// With kappa_i = p_i / rho_i (m^2/s^2) the pressure acceleration is the symmetric
+//   a_i = -sum_j m_j (kappa_i / rho_i + kappa_j / rho_j) grad W_ij                    (2017, eq. 7)
+// and one Jacobi update chooses kappa_i so that i alone would cancel its own error, with the
+// factor
+//   alpha_i = rho_i / (|sum_j m_j grad W_ij|^2 + sum_j |m_j grad W_ij|^2)             (2015, eq. 8)
+// density solve:    kappa_i = (rho*_i - rho0)_+ alpha_i / dt^2,
+//                   rho*_i = rho_i + dt sum_j m_j (v*_i - v*_j).grad W_ij              (2015, eq. 9-12)
+// divergence solve: kappa_i = (D rho_i / Dt)_+ alpha_i / dt                            (2015, eq. 13-15)
+// then v_i -= dt a_i(kappa), repeated until the mean error is below its tolerance (Jacobi,
+// projected so that kappa >= 0: no tension at the free surface); the sum of the kappas of a step,
+// halved, starts the next one (warm start, 2017 sec. 4.1) and is the pressure written to the
+// frames, p_i = kappa_i rho_i.
+//
+// Walls: the mirror ghosts (mirror_walls.hpp) complete the density sums as they do for WCSPH,
+// and in the pressure solves they are static boundary samples (Akinci et al. 2012) whose
+// pressure mirrors that of the particle that sees them, continued hydrostatically to the image
+// point (Adami et al. 2012, eq. 27): kappa_g = kappa_i + g.(x_g - x_i). A ghost then depends on
+// particle i alone, so the factor alpha_i is exact for it,
+//   alpha_i = rho_i / ((S_f + 2 S_g).(S_f + S_g) + sum_f |m_j grad W_ij|^2),
+// S_f = sum over fluid neighbours of m_j grad W_ij, S_g the same over the wall ghosts, and the
+// solves never visit the ghosts again (their sums are kept per particle). Mirrored ghosts that
+// moved with their source would make alpha wrong at the walls by up to a factor 2, and the
+// Jacobi iterations unstable there. Periodic images are fluid particles, seen across the seam.
+// Every pass writes only particle i, so results are bitwise the same for any thread count.
+#include <string>
+#include <vector>
+
+#include "sph/boundary/boundary_particles.hpp"
+#include "sph/solvers/density_error.hpp"
+#include "sph/solvers/dfsph/dfsph_params.hpp"
+#include "sph/solvers/solver_base.hpp"
+
+namespace sph {
+
+template <int D>
+  requires SupportedDim<D>
+class DfsphSolver final : public SolverBase<D> {
+ public:
+  using Params = DfsphParams;
+
+  DfsphSolver(const SolverSetup<D>& setup, const DfsphParams& params = {});
+
+  std::string_view name() const override { return "dfsph"; }
+  void initialize() override;
+  StepInfo step(Real dtCap = std::numeric_limits<Real>::infinity()) override;
+  Real speedLimit() const override;
+  Real nextTimeStep() const override;
+  /// The pressure of hydrostatic rest, p = rho0 |g| (surface - height), as the warm start: the
+  /// first density solve starts from it instead of from zero.
+  void applyHydrostaticInitialState(Real surface) override;
+  Real densityForPressure(Real) const override { return this->common_.restDensity; }
+  std::string saveState() const override;
+  void restoreState(std::string_view data) override;
+  std::vector<Diagnostic> diagnostics() const override;
+  void describeParams(ParamVisitor& v) override;
+  std::vector<std::string> paramsChanged() override;
+
+  const Params& params() const { return params_; }
+
+  // The stages (with resetAcceleration, gridSearch and checkBoundary of SolverBase).
+  /// rho_i by summation (wall ghosts included), 1/rho_i and the factors alpha_i.
+  void densityAndFactors();
+  /// Makes D rho/Dt vanish with the current velocities; returns the iterations taken.
+  int divergenceSolve(Real dt);
+  /// a_i += the viscous acceleration (the WCSPH solver's Morris term, PairForces).
+  void viscosity();
+  /// The CFL step of the current velocities and accelerations, s.
+  Real timeStep(Real dtCap) const;
+  /// Makes the predicted density rest density; returns the iterations taken.
+  int densitySolve(Real dt);
+
+ private:
+  template <class F>
+  void withKernelAndWalls(F&& f) const {
+    this->withSolverKernel([&](const auto& k) { withWalls<D>(this->walls_, [&](const auto& w) { f(k, w); }); });
+  }
+  template <class K, class W>
+  void densityPass(const K& kernel, const W& walls);
+  template <class K, class W>
+  void viscosityPass(const K& kernel, const W& walls);
+  /// rate_i = sum_j m_j (v_i - v_j).grad W_ij over neighbours and periodic images, + v_i.S_g for
+  /// the (resting) walls: D rho_i/Dt, kg/m^3/s.
+  template <class K, class W>
+  void densityRatePass(const K& kernel, const W& walls);
+  /// v_i -= dt a_i(kappa) over neighbours, periodic images and (through S_g) the walls; with
+  /// `hydrostatic` the walls' hydrostatic part too (for a total pressure, not an increment).
+  template <class K, class W>
+  void pressurePass(const K& kernel, const W& walls, const std::vector<Real>& kappa, Real dt, bool hydrostatic);
+  /// Gravity without its components along periodic axes (no hydrostatic gradient there).
+  Vec<D> hydrostaticGravity() const;
+  /// The Jacobi iterations of one solve; `density` true for the density solve.
+  int solve(bool density, Real dt);
+
+  Params params_;
+  // per-particle arrays registered in the particle set
+  std::vector<Real>& kappa_;     // state: sum of the density solve's kappa of the last step (warm start), m^2/s^2
+  std::vector<Real>& kappaV_;    // state: the same for the divergence solve
+  std::vector<Real>& factor_;    // scratch: alpha_i
+  std::vector<Real>& invRho_;    // scratch: 1 / rho_i
+  std::vector<Real>& rate_;      // scratch: D rho_i/Dt of the current velocities
+  std::vector<Real>& step_;      // scratch: kappa of the current iteration
+  std::vector<Vec<D>>& wallGrad_;   // scratch: S_g, sum over the wall ghosts of m_j grad W_ig
+  std::vector<Vec<D>>& wallHydro_;  // scratch: the walls' hydrostatic acceleration, -sum_g m_j g.(x_g - x_i)/rho_i grad W_ig
+  std::vector<Real> selectBuffer_;  // the percentile's selection buffer (not per-particle data)
+  BoundaryParticles<D> boundary_;   // the walls, sampled at initialize()
+  bool initialized_ = false;
+  Real lastDt_ = 0;               // s, the previous nominal step (the divergence solve's dt)
+  Real errorShare_ = 1;           // dt / nominal dt of this step (< 1 when the caller shortened it)
+  IterationScale scale_;          // time_step "iterations"
+  DensityError lastError_;        // of the density field at densityAndFactors
+  Real lastPredictedError_ = 0;   // mean predicted compression at the end of the last density solve
+  // counters over the run (checkpointed in saveState)
+  std::uint64_t densityIterations_ = 0, divergenceIterations_ = 0, solves_ = 0;
+  std::uint64_t unconvergedDensity_ = 0, unconvergedDivergence_ = 0;
+  int lastDensityIterations_ = 0, lastDivergenceIterations_ = 0;
+  std::size_t stageIds_[10] = {};
+};
+
+extern template class DfsphSolver<2>;
+extern template class DfsphSolver<3>;
+
+}  // namespace sph

@@ -1,0 +1,509 @@
+#include "sph/solvers/dfsph/dfsph_solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <stdexcept>
+
+#include "sph/forces/pair_forces.hpp"
+#include "sph/parallel/parallel_for.hpp"
+
+namespace sph {
+
+namespace {
+const int gMode = std::getenv("DFSPH_MODE") ? std::atoi(std::getenv("DFSPH_MODE")) : 0;
+const Real gOmega = std::getenv("DFSPH_OMEGA") ? static_cast<Real>(std::atof(std::getenv("DFSPH_OMEGA"))) : Real(1);
+const Real gWallK = std::getenv("DFSPH_WALLK") ? static_cast<Real>(std::atof(std::getenv("DFSPH_WALLK"))) : Real(2);
+const int gHydro = std::getenv("DFSPH_HYDRO") ? std::atoi(std::getenv("DFSPH_HYDRO")) : 1;
+const Real gWarmV = std::getenv("DFSPH_WARMV") ? static_cast<Real>(std::atof(std::getenv("DFSPH_WARMV"))) : Real(1);
+const Real gWarm = std::getenv("DFSPH_WARM") ? static_cast<Real>(std::atof(std::getenv("DFSPH_WARM"))) : Real(1);
+
+enum Stage : std::size_t {
+  kReset,
+  kGrid,
+  kDensity,
+  kDivergence,
+  kViscosity,
+  kPredict,
+  kDensitySolve,
+  kMove,
+  kBoundary,
+};
+const char* const kStageNames[] = {"resetAcceleration", "gridSearch",   "densityAndFactors",
+                                   "divergenceSolve",   "viscosity",    "predictVelocity",
+                                   "densitySolve",      "moveStep",     "checkBoundary"};
+
+/// What saveState() writes: the solver's state that is not a particle field.
+struct SavedState {
+  Real lastDt, scale;
+  std::uint64_t densityIterations, divergenceIterations, solves, unconvergedDensity, unconvergedDivergence;
+};
+
+}  // namespace
+
+template <int D>
+requires SupportedDim<D> DfsphSolver<D>::DfsphSolver(const SolverSetup<D>& setup, const DfsphParams& params)
+    : SolverBase<D>(setup),
+      params_(params),
+      kappa_(this->particles_.addScalarField("dfsph_kappa", FieldRole::State)),
+      kappaV_(this->particles_.addScalarField("dfsph_kappa_v", FieldRole::State)),
+      factor_(this->particles_.addScalarField("dfsph_factor", FieldRole::Scratch)),
+      invRho_(this->particles_.addScalarField("inv_density", FieldRole::Scratch)),
+      rate_(this->particles_.addScalarField("density_rate", FieldRole::Scratch)),
+      step_(this->particles_.addScalarField("dfsph_kappa_step", FieldRole::Scratch)),
+      wallGrad_(this->particles_.addVectorField("dfsph_wall_gradient", FieldRole::Scratch)),
+      wallHydro_(this->particles_.addVectorField("dfsph_wall_hydrostatic", FieldRole::Scratch)) {
+  for (std::size_t k = 0; k < std::size(kStageNames); ++k) stageIds_[k] = this->timer_.add(kStageNames[k]);
+}
+
+template <int D>
+requires SupportedDim<D>
+void DfsphSolver<D>::describeParams(ParamVisitor& v) {
+  v.setDimension(D);
+  this->describeCommon(v);
+  params_.describe(v);
+}
+
+template <int D>
+requires SupportedDim<D> std::vector<std::string> DfsphSolver<D>::paramsChanged() {
+  std::vector<std::string> problems = this->common_.validate(D);
+  DfsphParams copy = params_;
+  for (auto& s : rangeProblems(copy, D)) problems.push_back(std::move(s));
+  for (auto& s : params_.crossProblems(this->common_)) problems.push_back(std::move(s));
+  if (!problems.empty()) return problems;
+  this->commonChanged();
+  initialized_ = false;
+  return {};
+}
+
+template <int D>
+requires SupportedDim<D>
+void DfsphSolver<D>::initialize() {
+  std::vector<std::string> problems = this->setupProblems();
+  DfsphParams copy = params_;
+  for (auto& s : rangeProblems(copy, D)) problems.push_back(std::move(s));
+  for (const auto& s : params_.crossProblems(this->common_)) {
+    // a rule between the solver's keys: reported with the key's JSON path by the runner
+    const auto colon = s.find(": ");
+    throw SetupError(s.substr(0, colon), colon == std::string::npos ? s : s.substr(colon + 2));
+  }
+  this->throwIfProblems(problems);
+  // the walls as static boundary particles of the fluid's lattice (with mirror walls; reflecting
+  // walls have none)
+  const bool mirror = std::holds_alternative<MirrorWalls<D>>(this->walls_);
+  const Real dx = this->spacing_, h = this->common_.supportRadius;
+  if (mirror)
+    boundary_.sampleBox(this->domain(), dx, h,
+                        this->common_.restDensity * cellVolume<D>(dx) / latticeDensitySum<D>(this->common_.kernel, h, dx));
+  else
+    boundary_ = BoundaryParticles<D>();
+  initialized_ = true;
+}
+
+template <int D>
+requires SupportedDim<D> Real DfsphSolver<D>::speedLimit() const {
+  // a particle this fast would need a step below min_dt: flung out by a blow-up
+  return this->common_.cflFactor * this->spacing_ / params_.step.minTimeStep;
+}
+
+template <int D>
+requires SupportedDim<D>
+void DfsphSolver<D>::applyHydrostaticInitialState(Real surface) {
+  initialize();
+  const Real g = glm::length(this->gravity_);
+  if (!(g > 0)) return;
+  const Vec<D> up = -this->gravity_ / g;
+  auto& P = this->particles_;
+  // kappa = p / rho with p = rho0 g (surface - height) and rho = rho0 (incompressible)
+  for (std::size_t i = 0; i < P.size(); ++i) kappa_[i] = g * std::max(Real(0), surface - dot<D>(P.position[i], up));
+}
+
+template <int D>
+requires SupportedDim<D> std::string DfsphSolver<D>::saveState() const {
+  const SavedState s{lastDt_, scale_.scale, densityIterations_, divergenceIterations_, solves_, unconvergedDensity_,
+                     unconvergedDivergence_};
+  std::string out(sizeof s, '\0');
+  std::memcpy(out.data(), &s, sizeof s);
+  return out;
+}
+
+template <int D>
+requires SupportedDim<D>
+void DfsphSolver<D>::restoreState(std::string_view data) {
+  SavedState s;
+  if (data.size() != sizeof s) throw std::invalid_argument("dfsph state: expected " + std::to_string(sizeof s) + " bytes");
+  std::memcpy(&s, data.data(), sizeof s);
+  if (!(std::isfinite(s.lastDt) && s.lastDt >= 0 && std::isfinite(s.scale) && s.scale > 0))
+    throw std::invalid_argument("dfsph state: not finite");
+  lastDt_ = s.lastDt;
+  scale_.scale = s.scale;
+  densityIterations_ = s.densityIterations, divergenceIterations_ = s.divergenceIterations, solves_ = s.solves;
+  unconvergedDensity_ = s.unconvergedDensity, unconvergedDivergence_ = s.unconvergedDivergence;
+  initialized_ = false;
+}
+
+template <int D>
+requires SupportedDim<D> std::vector<Diagnostic> DfsphSolver<D>::diagnostics() const {
+  const double n = solves_ ? static_cast<double>(solves_) : 1.0;
+  return {{"mean_density_iterations", static_cast<double>(densityIterations_) / n, "",
+           "density-solve iterations per step, mean over the run"},
+          {"mean_divergence_iterations", static_cast<double>(divergenceIterations_) / n, "",
+           "divergence-solve iterations per step, mean over the run"},
+          {"unconverged_density_steps", static_cast<double>(unconvergedDensity_), "",
+           "steps whose density solve stopped at max_iterations"},
+          {"unconverged_divergence_steps", static_cast<double>(unconvergedDivergence_), "",
+           "steps whose divergence solve stopped at max_divergence_iterations"},
+          {"predicted_density_error_pct", 100.0 * lastPredictedError_, "%",
+           "mean predicted compression at the end of the last density solve"},
+          {"time_step", lastDt_, "s", "the last step"}};
+}
+
+// --- the passes ------------------------------------------------------------------------------
+
+template <int D>
+requires SupportedDim<D>
+void DfsphSolver<D>::densityAndFactors() {
+  withKernelAndWalls([&](const auto& k, const auto& w) { densityPass(k, w); });
+  auto& P = this->particles_;
+  lastError_ = densityError(P.density, this->common_.restDensity, selectBuffer_);
+  this->checkFinite(kStageNames[kDensity], "density", &P.density, nullptr);
+}
+
+template <int D>
+requires SupportedDim<D>
+template <class K, class W>
+void DfsphSolver<D>::densityPass(const K& Wk, const W& walls) {
+  auto& P = this->particles_;
+  const std::span<const Vec<D>> x = P.position;
+  const auto& nbrs = this->neighbors_;
+  const Real h = this->common_.supportRadius;
+  Real hPow = h;  // h^(D+1): |m grad W| ~ m / h^(D+1)
+  for (int k = 0; k < D; ++k) hPow *= h;
+  const Vec<D> gH = hydrostaticGravity();
+  const Real mb = boundary_.mass();
+  parallelFor(P.size(), [&](std::size_t i) {
+    const Vec<D> xi = x[i];
+    Real rho = P.mass[i] * Wk.selfValue();
+    Vec<D> sumF(0), sumG(0), hydro(0);
+    Real sumSq = 0;
+    for (const std::uint32_t j : nbrs.of(i)) {
+      const Vec<D> r = xi - x[j];
+      const Real d = glm::length(r);
+      rho += P.mass[j] * Wk.value(d);
+      if (d <= 0) continue;
+      const Vec<D> g = (P.mass[j] * Wk.derivative(d) / d) * r;
+      sumF += g;
+      sumSq += dot<D>(g, g);
+    }
+    // periodic images: fluid particles across the seams
+    this->forEachGhost(walls, xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
+      if (m.reflects) return;
+      rho += P.mass[j] * Wk.value(nb.distance);
+      if (nb.distance <= 0) return;
+      const Vec<D> r = m.linear(nb.radiusVector);
+      const Vec<D> g = (P.mass[j] * Wk.derivative(nb.distance) / nb.distance) * r;
+      sumF += g;
+      sumSq += dot<D>(g, g);
+    });
+    // the walls: static boundary particles
+    boundary_.forEachNeighbor(walls, xi, h, [&](const Vec<D>& r, Real d) {
+      rho += mb * Wk.value(d);
+      if (d <= 0) return;
+      const Vec<D> g = (mb * Wk.derivative(d) / d) * r;
+      sumG += g;
+      hydro += dot<D>(gH, r) * g;  // -(g.(x_b - x_i)) m_b grad W, x_b - x_i = -r
+    });
+    P.density[i] = rho;
+    invRho_[i] = Real(1) / rho;
+    wallGrad_[i] = sumG;
+    wallHydro_[i] = hydro * invRho_[i];
+    const Real denom = dot<D>(sumF + gWallK * sumG, sumF + sumG) + sumSq;
+    const Real eps = Real(1e-6) * (P.mass[i] / hPow) * (P.mass[i] / hPow);
+    factor_[i] = denom > eps ? rho / denom : Real(0);
+  });
+}
+
+template <int D>
+requires SupportedDim<D>
+Vec<D> DfsphSolver<D>::hydrostaticGravity() const {
+  // gravity along a periodic axis is a body force without hydrostatic gradient
+  Vec<D> g = this->gravity_;
+  for (int k = 0; k < D; ++k)
+    if (this->domain().periodic[k]) g[k] = 0;
+  return g;
+}
+
+template <int D>
+requires SupportedDim<D>
+template <class K, class W>
+void DfsphSolver<D>::densityRatePass(const K& Wk, const W& walls) {
+  auto& P = this->particles_;
+  const std::span<const Vec<D>> x = P.position;
+  const auto& nbrs = this->neighbors_;
+  const bool periodic = this->domain().anyPeriodic();
+  parallelFor(P.size(), [&](std::size_t i) {
+    const Vec<D> xi = x[i], vi = P.velocity[i];
+    Real rate = dot<D>(vi, wallGrad_[i]);  // the walls rest
+    for (const std::uint32_t j : nbrs.of(i)) {
+      const Vec<D> r = xi - x[j];
+      const Real d = glm::length(r);
+      if (d <= 0) continue;
+      rate += P.mass[j] * dot<D>(vi - P.velocity[j], r) * (Wk.derivative(d) / d);
+    }
+    if (periodic)
+      this->forEachGhost(walls, xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
+        if (m.reflects || nb.distance <= 0) return;
+        const Vec<D> r = m.linear(nb.radiusVector);
+        rate += P.mass[j] * dot<D>(vi - P.velocity[j], r) * (Wk.derivative(nb.distance) / nb.distance);
+      });
+    rate_[i] = rate;
+  });
+}
+
+template <int D>
+requires SupportedDim<D>
+template <class K, class W>
+void DfsphSolver<D>::pressurePass(const K& Wk, const W& walls, const std::vector<Real>& kappa, Real dt,
+                                  bool hydrostatic) {
+  auto& P = this->particles_;
+  const std::span<const Vec<D>> x = P.position;
+  const auto& nbrs = this->neighbors_;
+  const bool periodic = this->domain().anyPeriodic();
+  parallelFor(P.size(), [&](std::size_t i) {
+    const Vec<D> xi = x[i];
+    const Real ki = kappa[i] * invRho_[i];
+    // the walls: ghosts with kappa_i (pressure mirrored), the symmetric pair term 2 kappa_i/rho_i
+    Vec<D> acc = (-gWallK * ki) * wallGrad_[i];
+    if (hydrostatic && gHydro) acc += wallHydro_[i];
+    for (const std::uint32_t j : nbrs.of(i)) {
+      const Vec<D> r = xi - x[j];
+      const Real d = glm::length(r);
+      if (d <= 0) continue;
+      acc -= (P.mass[j] * (ki + kappa[j] * invRho_[j]) * Wk.derivative(d) / d) * r;
+    }
+    if (periodic)
+      this->forEachGhost(walls, xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
+        if (m.reflects || nb.distance <= 0) return;
+        const Vec<D> r = m.linear(nb.radiusVector);
+        acc -= (P.mass[j] * (ki + kappa[j] * invRho_[j]) * Wk.derivative(nb.distance) / nb.distance) * r;
+      });
+    P.velocity[i] += dt * acc;
+  });
+}
+
+template <int D>
+requires SupportedDim<D>
+template <class K, class W>
+void DfsphSolver<D>::viscosityPass(const K& Wk, const W& walls) {
+  auto& P = this->particles_;
+  const std::span<const Vec<D>> x = P.position;
+  const auto& nbrs = this->neighbors_;
+  // the WCSPH solver's Morris viscosity, without artificial viscosity (alpha = 0)
+  const Real h = this->common_.supportRadius;
+  const auto terms = PairForces<D>::make(h, params_.viscosity, 0, 0, Real(0.01), 0);
+  if (!(params_.viscosity > 0)) return;
+  const bool noSlip = this->wallParams_.slip == WallSlip::NoSlip;
+  const Real mb = boundary_.mass();
+  parallelFor(P.size(), [&](std::size_t i) {
+    const Vec<D> xi = x[i], vi = P.velocity[i];
+    const Real rhoi = P.density[i], invRhoi = invRho_[i];
+    Vec<D> acc(0);
+    for (const std::uint32_t j : nbrs.of(i)) {
+      const Vec<D> r = xi - x[j];
+      const Real d2 = dot<D>(r, r);
+      if (d2 <= 0) continue;
+      const Real d = std::sqrt(d2), dW = Wk.derivative(d);
+      acc += terms.viscosity(vi, rhoi, invRhoi, P.mass[j], P.density[j], invRho_[j], r, d2, P.velocity[j], r * (dW / d),
+                             dW * d);
+    }
+    // periodic images; the walls (at rest) take part only when they are no-slip
+    this->forEachGhost(walls, xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
+      if (m.reflects || nb.distance <= 0) return;
+      const Vec<D> r = m.linear(nb.radiusVector);
+      const Real dW = Wk.derivative(nb.distance);
+      acc += terms.viscosity(vi, rhoi, invRhoi, P.mass[j], P.density[j], invRho_[j], r, nb.distanceSquared,
+                             P.velocity[j], r * (dW / nb.distance), dW * nb.distance);
+    });
+    if (noSlip)
+      boundary_.forEachNeighbor(walls, xi, h, [&](const Vec<D>& r, Real d) {
+        if (d <= 0) return;
+        const Real dW = Wk.derivative(d);
+        acc += terms.viscosity(vi, rhoi, invRhoi, mb, rhoi, invRhoi, r, d * d, Vec<D>(0), r * (dW / d), dW * d);
+      });
+    P.acceleration[i] += acc;
+  });
+}
+
+// --- the solves ------------------------------------------------------------------------------
+
+template <int D>
+requires SupportedDim<D>
+int DfsphSolver<D>::solve(bool density, Real dt) {
+  auto& P = this->particles_;
+  const std::size_t n = P.size();
+  const Real rho0 = this->common_.restDensity;
+  const Real eta = (density ? params_.maxDensityError : params_.maxDivergenceError) / 100;
+  const int minIt = density ? params_.minIterations : params_.minDivergenceIterations;
+  const int maxIt = density ? params_.maxIterations : params_.maxDivergenceIterations;
+  // The density solve works on kappa = p / rho (m^2/s^2), applied as dv = -dt a(kappa); the
+  // divergence solve on psi = kappa_v dt (m^2/s), applied as dv = -a(psi): its velocity change
+  // does not depend on the step.
+  std::vector<Real>& total = density ? kappa_ : kappaV_;
+  const Real apply = density ? dt : Real(1);
+  const Real invDt2 = Real(1) / (dt * dt);
+  if (n == 0) return 0;
+  withKernelAndWalls([&](const auto& k, const auto& w) {
+    if (params_.warmStart) {
+      const Real wf = density ? gWarm : gWarmV;
+      if (wf != 1) for (auto& t : total) t *= wf;
+      pressurePass(k, w, total, apply, density);
+    } else {
+      std::fill(total.begin(), total.end(), Real(0));
+      if (density) pressurePass(k, w, total, apply, true);  // the ghosts' hydrostatic part alone
+    }
+  });
+  int it = 0;
+  Real error = 0;
+  while (true) {
+    withKernelAndWalls([&](const auto& k, const auto& w) { densityRatePass(k, w); });
+    // Jacobi: each particle's own correction, projected so that the pressure stays >= 0 (a
+    // particle whose neighbourhood is short of rest density, at the free surface, has none)
+    error = static_cast<Real>(parallelSum<double>(n, [&](std::size_t i) {
+                                Real raw, err;
+                                if (density) {
+                                  const Real predicted = rho0 + (P.density[i] - rho0) * errorShare_ + dt * rate_[i];
+                                  err = std::max(predicted - rho0, Real(0));
+                                  raw = (predicted - rho0) * factor_[i] * invDt2;
+                                } else {
+                                  err = std::max(rate_[i], Real(0)) * dt;
+                                  raw = rate_[i] * factor_[i];
+                                }
+                                Real next;
+                                if (gMode == 0) next = std::max(total[i] + gOmega * raw, Real(0));
+                                else next = total[i] + gOmega * std::max(raw, Real(0));
+                                step_[i] = next - total[i];
+                                return static_cast<double>(err);
+                              }) /
+                              (static_cast<double>(n) * rho0));
+    if (std::getenv("DFSPH_DEBUG"))
+      std::fprintf(stderr, "%s it %d error %g dt %g\n", density ? "density" : "divergence", it, double(error), double(dt));
+    if (it >= minIt && error <= eta) break;
+    if (it >= maxIt) {
+      ++(density ? unconvergedDensity_ : unconvergedDivergence_);
+      break;
+    }
+    parallelFor(n, [&](std::size_t i) { total[i] += step_[i]; });
+    withKernelAndWalls([&](const auto& k, const auto& w) { pressurePass(k, w, step_, apply, false); });
+    ++it;
+  }
+  if (density) lastPredictedError_ = error;
+  return it;
+}
+
+template <int D>
+requires SupportedDim<D>
+int DfsphSolver<D>::divergenceSolve(Real dt) {
+  const int it = solve(false, dt);
+  this->checkFinite(kStageNames[kDivergence], "velocity", nullptr, &this->particles_.velocity);
+  return it;
+}
+
+template <int D>
+requires SupportedDim<D>
+int DfsphSolver<D>::densitySolve(Real dt) {
+  const int it = solve(true, dt);
+  this->checkFinite(kStageNames[kDensitySolve], "velocity", nullptr, &this->particles_.velocity);
+  return it;
+}
+
+template <int D>
+requires SupportedDim<D>
+void DfsphSolver<D>::viscosity() {
+  withKernelAndWalls([&](const auto& k, const auto& w) { viscosityPass(k, w); });
+  this->checkFinite(kStageNames[kViscosity], "acceleration", nullptr, &this->particles_.acceleration);
+}
+
+template <int D>
+requires SupportedDim<D> Real DfsphSolver<D>::timeStep(Real dtCap) const {
+  const auto& P = this->particles_;
+  const std::size_t n = P.size();
+  const Real vmax = std::sqrt(parallelMax<Real>(n, 0, [&](std::size_t i) { return lengthSquared<D>(P.velocity[i]); }));
+  const Real amax = std::sqrt(parallelMax<Real>(n, 0, [&](std::size_t i) { return lengthSquared<D>(P.acceleration[i]); }));
+  const Real lambda = this->common_.cflFactor, dx = this->spacing_;
+  Real dt = cflTimeStep(lambda, dx, vmax, params_.step.minTimeStep, this->common_.maxTimeStep) * scale_.scale;
+  // the force bound, and the explicit viscosity's diffusion bound 0.125 hs^2 / nu (Morris et al. 1997)
+  if (amax > 0) dt = std::min(dt, lambda * std::sqrt(dx / amax));
+  const Real hs = this->common_.supportRadius / 2;
+  if (params_.viscosity > 0) dt = std::min(dt, Real(0.125) * hs * hs / params_.viscosity);
+  dt = std::max(dt, params_.step.minTimeStep);
+  if (this->common_.fixedTimeStep > 0) dt = this->common_.fixedTimeStep;
+  return std::min(dt, dtCap);
+}
+
+template <int D>
+requires SupportedDim<D> Real DfsphSolver<D>::nextTimeStep() const {
+  return timeStep(std::numeric_limits<Real>::infinity());
+}
+
+template <int D>
+requires SupportedDim<D> StepInfo DfsphSolver<D>::step(Real dtCap) {
+  if (!initialized_) initialize();
+  if (!(dtCap > 0)) throw std::invalid_argument("step: dtCap must be > 0");
+  StageClock clock(this->timer_);
+  auto& P = this->particles_;
+  this->checkFinite(kStageNames[kReset], "position", nullptr, &P.position);
+  this->checkFinite(kStageNames[kReset], "velocity", nullptr, &P.velocity);
+  this->resetAcceleration();
+  clock.lap(stageIds_[kReset]);
+  this->gridSearch();
+  clock.lap(stageIds_[kGrid]);
+  densityAndFactors();
+  clock.lap(stageIds_[kDensity]);
+  if (!(lastDt_ > 0)) lastDt_ = timeStep(std::numeric_limits<Real>::infinity());
+  lastDivergenceIterations_ = params_.divergenceSolver ? divergenceSolve(lastDt_) : 0;
+  clock.lap(stageIds_[kDivergence]);
+  viscosity();
+  clock.lap(stageIds_[kViscosity]);
+  // A step shortened by the caller (to land on a frame time) corrects only its share of the
+  // density error already there: undoing it within a tiny step would take huge velocities.
+  const Real nominal = timeStep(std::numeric_limits<Real>::infinity());
+  const Real dt = std::min(nominal, dtCap);
+  errorShare_ = dt / nominal;
+  parallelFor(P.size(), [&](std::size_t i) { P.velocity[i] += dt * P.acceleration[i]; });
+  clock.lap(stageIds_[kPredict]);
+  lastDensityIterations_ = densitySolve(dt);
+  clock.lap(stageIds_[kDensitySolve]);
+  parallelFor(P.size(), [&](std::size_t i) {
+    P.position[i] += dt * P.velocity[i];
+    P.pressure[i] = kappa_[i] * P.density[i];  // p = kappa rho, the pressure of this step's solve
+  });
+  this->checkFinite(kStageNames[kMove], "position", nullptr, &P.position);
+  clock.lap(stageIds_[kMove]);
+  this->checkBoundary();
+  clock.lap(stageIds_[kBoundary]);
+  densityIterations_ += static_cast<std::uint64_t>(lastDensityIterations_);
+  divergenceIterations_ += static_cast<std::uint64_t>(lastDivergenceIterations_);
+  ++solves_;
+  scale_.update(params_.step, lastDensityIterations_);
+  lastDt_ = nominal;
+  this->time_ += dt;
+  ++this->steps_;
+  StepInfo info;
+  info.dt = dt;
+  info.maxCompression = lastError_.max;
+  info.meanCompression = lastError_.mean;
+  info.p99Compression = lastError_.p99;
+  info.maxSpeed = this->maxSpeed();
+  if (std::getenv("DFSPH_DEBUG"))
+    std::fprintf(stderr, "step %llu dt %g vmax %g its %d/%d maxkappa %g maxkv %g\n", (unsigned long long)this->steps_, double(dt),
+                 double(info.maxSpeed), lastDensityIterations_, lastDivergenceIterations_,
+                 double(*std::max_element(kappa_.begin(), kappa_.end())), double(*std::max_element(kappaV_.begin(), kappaV_.end())));
+  return info;
+}
+
+template class DfsphSolver<2>;
+template class DfsphSolver<3>;
+
+}  // namespace sph
