@@ -32,6 +32,7 @@ sph_add_gtest(physics_tests physics
   solvers/wcsph/density_test.cpp
   solvers/wcsph/motion_test.cpp
   solvers/wcsph/shifting_test.cpp
+  solvers/dfsph/dfsph_test.cpp
   physics/hydrostatic_test.cpp
   physics/dam_break_test.cpp
 )

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 
@@ -13,12 +11,8 @@
 namespace sph {
 
 namespace {
-const int gMode = std::getenv("DFSPH_MODE") ? std::atoi(std::getenv("DFSPH_MODE")) : 0;
-const Real gOmega = std::getenv("DFSPH_OMEGA") ? static_cast<Real>(std::atof(std::getenv("DFSPH_OMEGA"))) : Real(1);
-const Real gWallK = std::getenv("DFSPH_WALLK") ? static_cast<Real>(std::atof(std::getenv("DFSPH_WALLK"))) : Real(2);
-const int gHydro = std::getenv("DFSPH_HYDRO") ? std::atoi(std::getenv("DFSPH_HYDRO")) : 1;
-const Real gWarmV = std::getenv("DFSPH_WARMV") ? static_cast<Real>(std::atof(std::getenv("DFSPH_WARMV"))) : Real(1);
-const Real gWarm = std::getenv("DFSPH_WARM") ? static_cast<Real>(std::atof(std::getenv("DFSPH_WARM"))) : Real(1);
+/// The share of the previous step's pressure a solve starts from.
+constexpr Real kWarmStartShare = 0.5;
 
 enum Stage : std::size_t {
   kReset,
@@ -31,13 +25,13 @@ enum Stage : std::size_t {
   kMove,
   kBoundary,
 };
-const char* const kStageNames[] = {"resetAcceleration", "gridSearch",   "densityAndFactors",
-                                   "divergenceSolve",   "viscosity",    "predictVelocity",
-                                   "densitySolve",      "moveStep",     "checkBoundary"};
+const char* const kStageNames[] = {"resetAcceleration", "gridSearch", "densityAndFactors",
+                                   "divergenceSolve",   "viscosity",  "predictVelocity",
+                                   "densitySolve",      "moveStep",   "checkBoundary"};
 
 /// What saveState() writes: the solver's state that is not a particle field.
 struct SavedState {
-  Real lastDt, scale;
+  Real lastDt, lastStepDt, scale;
   std::uint64_t densityIterations, divergenceIterations, solves, unconvergedDensity, unconvergedDivergence;
 };
 
@@ -50,11 +44,11 @@ requires SupportedDim<D> DfsphSolver<D>::DfsphSolver(const SolverSetup<D>& setup
       kappa_(this->particles_.addScalarField("dfsph_kappa", FieldRole::State)),
       kappaV_(this->particles_.addScalarField("dfsph_kappa_v", FieldRole::State)),
       factor_(this->particles_.addScalarField("dfsph_factor", FieldRole::Scratch)),
+      count_(this->particles_.addScalarField("dfsph_neighbor_count", FieldRole::Scratch)),
       invRho_(this->particles_.addScalarField("inv_density", FieldRole::Scratch)),
       rate_(this->particles_.addScalarField("density_rate", FieldRole::Scratch)),
       step_(this->particles_.addScalarField("dfsph_kappa_step", FieldRole::Scratch)),
-      wallGrad_(this->particles_.addVectorField("dfsph_wall_gradient", FieldRole::Scratch)),
-      wallHydro_(this->particles_.addVectorField("dfsph_wall_hydrostatic", FieldRole::Scratch)) {
+      wallGrad_(this->particles_.addVectorField("dfsph_wall_gradient", FieldRole::Scratch)) {
   for (std::size_t k = 0; k < std::size(kStageNames); ++k) stageIds_[k] = this->timer_.add(kStageNames[k]);
 }
 
@@ -95,15 +89,30 @@ void DfsphSolver<D>::initialize() {
   const bool mirror = std::holds_alternative<MirrorWalls<D>>(this->walls_);
   const Real dx = this->spacing_, h = this->common_.supportRadius;
   if (mirror)
-    boundary_.sampleBox(this->domain(), dx, h,
-                        this->common_.restDensity * cellVolume<D>(dx) / latticeDensitySum<D>(this->common_.kernel, h, dx));
+    boundary_.sampleBox(
+        this->domain(), dx, h,
+        this->common_.restDensity * cellVolume<D>(dx) / latticeDensitySum<D>(this->common_.kernel, h, dx));
   else
     boundary_ = BoundaryParticles<D>();
+  // A particle with far fewer neighbours than one inside the fluid (a splash, the free surface)
+  // gets no divergence correction: its velocity divergence is a sampling artefact.
+  const int reach = static_cast<int>(std::ceil(h / dx));
+  int lattice = 0;
+  if constexpr (D == 2) {
+    for (int a = -reach; a <= reach; ++a)
+      for (int b = -reach; b <= reach; ++b) lattice += (a || b) && (a * a + b * b) * dx * dx < h * h;
+  } else {
+    for (int a = -reach; a <= reach; ++a)
+      for (int b = -reach; b <= reach; ++b)
+        for (int c = -reach; c <= reach; ++c) lattice += (a || b || c) && (a * a + b * b + c * c) * dx * dx < h * h;
+  }
+  fullCount_ = Real(0.6) * static_cast<Real>(lattice);
   initialized_ = true;
 }
 
 template <int D>
-requires SupportedDim<D> Real DfsphSolver<D>::speedLimit() const {
+requires SupportedDim<D> Real DfsphSolver<D>::speedLimit()
+const {
   // a particle this fast would need a step below min_dt: flung out by a blow-up
   return this->common_.cflFactor * this->spacing_ / params_.step.minTimeStep;
 }
@@ -121,9 +130,10 @@ void DfsphSolver<D>::applyHydrostaticInitialState(Real surface) {
 }
 
 template <int D>
-requires SupportedDim<D> std::string DfsphSolver<D>::saveState() const {
-  const SavedState s{lastDt_, scale_.scale, densityIterations_, divergenceIterations_, solves_, unconvergedDensity_,
-                     unconvergedDivergence_};
+requires SupportedDim<D> std::string DfsphSolver<D>::saveState()
+const {
+  const SavedState s{lastDt_, lastStepDt_,         scale_.scale,          densityIterations_, divergenceIterations_,
+                     solves_, unconvergedDensity_, unconvergedDivergence_};
   std::string out(sizeof s, '\0');
   std::memcpy(out.data(), &s, sizeof s);
   return out;
@@ -133,11 +143,13 @@ template <int D>
 requires SupportedDim<D>
 void DfsphSolver<D>::restoreState(std::string_view data) {
   SavedState s;
-  if (data.size() != sizeof s) throw std::invalid_argument("dfsph state: expected " + std::to_string(sizeof s) + " bytes");
+  if (data.size() != sizeof s)
+    throw std::invalid_argument("dfsph state: expected " + std::to_string(sizeof s) + " bytes");
   std::memcpy(&s, data.data(), sizeof s);
   if (!(std::isfinite(s.lastDt) && s.lastDt >= 0 && std::isfinite(s.scale) && s.scale > 0))
     throw std::invalid_argument("dfsph state: not finite");
   lastDt_ = s.lastDt;
+  lastStepDt_ = s.lastStepDt;
   scale_.scale = s.scale;
   densityIterations_ = s.densityIterations, divergenceIterations_ = s.divergenceIterations, solves_ = s.solves;
   unconvergedDensity_ = s.unconvergedDensity, unconvergedDivergence_ = s.unconvergedDivergence;
@@ -145,7 +157,8 @@ void DfsphSolver<D>::restoreState(std::string_view data) {
 }
 
 template <int D>
-requires SupportedDim<D> std::vector<Diagnostic> DfsphSolver<D>::diagnostics() const {
+requires SupportedDim<D> std::vector<Diagnostic> DfsphSolver<D>::diagnostics()
+const {
   const double n = solves_ ? static_cast<double>(solves_) : 1.0;
   return {{"mean_density_iterations", static_cast<double>(densityIterations_) / n, "",
            "density-solve iterations per step, mean over the run"},
@@ -181,58 +194,57 @@ void DfsphSolver<D>::densityPass(const K& Wk, const W& walls) {
   const Real h = this->common_.supportRadius;
   Real hPow = h;  // h^(D+1): |m grad W| ~ m / h^(D+1)
   for (int k = 0; k < D; ++k) hPow *= h;
-  const Vec<D> gH = hydrostaticGravity();
   const Real mb = boundary_.mass();
+  const bool periodic = this->domain().anyPeriodic();  // the walls are boundary samples, not ghosts
+  pairGradient_.resize(std::max(pairGradient_.size(), nbrs.blockCount()));
+  for (std::size_t b = 0; b < nbrs.blockCount(); ++b) pairGradient_[b].resize(nbrs.blockSize(b));
   parallelFor(P.size(), [&](std::size_t i) {
     const Vec<D> xi = x[i];
     Real rho = P.mass[i] * Wk.selfValue();
-    Vec<D> sumF(0), sumG(0), hydro(0);
+    Vec<D> sumF(0), sumG(0);
     Real sumSq = 0;
-    for (const std::uint32_t j : nbrs.of(i)) {
+    const auto range = nbrs.rangeOf(i);
+    const std::span<const std::uint32_t> js = nbrs.of(i);
+    Vec<D>* grad = pairGradient_[range.block].data() + range.begin;
+    std::size_t count = js.size();
+    for (std::size_t k = 0; k < js.size(); ++k) {
+      const std::uint32_t j = js[k];
       const Vec<D> r = xi - x[j];
       const Real d = glm::length(r);
       rho += P.mass[j] * Wk.value(d);
-      if (d <= 0) continue;
-      const Vec<D> g = (P.mass[j] * Wk.derivative(d) / d) * r;
+      const Vec<D> g = d > 0 ? (P.mass[j] * Wk.derivative(d) / d) * r : Vec<D>(0);
+      grad[k] = g;
       sumF += g;
       sumSq += dot<D>(g, g);
     }
     // periodic images: fluid particles across the seams
-    this->forEachGhost(walls, xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
-      if (m.reflects) return;
-      rho += P.mass[j] * Wk.value(nb.distance);
-      if (nb.distance <= 0) return;
-      const Vec<D> r = m.linear(nb.radiusVector);
-      const Vec<D> g = (P.mass[j] * Wk.derivative(nb.distance) / nb.distance) * r;
-      sumF += g;
-      sumSq += dot<D>(g, g);
-    });
+    if (periodic)
+      this->forEachGhost(walls, xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
+        if (m.reflects) return;
+        ++count;
+        rho += P.mass[j] * Wk.value(nb.distance);
+        if (nb.distance <= 0) return;
+        const Vec<D> r = m.linear(nb.radiusVector);
+        const Vec<D> g = (P.mass[j] * Wk.derivative(nb.distance) / nb.distance) * r;
+        sumF += g;
+        sumSq += dot<D>(g, g);
+      });
     // the walls: static boundary particles
     boundary_.forEachNeighbor(walls, xi, h, [&](const Vec<D>& r, Real d) {
+      ++count;
       rho += mb * Wk.value(d);
       if (d <= 0) return;
       const Vec<D> g = (mb * Wk.derivative(d) / d) * r;
       sumG += g;
-      hydro += dot<D>(gH, r) * g;  // -(g.(x_b - x_i)) m_b grad W, x_b - x_i = -r
     });
     P.density[i] = rho;
+    count_[i] = static_cast<Real>(count);
     invRho_[i] = Real(1) / rho;
     wallGrad_[i] = sumG;
-    wallHydro_[i] = hydro * invRho_[i];
-    const Real denom = dot<D>(sumF + gWallK * sumG, sumF + sumG) + sumSq;
+    const Real denom = lengthSquared<D>(sumF + sumG) + sumSq;
     const Real eps = Real(1e-6) * (P.mass[i] / hPow) * (P.mass[i] / hPow);
     factor_[i] = denom > eps ? rho / denom : Real(0);
   });
-}
-
-template <int D>
-requires SupportedDim<D>
-Vec<D> DfsphSolver<D>::hydrostaticGravity() const {
-  // gravity along a periodic axis is a body force without hydrostatic gradient
-  Vec<D> g = this->gravity_;
-  for (int k = 0; k < D; ++k)
-    if (this->domain().periodic[k]) g[k] = 0;
-  return g;
 }
 
 template <int D>
@@ -246,12 +258,10 @@ void DfsphSolver<D>::densityRatePass(const K& Wk, const W& walls) {
   parallelFor(P.size(), [&](std::size_t i) {
     const Vec<D> xi = x[i], vi = P.velocity[i];
     Real rate = dot<D>(vi, wallGrad_[i]);  // the walls rest
-    for (const std::uint32_t j : nbrs.of(i)) {
-      const Vec<D> r = xi - x[j];
-      const Real d = glm::length(r);
-      if (d <= 0) continue;
-      rate += P.mass[j] * dot<D>(vi - P.velocity[j], r) * (Wk.derivative(d) / d);
-    }
+    const auto range = nbrs.rangeOf(i);
+    const std::span<const std::uint32_t> js = nbrs.of(i);
+    const Vec<D>* grad = pairGradient_[range.block].data() + range.begin;
+    for (std::size_t k = 0; k < js.size(); ++k) rate += dot<D>(vi - P.velocity[js[k]], grad[k]);
     if (periodic)
       this->forEachGhost(walls, xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
         if (m.reflects || nb.distance <= 0) return;
@@ -265,8 +275,7 @@ void DfsphSolver<D>::densityRatePass(const K& Wk, const W& walls) {
 template <int D>
 requires SupportedDim<D>
 template <class K, class W>
-void DfsphSolver<D>::pressurePass(const K& Wk, const W& walls, const std::vector<Real>& kappa, Real dt,
-                                  bool hydrostatic) {
+void DfsphSolver<D>::pressurePass(const K& Wk, const W& walls, const std::vector<Real>& kappa, Real dt) {
   auto& P = this->particles_;
   const std::span<const Vec<D>> x = P.position;
   const auto& nbrs = this->neighbors_;
@@ -274,14 +283,14 @@ void DfsphSolver<D>::pressurePass(const K& Wk, const W& walls, const std::vector
   parallelFor(P.size(), [&](std::size_t i) {
     const Vec<D> xi = x[i];
     const Real ki = kappa[i] * invRho_[i];
-    // the walls: ghosts with kappa_i (pressure mirrored), the symmetric pair term 2 kappa_i/rho_i
-    Vec<D> acc = (-gWallK * ki) * wallGrad_[i];
-    if (hydrostatic && gHydro) acc += wallHydro_[i];
-    for (const std::uint32_t j : nbrs.of(i)) {
-      const Vec<D> r = xi - x[j];
-      const Real d = glm::length(r);
-      if (d <= 0) continue;
-      acc -= (P.mass[j] * (ki + kappa[j] * invRho_[j]) * Wk.derivative(d) / d) * r;
+    // the walls: boundary samples at rest, pushed by the particle's own kappa (Akinci et al. 2012)
+    Vec<D> acc = -ki * wallGrad_[i];
+    const auto range = nbrs.rangeOf(i);
+    const std::span<const std::uint32_t> js = nbrs.of(i);
+    const Vec<D>* grad = pairGradient_[range.block].data() + range.begin;
+    for (std::size_t k = 0; k < js.size(); ++k) {
+      const std::uint32_t j = js[k];
+      acc -= (ki + kappa[j] * invRho_[j]) * grad[k];
     }
     if (periodic)
       this->forEachGhost(walls, xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
@@ -306,6 +315,7 @@ void DfsphSolver<D>::viscosityPass(const K& Wk, const W& walls) {
   if (!(params_.viscosity > 0)) return;
   const bool noSlip = this->wallParams_.slip == WallSlip::NoSlip;
   const Real mb = boundary_.mass();
+  const bool periodic = this->domain().anyPeriodic();
   parallelFor(P.size(), [&](std::size_t i) {
     const Vec<D> xi = x[i], vi = P.velocity[i];
     const Real rhoi = P.density[i], invRhoi = invRho_[i];
@@ -319,13 +329,14 @@ void DfsphSolver<D>::viscosityPass(const K& Wk, const W& walls) {
                              dW * d);
     }
     // periodic images; the walls (at rest) take part only when they are no-slip
-    this->forEachGhost(walls, xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
-      if (m.reflects || nb.distance <= 0) return;
-      const Vec<D> r = m.linear(nb.radiusVector);
-      const Real dW = Wk.derivative(nb.distance);
-      acc += terms.viscosity(vi, rhoi, invRhoi, P.mass[j], P.density[j], invRho_[j], r, nb.distanceSquared,
-                             P.velocity[j], r * (dW / nb.distance), dW * nb.distance);
-    });
+    if (periodic)
+      this->forEachGhost(walls, xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
+        if (m.reflects || nb.distance <= 0) return;
+        const Vec<D> r = m.linear(nb.radiusVector);
+        const Real dW = Wk.derivative(nb.distance);
+        acc += terms.viscosity(vi, rhoi, invRhoi, P.mass[j], P.density[j], invRho_[j], r, nb.distanceSquared,
+                               P.velocity[j], r * (dW / nb.distance), dW * nb.distance);
+      });
     if (noSlip)
       boundary_.forEachNeighbor(walls, xi, h, [&](const Vec<D>& r, Real d) {
         if (d <= 0) return;
@@ -355,47 +366,55 @@ int DfsphSolver<D>::solve(bool density, Real dt) {
   const Real invDt2 = Real(1) / (dt * dt);
   if (n == 0) return 0;
   withKernelAndWalls([&](const auto& k, const auto& w) {
-    if (params_.warmStart) {
-      const Real wf = density ? gWarm : gWarmV;
-      if (wf != 1) for (auto& t : total) t *= wf;
-      pressurePass(k, w, total, apply, density);
-    } else {
+    if (!params_.warmStart) {
       std::fill(total.begin(), total.end(), Real(0));
-      if (density) pressurePass(k, w, total, apply, true);  // the ghosts' hydrostatic part alone
+      return;
     }
+    // Warm start: half the previous step's pressure, only where the fluid is headed for
+    // compression (elsewhere a pressure could only push particles apart that nothing stops; the
+    // solve's corrections are one-sided). The density solve's kappa corrects an error within its
+    // step, so kappa dt^2 carries over to a step of another length.
+    densityRatePass(k, w);
+    const Real rescale = density && lastStepDt_ > 0 ? (lastStepDt_ / dt) * (lastStepDt_ / dt) : Real(1);
+    const Real wf = kWarmStartShare * rescale;
+    parallelFor(n, [&](std::size_t i) {
+      const bool compressing =
+          density ? (P.density[i] - rho0) * errorShare_ + dt * rate_[i] > 0 : rate_[i] > 0 && count_[i] >= fullCount_;
+      total[i] = compressing ? wf * total[i] : Real(0);
+    });
+    pressurePass(k, w, total, apply);
   });
   int it = 0;
   Real error = 0;
   while (true) {
     withKernelAndWalls([&](const auto& k, const auto& w) { densityRatePass(k, w); });
-    // Jacobi: each particle's own correction, projected so that the pressure stays >= 0 (a
-    // particle whose neighbourhood is short of rest density, at the free surface, has none)
-    error = static_cast<Real>(parallelSum<double>(n, [&](std::size_t i) {
-                                Real raw, err;
-                                if (density) {
-                                  const Real predicted = rho0 + (P.density[i] - rho0) * errorShare_ + dt * rate_[i];
-                                  err = std::max(predicted - rho0, Real(0));
-                                  raw = (predicted - rho0) * factor_[i] * invDt2;
-                                } else {
-                                  err = std::max(rate_[i], Real(0)) * dt;
-                                  raw = rate_[i] * factor_[i];
-                                }
-                                Real next;
-                                if (gMode == 0) next = std::max(total[i] + gOmega * raw, Real(0));
-                                else next = total[i] + gOmega * std::max(raw, Real(0));
-                                step_[i] = next - total[i];
-                                return static_cast<double>(err);
-                              }) /
+    // Jacobi (Bender & Koschier 2017, algorithms 2 and 3): each particle's own correction of its
+    // predicted compression, one-sided: an expanding particle (the free surface, a splash) gets
+    // none, so kappa only grows within a step
+    error = static_cast<Real>(parallelSum<double>(n,
+                                                  [&](std::size_t i) {
+                                                    Real raw, err;
+                                                    if (density) {
+                                                      const Real predicted =
+                                                          rho0 + (P.density[i] - rho0) * errorShare_ + dt * rate_[i];
+                                                      err = std::max(predicted - rho0, Real(0));
+                                                      raw = (predicted - rho0) * factor_[i] * invDt2;
+                                                    } else {
+                                                      const Real rate = count_[i] < fullCount_ ? Real(0) : rate_[i];
+                                                      err = std::max(rate, Real(0)) * dt;
+                                                      raw = rate * factor_[i];
+                                                    }
+                                                    step_[i] = std::max(raw, Real(0));
+                                                    return static_cast<double>(err);
+                                                  }) /
                               (static_cast<double>(n) * rho0));
-    if (std::getenv("DFSPH_DEBUG"))
-      std::fprintf(stderr, "%s it %d error %g dt %g\n", density ? "density" : "divergence", it, double(error), double(dt));
     if (it >= minIt && error <= eta) break;
     if (it >= maxIt) {
       ++(density ? unconvergedDensity_ : unconvergedDivergence_);
       break;
     }
     parallelFor(n, [&](std::size_t i) { total[i] += step_[i]; });
-    withKernelAndWalls([&](const auto& k, const auto& w) { pressurePass(k, w, step_, apply, false); });
+    withKernelAndWalls([&](const auto& k, const auto& w) { pressurePass(k, w, step_, apply); });
     ++it;
   }
   if (density) lastPredictedError_ = error;
@@ -426,15 +445,17 @@ void DfsphSolver<D>::viscosity() {
 }
 
 template <int D>
-requires SupportedDim<D> Real DfsphSolver<D>::timeStep(Real dtCap) const {
+requires SupportedDim<D> Real DfsphSolver<D>::timeStep(Real dtCap)
+const {
   const auto& P = this->particles_;
   const std::size_t n = P.size();
   const Real vmax = std::sqrt(parallelMax<Real>(n, 0, [&](std::size_t i) { return lengthSquared<D>(P.velocity[i]); }));
-  const Real amax = std::sqrt(parallelMax<Real>(n, 0, [&](std::size_t i) { return lengthSquared<D>(P.acceleration[i]); }));
+  const Real amax =
+      std::sqrt(parallelMax<Real>(n, 0, [&](std::size_t i) { return lengthSquared<D>(P.acceleration[i]); }));
   const Real lambda = this->common_.cflFactor, dx = this->spacing_;
   Real dt = cflTimeStep(lambda, dx, vmax, params_.step.minTimeStep, this->common_.maxTimeStep) * scale_.scale;
   // the force bound, and the explicit viscosity's diffusion bound 0.125 hs^2 / nu (Morris et al. 1997)
-  if (amax > 0) dt = std::min(dt, lambda * std::sqrt(dx / amax));
+  if (amax > 0) dt = std::min(dt, params_.step.forceFactor * std::sqrt(dx / amax));
   const Real hs = this->common_.supportRadius / 2;
   if (params_.viscosity > 0) dt = std::min(dt, Real(0.125) * hs * hs / params_.viscosity);
   dt = std::max(dt, params_.step.minTimeStep);
@@ -443,7 +464,8 @@ requires SupportedDim<D> Real DfsphSolver<D>::timeStep(Real dtCap) const {
 }
 
 template <int D>
-requires SupportedDim<D> Real DfsphSolver<D>::nextTimeStep() const {
+requires SupportedDim<D> Real DfsphSolver<D>::nextTimeStep()
+const {
   return timeStep(std::numeric_limits<Real>::infinity());
 }
 
@@ -488,6 +510,7 @@ requires SupportedDim<D> StepInfo DfsphSolver<D>::step(Real dtCap) {
   ++solves_;
   scale_.update(params_.step, lastDensityIterations_);
   lastDt_ = nominal;
+  lastStepDt_ = dt;
   this->time_ += dt;
   ++this->steps_;
   StepInfo info;
@@ -496,10 +519,6 @@ requires SupportedDim<D> StepInfo DfsphSolver<D>::step(Real dtCap) {
   info.meanCompression = lastError_.mean;
   info.p99Compression = lastError_.p99;
   info.maxSpeed = this->maxSpeed();
-  if (std::getenv("DFSPH_DEBUG"))
-    std::fprintf(stderr, "step %llu dt %g vmax %g its %d/%d maxkappa %g maxkv %g\n", (unsigned long long)this->steps_, double(dt),
-                 double(info.maxSpeed), lastDensityIterations_, lastDivergenceIterations_,
-                 double(*std::max_element(kappa_.begin(), kappa_.end())), double(*std::max_element(kappaV_.begin(), kappaV_.end())));
   return info;
 }
 

@@ -10,40 +10,44 @@
 namespace sph {
 
 struct DfsphParams {
-  Real viscosity = 1e-6;          ///< nu, m^2/s (the Morris et al. 1997 Laplacian of the WCSPH solver)
-  Real maxDensityError = 0.05f;   ///< %, the mean predicted compression the density solve stops at
-  Real maxDivergenceError = 0.1f; ///< %, the mean compression per step the divergence solve stops at
+  Real viscosity = 1e-6;           ///< nu, m^2/s (the Morris et al. 1997 Laplacian of the WCSPH solver)
+  Real maxDensityError = 0.05f;    ///< %, the mean predicted compression the density solve stops at
+  Real maxDivergenceError = 0.1f;  ///< %, the mean compression per step the divergence solve stops at
   int minIterations = 2;
   int maxIterations = 100;
   int minDivergenceIterations = 1;
   int maxDivergenceIterations = 100;
-  bool divergenceSolver = true;   ///< make the velocity field divergence-free every step
-  bool warmStart = true;          ///< start each solve from the previous step's pressure
+  bool divergenceSolver = true;  ///< make the velocity field divergence-free every step
+  bool warmStart = true;         ///< start each solve from the previous step's pressure
   IterativeStepParams step;
 
   void describe(ParamVisitor& v) {
     v.real({"viscosity", "m²/s", "kinematic viscosity nu (water 1e-6), the Laplacian of Morris, Fox & Zhu (1997)",
             Range::atLeast(0), "", true},
            viscosity);
-    v.real({"max_density_error", "%", "the density solve iterates until the mean predicted compression max(rho*/rho0 "
-                                      "- 1, 0) is at most this",
+    v.real({"max_density_error", "%",
+            "the density solve iterates until the mean predicted compression max(rho*/rho0 "
+            "- 1, 0) is at most this",
             Range::positive(), "", true},
            maxDensityError);
-    v.real({"max_divergence_error", "%", "the divergence solve iterates until the mean compression the velocity field "
-                                         "would cause in one step, max(d rho/dt, 0) dt / rho0, is at most this",
+    v.real({"max_divergence_error", "%",
+            "the divergence solve iterates until the mean compression the velocity field "
+            "would cause in one step, max(d rho/dt, 0) dt / rho0, is at most this",
             Range::positive(), "", true},
            maxDivergenceError);
     v.integer({"min_iterations", "", "density solve: fewest iterations per step", Range::atLeast(1)}, minIterations);
-    v.integer({"max_iterations", "", "density solve: most iterations per step (a step that stops there is counted "
-                                     "as not converged)",
+    v.integer({"max_iterations", "",
+               "density solve: most iterations per step (a step that stops there is counted "
+               "as not converged)",
                Range::atLeast(1)},
               maxIterations);
     v.integer({"min_divergence_iterations", "", "divergence solve: fewest iterations per step", Range::atLeast(0)},
               minDivergenceIterations);
     v.integer({"max_divergence_iterations", "", "divergence solve: most iterations per step", Range::atLeast(1)},
               maxDivergenceIterations);
-    v.boolean({"divergence_solver", "", "correct the velocity divergence every step (Bender & Koschier 2015): "
-                                        "allows large steps"},
+    v.boolean({"divergence_solver", "",
+               "correct the velocity divergence every step (Bender & Koschier 2015): "
+               "allows large steps"},
               divergenceSolver);
     v.boolean({"warm_start", "", "start each solve from the pressure of the previous step"}, warmStart);
     step.describe(v);

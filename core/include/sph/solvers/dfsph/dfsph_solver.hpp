@@ -42,7 +42,7 @@
 namespace sph {
 
 template <int D>
-  requires SupportedDim<D>
+requires SupportedDim<D>
 class DfsphSolver final : public SolverBase<D> {
  public:
   using Params = DfsphParams;
@@ -67,7 +67,8 @@ class DfsphSolver final : public SolverBase<D> {
   const Params& params() const { return params_; }
 
   // The stages (with resetAcceleration, gridSearch and checkBoundary of SolverBase).
-  /// rho_i by summation (wall ghosts included), 1/rho_i and the factors alpha_i.
+  /// rho_i by summation (wall samples included), 1/rho_i, the factors alpha_i and the pairs'
+  /// m_j grad W_ij.
   void densityAndFactors();
   /// Makes D rho/Dt vanish with the current velocities; returns the iterations taken.
   int divergenceSolve(Real dt);
@@ -91,33 +92,35 @@ class DfsphSolver final : public SolverBase<D> {
   /// the (resting) walls: D rho_i/Dt, kg/m^3/s.
   template <class K, class W>
   void densityRatePass(const K& kernel, const W& walls);
-  /// v_i -= dt a_i(kappa) over neighbours, periodic images and (through S_g) the walls; with
-  /// `hydrostatic` the walls' hydrostatic part too (for a total pressure, not an increment).
+  /// v_i -= dt a_i(kappa) over neighbours, periodic images and (through S_g) the walls.
   template <class K, class W>
-  void pressurePass(const K& kernel, const W& walls, const std::vector<Real>& kappa, Real dt, bool hydrostatic);
-  /// Gravity without its components along periodic axes (no hydrostatic gradient there).
-  Vec<D> hydrostaticGravity() const;
+  void pressurePass(const K& kernel, const W& walls, const std::vector<Real>& kappa, Real dt);
   /// The Jacobi iterations of one solve; `density` true for the density solve.
   int solve(bool density, Real dt);
 
   Params params_;
   // per-particle arrays registered in the particle set
-  std::vector<Real>& kappa_;     // state: sum of the density solve's kappa of the last step (warm start), m^2/s^2
-  std::vector<Real>& kappaV_;    // state: the same for the divergence solve
-  std::vector<Real>& factor_;    // scratch: alpha_i
-  std::vector<Real>& invRho_;    // scratch: 1 / rho_i
-  std::vector<Real>& rate_;      // scratch: D rho_i/Dt of the current velocities
-  std::vector<Real>& step_;      // scratch: kappa of the current iteration
-  std::vector<Vec<D>>& wallGrad_;   // scratch: S_g, sum over the wall ghosts of m_j grad W_ig
-  std::vector<Vec<D>>& wallHydro_;  // scratch: the walls' hydrostatic acceleration, -sum_g m_j g.(x_g - x_i)/rho_i grad W_ig
+  std::vector<Real>& kappa_;   // state: sum of the density solve's kappa of the last step (warm start), m^2/s^2
+  std::vector<Real>& kappaV_;  // state: the same for the divergence solve
+  std::vector<Real>& factor_;  // scratch: alpha_i
+  std::vector<Real>& count_;   // scratch: neighbours within h (fluid, images, wall samples)
+  // m_j grad W_ij of every neighbour pair, per block of the neighbour list (found once a step in
+  // densityAndFactors, read by every iteration of both solves)
+  std::vector<std::vector<Vec<D>>> pairGradient_;
+  Real fullCount_ = 0;              // 0.6 x the neighbours of a lattice site inside the fluid
+  std::vector<Real>& invRho_;       // scratch: 1 / rho_i
+  std::vector<Real>& rate_;         // scratch: D rho_i/Dt of the current velocities
+  std::vector<Real>& step_;         // scratch: kappa of the current iteration
+  std::vector<Vec<D>>& wallGrad_;   // scratch: S_g, sum over the wall samples of m_b grad W_ib
   std::vector<Real> selectBuffer_;  // the percentile's selection buffer (not per-particle data)
   BoundaryParticles<D> boundary_;   // the walls, sampled at initialize()
   bool initialized_ = false;
-  Real lastDt_ = 0;               // s, the previous nominal step (the divergence solve's dt)
-  Real errorShare_ = 1;           // dt / nominal dt of this step (< 1 when the caller shortened it)
-  IterationScale scale_;          // time_step "iterations"
-  DensityError lastError_;        // of the density field at densityAndFactors
-  Real lastPredictedError_ = 0;   // mean predicted compression at the end of the last density solve
+  Real lastDt_ = 0;              // s, the previous nominal step (the divergence solve's dt)
+  Real lastStepDt_ = 0;          // s, the previous step as taken (the warm start's scale)
+  Real errorShare_ = 1;          // dt / nominal dt of this step (< 1 when the caller shortened it)
+  IterationScale scale_;         // time_step "iterations"
+  DensityError lastError_;       // of the density field at densityAndFactors
+  Real lastPredictedError_ = 0;  // mean predicted compression at the end of the last density solve
   // counters over the run (checkpointed in saveState)
   std::uint64_t densityIterations_ = 0, divergenceIterations_ = 0, solves_ = 0;
   std::uint64_t unconvergedDensity_ = 0, unconvergedDivergence_ = 0;
