@@ -25,6 +25,14 @@ TYPED_TEST_SUITE(DfsphTest, test::Dims);
 
 std::vector<std::string> dfsph(std::vector<std::string> more = {}) {
   more.insert(more.begin(), {"solver=dfsph", "wcsph=null"});
+  if (const char* e = std::getenv("DFSPH_OVR")) {
+    std::string all = e;
+    for (std::size_t a = 0; a < all.size();) {
+      const std::size_t b = std::min(all.find(';', a), all.size());
+      more.push_back(all.substr(a, b - a));
+      a = b + 1;
+    }
+  }
   return more;
 }
 
@@ -60,7 +68,9 @@ TYPED_TEST(DfsphTest, RestingColumnHoldsHydrostaticPressure) {
   const auto& P = s->particles();
   Real vmax = 0;
   double err = 0, ref = 0;
+  std::size_t imax = 0;
   for (std::size_t i = 0; i < P.size(); ++i) {
+    if (glm::length(P.velocity[i]) > vmax) imax = i;
     vmax = std::max(vmax, glm::length(P.velocity[i]));
     const Real y = P.position[i][D - 1];
     if (y > H / 2) continue;
@@ -68,6 +78,33 @@ TYPED_TEST(DfsphTest, RestingColumnHoldsHydrostaticPressure) {
     err += std::abs(P.pressure[i] - p0);
     ref += p0;
   }
+  if (std::getenv("DFSPH_DIAG")) {
+    std::printf("vmax at x0 %.4f y %.4f\n", P.position[imax][0], P.position[imax][D - 1]);
+    double e[10] = {0}, r[10] = {0};
+    for (std::size_t i = 0; i < P.size(); ++i) {
+      const double y = P.position[i][D - 1];
+      const int b = std::min(9, std::max(0, static_cast<int>(y / H * 10)));
+      e[b] += P.pressure[i];
+      r[b] += 1000.0 * 9.81 * (H - y);
+    }
+    for (int b = 0; b < 10; ++b) std::printf("  band %d p/p_hyd %.3f\n", b, e[b] / r[b]);
+    double sy = 0, sp = 0, syy = 0, syp = 0, kin = 0, pot = 0, bottom = 1e9;
+    int n = 0;
+    for (std::size_t i = 0; i < P.size(); ++i) {
+      kin += 0.5 * P.mass[i] * glm::dot(P.velocity[i], P.velocity[i]);
+      pot += P.mass[i] * 9.81 * H;
+      const double y = P.position[i][D - 1];
+      bottom = std::min(bottom, y);
+      if (y > H - 3 * dx) continue;
+      sy += y, sp += P.pressure[i], syy += y * y, syp += y * P.pressure[i], ++n;
+    }
+    const double slope = (n * syp - sy * sp) / (n * syy - sy * sy), icpt = (sp - slope * sy) / n;
+    std::printf("slope/(-rho0 g) %.4f  p(bottom)/hyd %.4f  kinetic/mgH %.2e\n", slope / (-9810.0),
+                (icpt + slope * bottom) / (9810.0 * (H - bottom)), kin / pot);
+  }
+  std::printf("[ measured ] %dD: max speed %.4f m/s, mean |p - rho0 g (H - y)| / rho0 g (H - y) in the lower half %.4f, "
+              "worst mean compression %.4f %%, %llu steps\n",
+              D, vmax, err / ref, 100 * s->counters().maxMeanCompression, static_cast<unsigned long long>(s->stepCount()));
   EXPECT_LT(vmax, 0.05f * std::sqrt(9.81f * H));
   EXPECT_LT(err / ref, 0.10) << "mean relative deviation from rho0 g (H - y) in the lower half";
   EXPECT_LT(s->counters().maxMeanCompression, 0.005f) << "worst step's mean compression";

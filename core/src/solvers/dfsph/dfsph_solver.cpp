@@ -47,8 +47,7 @@ requires SupportedDim<D> DfsphSolver<D>::DfsphSolver(const SolverSetup<D>& setup
       count_(this->particles_.addScalarField("dfsph_neighbor_count", FieldRole::Scratch)),
       invRho_(this->particles_.addScalarField("inv_density", FieldRole::Scratch)),
       rate_(this->particles_.addScalarField("density_rate", FieldRole::Scratch)),
-      step_(this->particles_.addScalarField("dfsph_kappa_step", FieldRole::Scratch)),
-      wallGrad_(this->particles_.addVectorField("dfsph_wall_gradient", FieldRole::Scratch)) {
+      step_(this->particles_.addScalarField("dfsph_kappa_step", FieldRole::Scratch)) {
   for (std::size_t k = 0; k < std::size(kStageNames); ++k) stageIds_[k] = this->timer_.add(kStageNames[k]);
 }
 
@@ -84,16 +83,7 @@ void DfsphSolver<D>::initialize() {
     throw SetupError(s.substr(0, colon), colon == std::string::npos ? s : s.substr(colon + 2));
   }
   this->throwIfProblems(problems);
-  // the walls as static boundary particles of the fluid's lattice (with mirror walls; reflecting
-  // walls have none)
-  const bool mirror = std::holds_alternative<MirrorWalls<D>>(this->walls_);
   const Real dx = this->spacing_, h = this->common_.supportRadius;
-  if (mirror)
-    boundary_.sampleBox(
-        this->domain(), dx, h,
-        this->common_.restDensity * cellVolume<D>(dx) / latticeDensitySum<D>(this->common_.kernel, h, dx));
-  else
-    boundary_ = BoundaryParticles<D>();
   // A particle with far fewer neighbours than one inside the fluid (a splash, the free surface)
   // gets no divergence correction: its velocity divergence is a sampling artefact.
   const int reach = static_cast<int>(std::ceil(h / dx));
@@ -194,14 +184,12 @@ void DfsphSolver<D>::densityPass(const K& Wk, const W& walls) {
   const Real h = this->common_.supportRadius;
   Real hPow = h;  // h^(D+1): |m grad W| ~ m / h^(D+1)
   for (int k = 0; k < D; ++k) hPow *= h;
-  const Real mb = boundary_.mass();
-  const bool periodic = this->domain().anyPeriodic();  // the walls are boundary samples, not ghosts
   pairGradient_.resize(std::max(pairGradient_.size(), nbrs.blockCount()));
   for (std::size_t b = 0; b < nbrs.blockCount(); ++b) pairGradient_[b].resize(nbrs.blockSize(b));
   parallelFor(P.size(), [&](std::size_t i) {
     const Vec<D> xi = x[i];
     Real rho = P.mass[i] * Wk.selfValue();
-    Vec<D> sumF(0), sumG(0);
+    Vec<D> sumF(0);
     Real sumSq = 0;
     const auto range = nbrs.rangeOf(i);
     const std::span<const std::uint32_t> js = nbrs.of(i);
@@ -217,31 +205,21 @@ void DfsphSolver<D>::densityPass(const K& Wk, const W& walls) {
       sumF += g;
       sumSq += dot<D>(g, g);
     }
-    // periodic images: fluid particles across the seams
-    if (periodic)
-      this->forEachGhost(walls, xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
-        if (m.reflects) return;
-        ++count;
-        rho += P.mass[j] * Wk.value(nb.distance);
-        if (nb.distance <= 0) return;
-        const Vec<D> r = m.linear(nb.radiusVector);
-        const Vec<D> g = (P.mass[j] * Wk.derivative(nb.distance) / nb.distance) * r;
-        sumF += g;
-        sumSq += dot<D>(g, g);
-      });
-    // the walls: static boundary particles
-    boundary_.forEachNeighbor(walls, xi, h, [&](const Vec<D>& r, Real d) {
+    // the ghosts: mirror images beyond the walls, periodic images across the seams; a ghost
+    // carries the kappa of the particle it images (the pressure mirrored, as the WCSPH solver's)
+    this->forEachGhost(walls, xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
       ++count;
-      rho += mb * Wk.value(d);
-      if (d <= 0) return;
-      const Vec<D> g = (mb * Wk.derivative(d) / d) * r;
-      sumG += g;
+      rho += P.mass[j] * Wk.value(nb.distance);
+      if (nb.distance <= 0) return;
+      const Vec<D> r = m.linear(nb.radiusVector);
+      const Vec<D> g = (P.mass[j] * Wk.derivative(nb.distance) / nb.distance) * r;
+      sumF += g;
+      sumSq += dot<D>(g, g);
     });
     P.density[i] = rho;
     count_[i] = static_cast<Real>(count);
     invRho_[i] = Real(1) / rho;
-    wallGrad_[i] = sumG;
-    const Real denom = lengthSquared<D>(sumF + sumG) + sumSq;
+    const Real denom = lengthSquared<D>(sumF) + sumSq;
     const Real eps = Real(1e-6) * (P.mass[i] / hPow) * (P.mass[i] / hPow);
     factor_[i] = denom > eps ? rho / denom : Real(0);
   });
@@ -254,20 +232,19 @@ void DfsphSolver<D>::densityRatePass(const K& Wk, const W& walls) {
   auto& P = this->particles_;
   const std::span<const Vec<D>> x = P.position;
   const auto& nbrs = this->neighbors_;
-  const bool periodic = this->domain().anyPeriodic();
   parallelFor(P.size(), [&](std::size_t i) {
     const Vec<D> xi = x[i], vi = P.velocity[i];
-    Real rate = dot<D>(vi, wallGrad_[i]);  // the walls rest
+    Real rate = 0;
     const auto range = nbrs.rangeOf(i);
     const std::span<const std::uint32_t> js = nbrs.of(i);
     const Vec<D>* grad = pairGradient_[range.block].data() + range.begin;
     for (std::size_t k = 0; k < js.size(); ++k) rate += dot<D>(vi - P.velocity[js[k]], grad[k]);
-    if (periodic)
-      this->forEachGhost(walls, xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
-        if (m.reflects || nb.distance <= 0) return;
-        const Vec<D> r = m.linear(nb.radiusVector);
-        rate += P.mass[j] * dot<D>(vi - P.velocity[j], r) * (Wk.derivative(nb.distance) / nb.distance);
-      });
+    // a wall's ghost moves with the free-slip image of its particle's velocity
+    this->forEachGhost(walls, xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
+      if (nb.distance <= 0) return;
+      const Vec<D> r = m.linear(nb.radiusVector);
+      rate += P.mass[j] * dot<D>(vi - m.linear(P.velocity[j]), r) * (Wk.derivative(nb.distance) / nb.distance);
+    });
     rate_[i] = rate;
   });
 }
@@ -279,12 +256,10 @@ void DfsphSolver<D>::pressurePass(const K& Wk, const W& walls, const std::vector
   auto& P = this->particles_;
   const std::span<const Vec<D>> x = P.position;
   const auto& nbrs = this->neighbors_;
-  const bool periodic = this->domain().anyPeriodic();
   parallelFor(P.size(), [&](std::size_t i) {
     const Vec<D> xi = x[i];
     const Real ki = kappa[i] * invRho_[i];
-    // the walls: boundary samples at rest, pushed by the particle's own kappa (Akinci et al. 2012)
-    Vec<D> acc = -ki * wallGrad_[i];
+    Vec<D> acc(0);
     const auto range = nbrs.rangeOf(i);
     const std::span<const std::uint32_t> js = nbrs.of(i);
     const Vec<D>* grad = pairGradient_[range.block].data() + range.begin;
@@ -292,12 +267,11 @@ void DfsphSolver<D>::pressurePass(const K& Wk, const W& walls, const std::vector
       const std::uint32_t j = js[k];
       acc -= (ki + kappa[j] * invRho_[j]) * grad[k];
     }
-    if (periodic)
-      this->forEachGhost(walls, xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
-        if (m.reflects || nb.distance <= 0) return;
-        const Vec<D> r = m.linear(nb.radiusVector);
-        acc -= (P.mass[j] * (ki + kappa[j] * invRho_[j]) * Wk.derivative(nb.distance) / nb.distance) * r;
-      });
+    this->forEachGhost(walls, xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
+      if (nb.distance <= 0) return;
+      const Vec<D> r = m.linear(nb.radiusVector);
+      acc -= (P.mass[j] * (ki + kappa[j] * invRho_[j]) * Wk.derivative(nb.distance) / nb.distance) * r;
+    });
     P.velocity[i] += dt * acc;
   });
 }
@@ -313,9 +287,6 @@ void DfsphSolver<D>::viscosityPass(const K& Wk, const W& walls) {
   const Real h = this->common_.supportRadius;
   const auto terms = PairForces<D>::make(h, params_.viscosity, 0, 0, Real(0.01), 0);
   if (!(params_.viscosity > 0)) return;
-  const bool noSlip = this->wallParams_.slip == WallSlip::NoSlip;
-  const Real mb = boundary_.mass();
-  const bool periodic = this->domain().anyPeriodic();
   parallelFor(P.size(), [&](std::size_t i) {
     const Vec<D> xi = x[i], vi = P.velocity[i];
     const Real rhoi = P.density[i], invRhoi = invRho_[i];
@@ -328,21 +299,14 @@ void DfsphSolver<D>::viscosityPass(const K& Wk, const W& walls) {
       acc += terms.viscosity(vi, rhoi, invRhoi, P.mass[j], P.density[j], invRho_[j], r, d2, P.velocity[j], r * (dW / d),
                              dW * d);
     }
-    // periodic images; the walls (at rest) take part only when they are no-slip
-    if (periodic)
-      this->forEachGhost(walls, xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
-        if (m.reflects || nb.distance <= 0) return;
-        const Vec<D> r = m.linear(nb.radiusVector);
-        const Real dW = Wk.derivative(nb.distance);
-        acc += terms.viscosity(vi, rhoi, invRhoi, P.mass[j], P.density[j], invRho_[j], r, nb.distanceSquared,
-                               P.velocity[j], r * (dW / nb.distance), dW * nb.distance);
-      });
-    if (noSlip)
-      boundary_.forEachNeighbor(walls, xi, h, [&](const Vec<D>& r, Real d) {
-        if (d <= 0) return;
-        const Real dW = Wk.derivative(d);
-        acc += terms.viscosity(vi, rhoi, invRhoi, mb, rhoi, invRhoi, r, d * d, Vec<D>(0), r * (dW / d), dW * d);
-      });
+    // the ghosts, moving with the wall model's image velocity (free-slip or no-slip)
+    this->forEachGhost(walls, xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
+      if (nb.distance <= 0) return;
+      const Vec<D> r = m.linear(nb.radiusVector);
+      const Real dW = Wk.derivative(nb.distance);
+      acc += terms.viscosity(vi, rhoi, invRhoi, P.mass[j], P.density[j], invRho_[j], r, nb.distanceSquared,
+                             m.ghostVelocity(P.velocity[j]), r * (dW / nb.distance), dW * nb.distance);
+    });
     P.acceleration[i] += acc;
   });
 }
@@ -441,6 +405,25 @@ template <int D>
 requires SupportedDim<D>
 void DfsphSolver<D>::viscosity() {
   withKernelAndWalls([&](const auto& k, const auto& w) { viscosityPass(k, w); });
+  // The ghost pressure continued hydrostatically to the image point (Adami et al. 2012, eq. 27;
+  // the WCSPH solver's ghostFactor): kappa_g = kappa_j + g.(R x_j - x_j), where that step is
+  // positive (a floor; a ceiling's ghost keeps kappa_j, so no wall pulls). kappa enters the
+  // pressure force linearly, so the step's part is a fixed acceleration, applied once with the
+  // pressure-free forces; the solves work on kappa_j alone.
+  withKernelAndWalls([&](const auto& Wk, const auto& walls) {
+    auto& P = this->particles_;
+    const std::span<const Vec<D>> x = P.position;
+    parallelFor(P.size(), [&](std::size_t i) {
+      Vec<D> acc(0);
+      this->forEachGhost(walls, x[i], [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
+        if (!m.reflects || nb.distance <= 0) return;
+        const Real hyd = std::max(dot<D>(this->gravity_, m.reflected(x[j]) - x[j]), Real(0));
+        const Vec<D> r = m.linear(nb.radiusVector);
+        acc -= (P.mass[j] * hyd * invRho_[j] * Wk.derivative(nb.distance) / nb.distance) * r;
+      });
+      P.acceleration[i] += acc;
+    });
+  });
   this->checkFinite(kStageNames[kViscosity], "acceleration", nullptr, &this->particles_.acceleration);
 }
 

@@ -34,7 +34,6 @@
 #include <string>
 #include <vector>
 
-#include "sph/boundary/boundary_particles.hpp"
 #include "sph/solvers/density_error.hpp"
 #include "sph/solvers/dfsph/dfsph_params.hpp"
 #include "sph/solvers/solver_base.hpp"
@@ -111,9 +110,7 @@ class DfsphSolver final : public SolverBase<D> {
   std::vector<Real>& invRho_;       // scratch: 1 / rho_i
   std::vector<Real>& rate_;         // scratch: D rho_i/Dt of the current velocities
   std::vector<Real>& step_;         // scratch: kappa of the current iteration
-  std::vector<Vec<D>>& wallGrad_;   // scratch: S_g, sum over the wall samples of m_b grad W_ib
   std::vector<Real> selectBuffer_;  // the percentile's selection buffer (not per-particle data)
-  BoundaryParticles<D> boundary_;   // the walls, sampled at initialize()
   bool initialized_ = false;
   Real lastDt_ = 0;              // s, the previous nominal step (the divergence solve's dt)
   Real lastStepDt_ = 0;          // s, the previous step as taken (the warm start's scale)
