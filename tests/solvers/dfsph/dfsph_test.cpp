@@ -25,14 +25,6 @@ TYPED_TEST_SUITE(DfsphTest, test::Dims);
 
 std::vector<std::string> dfsph(std::vector<std::string> more = {}) {
   more.insert(more.begin(), {"solver=dfsph", "wcsph=null"});
-  if (const char* e = std::getenv("DFSPH_OVR")) {
-    std::string all = e;
-    for (std::size_t a = 0; a < all.size();) {
-      const std::size_t b = std::min(all.find(';', a), all.size());
-      more.push_back(all.substr(a, b - a));
-      a = b + 1;
-    }
-  }
   return more;
 }
 
@@ -57,57 +49,74 @@ TYPED_TEST(DfsphTest, FreeFallingBlockFallsBallisticallyWithoutPressure) {
   }
 }
 
-// A column at rest for 0.5 s: it stays at rest (no speed beyond 5 % of sqrt(g H)), nearly
-// incompressible, and its pressure is hydrostatic, p = rho0 g (H - y), within 10 % over the
-// lower half (the upper layers carry little pressure and a free-surface deficit).
+/// The pressure profile of a column of height H: a least-squares line through the particles
+/// below the free-surface layers (deeper than 3 dx), as slope / (-rho0 g) and its value at the
+/// lowest particle over rho0 g (H - y) there: both 1 for p = rho0 g (H - y).
+template <int D>
+std::pair<double, double> pressureProfile(const ParticleSet<D>& P, double H, double dx) {
+  double sy = 0, sp = 0, syy = 0, syp = 0, bottom = INFINITY;
+  int n = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const double y = P.position[i][D - 1];
+    bottom = std::min(bottom, y);
+    if (y > H - 3 * dx) continue;
+    sy += y, sp += P.pressure[i], syy += y * y, syp += y * P.pressure[i], ++n;
+  }
+  const double slope = (n * syp - sy * sp) / (n * syy - sy * sy), intercept = (sp - slope * sy) / n;
+  const double rho0g = 1000.0 * 9.81;
+  return {slope / -rho0g, (intercept + slope * bottom) / (rho0g * (H - bottom))};
+}
+
+// A column at rest for 0.5 s at DFSPH's own step (the criteria): the mean compression,
+// averaged over the steps, is under max_density_error (0.05 %), and no step's mean exceeds it by
+// more than the step-to-step scatter measured at rest (0.049-0.054 %: the solve stops on its
+// first-order prediction, the measure counts the scatter's compressed side; 10 % allowed), the
+// step is at least 10 x the WCSPH
+// solver's on the same scene, the fluid stays at rest (the box column's bound of
+// hydrostatic_test.cpp: kinetic energy below 1e-3 M g H), and the pressure profile is
+// rho0 g (H - y) within 2 % in slope and at the bottom, averaged over the steps of the last
+// 0.2 s (one step's fit moves by about 1 % with the particles' jitter).
 TYPED_TEST(DfsphTest, RestingColumnHoldsHydrostaticPressure) {
   constexpr int D = TestFixture::D;
-  const Real H = 0.1f, dx = D == 2 ? 0.005f : 0.01f;
+  // 20 rows of particles in 2D; in 3D 20 rows of a coarser lattice (2,000 particles), the column
+  // twice as high so that the WCSPH step (h / c0 with c0 ~ sqrt(g H)) is as small against
+  // DFSPH's (~ sqrt(dx / g)) as in 2D
+  const Real H = D == 2 ? 0.1f : 0.2f, dx = D == 2 ? 0.005f : 0.01f;
+  const Real wcsphDt = test::hydrostaticColumn<D>(0.1f, H, dx)->step().dt;
   auto s = test::hydrostaticColumn<D>(0.1f, H, dx, dfsph());
-  while (s->time() < 0.5f) s->step();
+  double slope = 0, bottom = 0, minDt = INFINITY, meanCompression = 0;
+  int late = 0, steps = 0;
+  while (s->time() < 0.5f) {
+    const auto info = s->step();
+    minDt = std::min(minDt, static_cast<double>(info.dt));
+    meanCompression += info.meanCompression, ++steps;
+    if (s->time() < 0.3f) continue;
+    const auto [a, b] = pressureProfile(s->particles(), H, dx);
+    slope += a, bottom += b, ++late;
+  }
+  slope /= late, bottom /= late;
   const auto& P = s->particles();
-  Real vmax = 0;
-  double err = 0, ref = 0;
-  std::size_t imax = 0;
+  double kinetic = 0, potentialScale = 0;
   for (std::size_t i = 0; i < P.size(); ++i) {
-    if (glm::length(P.velocity[i]) > vmax) imax = i;
-    vmax = std::max(vmax, glm::length(P.velocity[i]));
-    const Real y = P.position[i][D - 1];
-    if (y > H / 2) continue;
-    const double p0 = 1000.0 * 9.81 * (H - y);
-    err += std::abs(P.pressure[i] - p0);
-    ref += p0;
+    kinetic += 0.5 * P.mass[i] * glm::dot(P.velocity[i], P.velocity[i]);
+    potentialScale += P.mass[i] * 9.81 * H;
   }
-  if (std::getenv("DFSPH_DIAG")) {
-    std::printf("vmax at x0 %.4f y %.4f\n", P.position[imax][0], P.position[imax][D - 1]);
-    double e[10] = {0}, r[10] = {0};
-    for (std::size_t i = 0; i < P.size(); ++i) {
-      const double y = P.position[i][D - 1];
-      const int b = std::min(9, std::max(0, static_cast<int>(y / H * 10)));
-      e[b] += P.pressure[i];
-      r[b] += 1000.0 * 9.81 * (H - y);
-    }
-    for (int b = 0; b < 10; ++b) std::printf("  band %d p/p_hyd %.3f\n", b, e[b] / r[b]);
-    double sy = 0, sp = 0, syy = 0, syp = 0, kin = 0, pot = 0, bottom = 1e9;
-    int n = 0;
-    for (std::size_t i = 0; i < P.size(); ++i) {
-      kin += 0.5 * P.mass[i] * glm::dot(P.velocity[i], P.velocity[i]);
-      pot += P.mass[i] * 9.81 * H;
-      const double y = P.position[i][D - 1];
-      bottom = std::min(bottom, y);
-      if (y > H - 3 * dx) continue;
-      sy += y, sp += P.pressure[i], syy += y * y, syp += y * P.pressure[i], ++n;
-    }
-    const double slope = (n * syp - sy * sp) / (n * syy - sy * sy), icpt = (sp - slope * sy) / n;
-    std::printf("slope/(-rho0 g) %.4f  p(bottom)/hyd %.4f  kinetic/mgH %.2e\n", slope / (-9810.0),
-                (icpt + slope * bottom) / (9810.0 * (H - bottom)), kin / pot);
-  }
-  std::printf("[ measured ] %dD: max speed %.4f m/s, mean |p - rho0 g (H - y)| / rho0 g (H - y) in the lower half %.4f, "
-              "worst mean compression %.4f %%, %llu steps\n",
-              D, vmax, err / ref, 100 * s->counters().maxMeanCompression, static_cast<unsigned long long>(s->stepCount()));
-  EXPECT_LT(vmax, 0.05f * std::sqrt(9.81f * H));
-  EXPECT_LT(err / ref, 0.10) << "mean relative deviation from rho0 g (H - y) in the lower half";
-  EXPECT_LT(s->counters().maxMeanCompression, 0.005f) << "worst step's mean compression";
+  const double worstMean = s->counters().maxMeanCompression;
+  double iterations = 0;
+  for (const auto& d : s->solver().diagnostics())
+    if (d.key == "mean_density_iterations") iterations = d.value;
+  std::printf(
+      "[ measured ] %dD: slope / (-rho0 g) %.4f, p(bottom) / rho0 g (H - y) %.4f (mean of %d steps), kinetic / "
+      "(M g H) %.2e, mean compression %.4f %% (worst step %.4f %%), dt >= %.3g s = %.1f x WCSPH's %.3g s, %.1f density "
+      "iterations per step\n",
+      D, slope, bottom, late, kinetic / potentialScale, 100 * meanCompression / steps, 100 * worstMean, minDt,
+      minDt / wcsphDt, wcsphDt, iterations);
+  EXPECT_NEAR(slope, 1.0, 0.02);
+  EXPECT_NEAR(bottom, 1.0, 0.02);
+  EXPECT_LT(kinetic, 1e-3 * potentialScale);
+  EXPECT_LT(meanCompression / steps, 0.0005) << "the mean compression against max_density_error = 0.05 %";
+  EXPECT_LT(worstMean, 1.1 * 0.0005) << "the worst step's mean compression";
+  EXPECT_GE(minDt, 10 * wcsphDt);
 }
 
 TYPED_TEST(DfsphTest, OneAndTwoThreadsGiveBitwiseSameState) {

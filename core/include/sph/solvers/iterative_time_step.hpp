@@ -37,7 +37,7 @@ inline constexpr Choice kTimeStepControlChoices[] = {{"cfl", static_cast<int>(Ti
 /// The time-step parameters of an iterative solver (keys in the solver's own section).
 struct IterativeStepParams {
   Real minTimeStep = 1e-5f;  ///< s
-  Real forceFactor = 0.08f;  ///< dt <= forceFactor sqrt(dx / max|a|)
+  Real forceFactor = 0.13f;  ///< dt <= forceFactor sqrt(dx / max|a|)
   TimeStepControl control = TimeStepControl::Cfl;
   int iterationsHigh = 10;  ///< above: shrink dt (control "iterations")
   int iterationsLow = 4;    ///< below: let dt grow back

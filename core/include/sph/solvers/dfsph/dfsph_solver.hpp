@@ -118,6 +118,7 @@ class DfsphSolver final : public SolverBase<D> {
   IterationScale scale_;         // time_step "iterations"
   DensityError lastError_;       // of the density field at densityAndFactors
   Real lastPredictedError_ = 0;  // mean predicted compression at the end of the last density solve
+  Real predictionGap_ = 0;       // this step's measured mean compression less the last prediction
   // counters over the run (checkpointed in saveState)
   std::uint64_t densityIterations_ = 0, divergenceIterations_ = 0, solves_ = 0;
   std::uint64_t unconvergedDensity_ = 0, unconvergedDivergence_ = 0;
