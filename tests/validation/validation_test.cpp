@@ -48,6 +48,33 @@ TEST(MartinMoyce, SurgeFrontFollowsTheExperimentAfterTheGateRelease) {
   EXPECT_LT(r.metric("front_shift_T"), 0.35);
 }
 
+// The same two runs with the DFSPH solver (issue 11: "front and height within the same bounds
+// WCSPH meets"), at its own adaptive step. Measured when added (commit of the DFSPH solver): height
+// RMS 0.017, max 0.036 (a/dx = 20); front with the gate correction RMS 4.3 %, max 8.0 %, against
+// MPS max 2.8 %, delay 0.25 (a/dx = 40).
+Options dfsphOptions() {
+  Options o;
+  o.overrides = {"solver=dfsph", "wcsph=null", "time.fixed_dt=0"};
+  return o;
+}
+
+TEST(MartinMoyceDfsph, ResidualColumnHeightFollowsTheExperiment) {
+  const RunResult r = runMartinMoyce(dfsphOptions(), 20, 7.2);
+  record(r);
+  EXPECT_LT(r.metric("height_rms_dev"), 0.02);
+  EXPECT_LT(r.metric("height_max_dev"), 0.04);
+}
+
+TEST(MartinMoyceDfsph, SurgeFrontFollowsTheExperimentAfterTheGateRelease) {
+  const RunResult r = runMartinMoyce(dfsphOptions(), 40, 3.5);
+  record(r);
+  EXPECT_LT(r.metric("front_gate_rms_rel"), 5.0);
+  EXPECT_LT(r.metric("front_gate_max_rel"), 10.0);
+  EXPECT_LT(r.metric("front_mps_max_rel"), 5.0);
+  EXPECT_GT(r.metric("front_shift_T"), 0.1);
+  EXPECT_LT(r.metric("front_shift_T"), 0.35);
+}
+
 // Hydrostatic tank, started at hydrostatic pressure, after 3 s. The square lattice the tank
 // starts on is not stable: at t ~ 0.3 s the particles rearrange (kinetic energy jumps from 1e-9
 // to 2e-4 M g H, then decays), and with density summation the pressure keeps a static noise of

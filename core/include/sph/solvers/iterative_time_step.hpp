@@ -12,11 +12,10 @@
 //
 // A force bound caps both: dt <= force_factor sqrt(dx / max|a|), a the acceleration of the
 // pressure-free forces (gravity, viscosity), i.e. in one step a resting particle falls at most
-// force_factor^2 / 2 of a spacing. Measured with DFSPH on the resting 2D column of
-// scenes/hydrostatic_2d.json (dx 5 mm, 2 s): g dt^2/dx = 0.0078 (dt 2 ms) holds the column
-// (worst step's mean compression 0.10 %, max 1.6 %), 0.010 degrades it (0.26 %, 5.8 %), 0.018
-// (3 ms) makes it boil (1.9 %, 61 %) and 0.049 (5 ms) blows up; the default 0.08 is g dt^2/dx =
-// 0.0064.
+// force_factor^2 / 2 of a spacing. Measured with DFSPH on the resting columns of
+// tests/solvers/dfsph (mirror-ghost walls, 20 rows, 0.5 s): 0.13 (g dt^2/dx = 0.017, 10.3 x the
+// WCSPH step there) holds them (kinetic energy 4e-4 M g H, profile within 2 %), 0.2 makes the
+// 2D column boil (kinetic 1.2e-2 M g H, mean compression 7 %).
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -50,7 +49,7 @@ struct IterativeStepParams {
            minTimeStep);
     v.real({"force_factor", "",
             "dt <= force_factor x sqrt(spacing / max|a|), a the acceleration of gravity and "
-            "viscosity (docs/solvers.md: larger steps let a resting column boil)",
+            "viscosity (larger steps let a resting column boil; README, DFSPH)",
             Range::positive()},
            forceFactor);
     v.enumeration({"time_step", "",

@@ -20,16 +20,16 @@
 // halved, starts the next one (warm start, 2017 sec. 4.1) and is the pressure written to the
 // frames, p_i = kappa_i rho_i.
 //
-// Walls: the mirror ghosts (mirror_walls.hpp) complete the density sums as they do for WCSPH,
-// and in the pressure solves they are static boundary samples (Akinci et al. 2012) whose
-// pressure mirrors that of the particle that sees them, continued hydrostatically to the image
-// point (Adami et al. 2012, eq. 27): kappa_g = kappa_i + g.(x_g - x_i). A ghost then depends on
-// particle i alone, so the factor alpha_i is exact for it,
-//   alpha_i = rho_i / ((S_f + 2 S_g).(S_f + S_g) + sum_f |m_j grad W_ij|^2),
-// S_f = sum over fluid neighbours of m_j grad W_ij, S_g the same over the wall ghosts, and the
-// solves never visit the ghosts again (their sums are kept per particle). Mirrored ghosts that
-// moved with their source would make alpha wrong at the walls by up to a factor 2, and the
-// Jacobi iterations unstable there. Periodic images are fluid particles, seen across the seam.
+// Walls: the mirror ghosts of the box walls (mirror_walls.hpp), as in the WCSPH solver. A
+// ghost is its particle j seen in the wall: it completes the density sums, moves with the
+// free-slip image of v_j in the density rate, and carries kappa_j continued hydrostatically to
+// the image point (Adami et al. 2012, eq. 27), kappa_g = kappa_j + g.(R x_j - x_j) where that
+// step is positive (a floor). kappa enters the pressure force linearly, so the hydrostatic part
+// is a fixed acceleration applied with the pressure-free forces, and the solves iterate on the
+// kappa_j alone: the operator is the one of a fluid continued symmetrically beyond the wall,
+// with no one-sided wall term (a boundary sample pushed by kappa_i alone, Akinci et al. 2012,
+// left the resting column 30-80 % off hydrostatic: docs/dfsph.md). Periodic images are fluid
+// particles seen across the seam.
 // Every pass writes only particle i, so results are bitwise the same for any thread count.
 #include <string>
 #include <vector>
@@ -66,7 +66,7 @@ class DfsphSolver final : public SolverBase<D> {
   const Params& params() const { return params_; }
 
   // The stages (with resetAcceleration, gridSearch and checkBoundary of SolverBase).
-  /// rho_i by summation (wall samples included), 1/rho_i, the factors alpha_i and the pairs'
+  /// rho_i by summation (ghosts included), 1/rho_i, the factors alpha_i and the pairs'
   /// m_j grad W_ij.
   void densityAndFactors();
   /// Makes D rho/Dt vanish with the current velocities; returns the iterations taken.
@@ -87,11 +87,11 @@ class DfsphSolver final : public SolverBase<D> {
   void densityPass(const K& kernel, const W& walls);
   template <class K, class W>
   void viscosityPass(const K& kernel, const W& walls);
-  /// rate_i = sum_j m_j (v_i - v_j).grad W_ij over neighbours and periodic images, + v_i.S_g for
-  /// the (resting) walls: D rho_i/Dt, kg/m^3/s.
+  /// rate_i = sum_j m_j (v_i - v_j).grad W_ij over neighbours and ghosts (a wall's ghost moving
+  /// with the mirrored velocity): D rho_i/Dt, kg/m^3/s.
   template <class K, class W>
   void densityRatePass(const K& kernel, const W& walls);
-  /// v_i -= dt a_i(kappa) over neighbours, periodic images and (through S_g) the walls.
+  /// v_i -= dt a_i(kappa) over neighbours and ghosts (a ghost with its particle's kappa).
   template <class K, class W>
   void pressurePass(const K& kernel, const W& walls, const std::vector<Real>& kappa, Real dt);
   /// The Jacobi iterations of one solve; `density` true for the density solve.
@@ -102,7 +102,7 @@ class DfsphSolver final : public SolverBase<D> {
   std::vector<Real>& kappa_;   // state: sum of the density solve's kappa of the last step (warm start), m^2/s^2
   std::vector<Real>& kappaV_;  // state: the same for the divergence solve
   std::vector<Real>& factor_;  // scratch: alpha_i
-  std::vector<Real>& count_;   // scratch: neighbours within h (fluid, images, wall samples)
+  std::vector<Real>& count_;   // scratch: neighbours within h (fluid and ghosts)
   // m_j grad W_ij of every neighbour pair, per block of the neighbour list (found once a step in
   // densityAndFactors, read by every iteration of both solves)
   std::vector<std::vector<Vec<D>>> pairGradient_;
