@@ -121,15 +121,7 @@ TYPED_TEST(DfsphTest, RestingColumnHoldsHydrostaticPressure) {
 
 TYPED_TEST(DfsphTest, OneAndTwoThreadsGiveBitwiseSameState) {
   constexpr int D = TestFixture::D;
-  auto run = [](int threads) {
-    setNumThreads(threads);
-    auto s = test::hydrostaticColumn<D>(0.1f, 0.1f, D == 2 ? 0.005f : 0.01f, dfsph());
-    for (auto& v : s->particles().velocity) v[0] = 0.3f;  // moving, so that every term works
-    for (int n = 0; n < 40; ++n) s->step();
-    setNumThreads(0);
-    return s->particles().position;
-  };
-  const auto a = run(1), b = run(2);
+  const auto a = test::movingColumnPositions<D>(1, 40, dfsph()), b = test::movingColumnPositions<D>(2, 40, dfsph());
   ASSERT_EQ(a.size(), b.size());
   EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])), 0);
 }
