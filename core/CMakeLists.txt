@@ -4,6 +4,7 @@ find_package(OpenMP)
 # sph::core: the physics (math, particles, kernels, neighbours, boundary, parameters, solvers).
 # Links glm and OpenMP only, never OpenGL or a JSON library: it links and builds alone.
 add_library(sph_core
+  src/boundary/boundary_particles.cpp
   src/boundary/domain.cpp
   src/geometry/placement.cpp
   src/geometry/polygon.cpp

@@ -232,15 +232,17 @@ void readSolver(Obj& root, Sections& sec, SceneDesc& s, Problems& p) {
   const SolverEntry* entry = findSolver(s.solver);
   for (const auto& e : solverRegistry())
     if (e.name != s.solver && root.has(e.name)) {
-      root.get(e.name);
-      p.add("/" + e.name, "parameters of solver \"" + e.name + "\", but /solver is \"" + s.solver + "\"");
+      // null (`--set wcsph=null` when switching a scene to another solver) counts as absent
+      if (!root.get(e.name)->is_null())
+        p.add("/" + e.name, "parameters of solver \"" + e.name + "\", but /solver is \"" + s.solver +
+                                "\" (remove the section, or --set " + e.name + "=null)");
     }
   if (!entry) return;
   auto params = entry->defaults();
   Obj own(p, root.get(entry->name), "/" + entry->name);
   JsonParamReader r(sec, &own, s.dimension);
   params->describe(r);
-  for (const auto& m : params->crossProblems()) {
+  for (const auto& m : params->crossProblems(s.common)) {
     const auto colon = m.find(": ");
     p.add("/" + entry->name + "/" + m.substr(0, colon), colon == std::string::npos ? m : m.substr(colon + 2));
   }

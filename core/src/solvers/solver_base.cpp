@@ -9,7 +9,8 @@ requires SupportedDim<D> SolverBase<D>::SolverBase(const SolverSetup<D>& setup)
     : common_(setup.common),
       wallParams_(setup.walls),
       walls_(makeWallModel<D>(setup.domain, setup.walls)),
-      gravity_(setup.common.template gravityVec<D>()) {}
+      gravity_(setup.common.template gravityVec<D>()),
+      spacing_(setup.particleSpacing > 0 ? setup.particleSpacing : setup.common.supportRadius / 2) {}
 
 template <int D>
 requires SupportedDim<D>

@@ -92,6 +92,17 @@ class CompactNeighborList {
     return {blocks_[b].data() + begin, blocks_[b].data() + end_[i]};
   }
 
+  /// Where particle i's neighbours lie: entries [begin, end) of block buffer `block`. A solver
+  /// that keeps data per pair (a kernel gradient reused by its iterations) stores it alongside,
+  /// in per-block arrays of blockSize(b) entries.
+  struct Range {
+    std::size_t block;
+    std::uint32_t begin, end;
+  };
+  Range rangeOf(std::size_t i) const { return {i / kBlock, (i % kBlock == 0) ? 0u : end_[i - 1], end_[i]}; }
+  std::size_t blockCount() const { return used_; }
+  std::size_t blockSize(std::size_t b) const { return sizes_[b]; }
+
   std::size_t totalNeighbors() const {
     std::size_t t = 0;
     for (std::size_t b = 0; b < used_; ++b) t += sizes_[b];

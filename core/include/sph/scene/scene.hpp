@@ -99,6 +99,7 @@ struct SceneDesc {
     SolverSetup<D> s;
     s.common = common;
     s.walls = walls;
+    s.particleSpacing = static_cast<Real>(particleSpacing);
     for (int k = 0; k < D; ++k) {
       const auto u = static_cast<std::size_t>(k);
       s.domain.min[k] = static_cast<Real>(domainMin[u]);

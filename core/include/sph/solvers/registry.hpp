@@ -22,12 +22,13 @@ class SolverParams {
   virtual ~SolverParams() = default;
   virtual std::unique_ptr<SolverParams> clone() const = 0;
   virtual void describe(ParamVisitor& v) = 0;
-  /// Rules between fields ("key: ..." each); the ranges are checked through describe().
-  virtual std::vector<std::string> crossProblems() const = 0;
+  /// Rules between fields ("key: ..." each), given the common parameters they may depend on;
+  /// the ranges are checked through describe().
+  virtual std::vector<std::string> crossProblems(const CommonParams& common) const = 0;
 };
 
 /// SolverParams holding a parameter struct P (with describe(ParamVisitor&) and, optionally,
-/// crossProblems()).
+/// crossProblems() or crossProblems(const CommonParams&)).
 template <class P>
 class SolverParamsOf final : public SolverParams {
  public:
@@ -35,8 +36,10 @@ class SolverParamsOf final : public SolverParams {
   explicit SolverParamsOf(const P& p) : value(p) {}
   std::unique_ptr<SolverParams> clone() const override { return std::make_unique<SolverParamsOf>(value); }
   void describe(ParamVisitor& v) override { value.describe(v); }
-  std::vector<std::string> crossProblems() const override {
-    if constexpr (requires(const P& p) { p.crossProblems(); })
+  std::vector<std::string> crossProblems(const CommonParams& common) const override {
+    if constexpr (requires(const P& p) { p.crossProblems(common); })
+      return value.crossProblems(common);
+    else if constexpr (requires(const P& p) { p.crossProblems(); })
       return value.crossProblems();
     else
       return {};

@@ -25,6 +25,7 @@ struct SolverSetup {
   CommonParams common = CommonParams::defaults(D);
   Domain<D> domain{};
   WallParams walls{};
+  Real particleSpacing = 0;  ///< m, the scene's lattice spacing (0: half the support radius)
 };
 
 template <int D>
@@ -53,6 +54,8 @@ class SolverBase : public Solver<D> {
   KernelType kernelType() const { return common_.kernel; }
   /// gravity as a vector of this dimension, m/s^2
   const Vec<D>& gravity() const { return gravity_; }
+  /// m, the scene's particle spacing
+  Real particleSpacing() const { return spacing_; }
 
   // Stages every solver shares. Public so tests and tools can run them one at a time.
   /// a_i = g
@@ -100,6 +103,7 @@ class SolverBase : public Solver<D> {
   WallParams wallParams_;
   WallModel<D> walls_;
   Vec<D> gravity_{0};
+  Real spacing_ = 0;
   ParticleSet<D> particles_;
   UniformGrid<D> grid_;
   CompactNeighborList<D> neighbors_;
