@@ -18,6 +18,7 @@ add_library(sph_core
   src/solvers/registry.cpp
   src/solvers/solver.cpp
   src/solvers/solver_base.cpp
+  src/solvers/pbf/pbf_solver.cpp
   src/solvers/wcsph/wcsph_solver.cpp
 )
 add_library(sph::core ALIAS sph_core)

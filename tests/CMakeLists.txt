@@ -24,6 +24,7 @@ sph_add_gtest(unit_tests unit
   unit/mesh_solid_test.cpp
   unit/test_meshes.cpp
   solvers/wcsph/wcsph_params_test.cpp
+  solvers/pbf/pbf_params_test.cpp
 )
 target_link_libraries(unit_tests PRIVATE sph::io sph::geometry)
 target_compile_definitions(unit_tests PRIVATE SPH_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"
@@ -32,10 +33,12 @@ sph_add_gtest(physics_tests physics
   solvers/wcsph/density_test.cpp
   solvers/wcsph/motion_test.cpp
   solvers/wcsph/shifting_test.cpp
+  solvers/pbf/pbf_test.cpp
   physics/hydrostatic_test.cpp
   physics/dam_break_test.cpp
 )
 target_link_libraries(physics_tests PRIVATE sph::io)
+target_compile_definitions(physics_tests PRIVATE SPH_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 
 # The layout of every C++ file is .clang-format's (clang-format --dry-run --Werror).
 add_test(NAME format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "sph/solvers/pbf/pbf_solver.hpp"
 #include "sph/solvers/wcsph/wcsph_solver.hpp"
 
 namespace sph {
@@ -13,6 +14,7 @@ std::vector<SolverEntry>& table() {
   static std::vector<SolverEntry> t = {
       makeSolverEntry<WcsphSolver, WcsphParams>("wcsph",
                                                 "weakly compressible SPH (Monaghan 1994; Becker & Teschner 2007)"),
+      makeSolverEntry<PbfSolver, PbfParams>("pbf", "position-based fluids (Macklin & Mueller 2013)"),
   };
   static const bool marked = [] {
     for (auto& e : t) e.builtIn = true;
