@@ -48,6 +48,25 @@ TEST(MartinMoyce, SurgeFrontFollowsTheExperimentAfterTheGateRelease) {
   EXPECT_LT(r.metric("front_shift_T"), 0.35);
 }
 
+// The same experiment with the PBF solver (tests/solvers/pbf; README, "Position-based fluids"),
+// a/dx = 20 to T = 7.2, against the bounds the WCSPH runs above meet. Measured (this branch,
+// pbf): height RMS 0.010, max 0.023; front after the gate correction RMS 2.3 %, max 5.1 %;
+// against MPS max 3.8 %; best-fitting delay 0.18 (a/dx = 40: 0.015, 0.030, 3.4 %, 6.2 %, 2.8 %,
+// 0.225).
+TEST(MartinMoyce, PbfFollowsTheExperimentWithinTheWcsphBounds) {
+  Options o;
+  o.overrides = {"solver=pbf", "wcsph=null"};
+  const RunResult r = runMartinMoyce(o, 20, 7.2);
+  record(r);
+  EXPECT_LT(r.metric("height_rms_dev"), 0.02);
+  EXPECT_LT(r.metric("height_max_dev"), 0.04);
+  EXPECT_LT(r.metric("front_gate_rms_rel"), 5.0);
+  EXPECT_LT(r.metric("front_gate_max_rel"), 10.0);
+  EXPECT_LT(r.metric("front_mps_max_rel"), 5.0);
+  EXPECT_GT(r.metric("front_shift_T"), 0.1);
+  EXPECT_LT(r.metric("front_shift_T"), 0.35);
+}
+
 // Hydrostatic tank, started at hydrostatic pressure, after 3 s. The square lattice the tank
 // starts on is not stable: at t ~ 0.3 s the particles rearrange (kinetic energy jumps from 1e-9
 // to 2e-4 M g H, then decays), and with density summation the pressure keeps a static noise of

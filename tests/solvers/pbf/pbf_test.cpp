@@ -152,7 +152,7 @@ TEST(PbfDamBreak2D, SurgeCrossesTheTankAsInMartinAndMoyce) {
 }
 
 // Macklin & Mueller's fixed count of four iterations per step (min = max = 4): in a small 3D dam
-// break (the dam_break_3d scene at 1 cm, 2,000 particles) the mean compression of every step,
+// break (the dam_break_3d scene at 1 cm, 4,000 particles) the mean compression of every step,
 // collapse and impact on the far wall included, stays below 1 %.
 TEST(PbfDamBreak3D, FourIterationsKeepTheMeanCompressionBelowOnePercent) {
   std::ifstream in(std::string(SPH_SCENES_DIR) + "/dam_break_3d.json");
