@@ -163,6 +163,8 @@ def test_broken_scenes(tmp):
     check(rc == 2 and "/wcsph/stifness: unknown key" in err, f"--set unknown key: {rc} {err}")
     rc, _, err = sphkit("run", "--set", "fluids.0.spacing=-0.01")
     check(rc == 2 and "/fluids/0/spacing: must be > 0, got -0.01" in err, f"--set bad value: {rc} {err}")
+    rc, _, err = sphkit("run", SCENES / "dam_break_2d.json", "--set", "solver=pbf", "--set", "pbf.max_iterations=0")
+    check(rc == 2 and "/pbf/max_iterations: must be >= 1, got 0" in err, f"--set bad pbf value: {rc} {err}")
     # an unreadable checkpoint is bad input too
     (tmp / "garbage.sphc").write_bytes(b"not a checkpoint at all")
     rc, _, err = sphkit("run", "--resume", tmp / "garbage.sphc", "--format", "none")
@@ -186,6 +188,11 @@ def test_every_scene_runs(tmp):
         check(s["steps"] == 3 and s["particles"] > 0 and s["sim_time"] > 0, f"{p.name}: {s}")
         check(s["output_dir"] is None, f"{p.name}: --format none writes nothing: {s}")
     check(not (tmp / "out").exists(), "--format none created no folder")
+    # any scene runs with another solver from the command line (README, "Position-based fluids")
+    out, _ = run_ok("run", SCENES / "dam_break_2d.json", "--set", "solver=pbf", "--set", "wcsph=null", "--max-steps", 3,
+                    "--format", "none", "--json", "--quiet", cwd=tmp)
+    s = json.loads(out)
+    check(s["solver"] == "pbf" and s["steps"] == 3 and "mean_iterations" in s["solver_diagnostics"], f"pbf: {s}")
 
 
 def test_round_trip(tmp):
