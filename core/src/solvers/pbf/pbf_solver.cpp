@@ -375,7 +375,8 @@ void PbfSolver<D>::viscosityPass(const K& Wk, const W& walls, Real dt) {
     forEachFluidNeighbor(walls, i, [&](std::size_t j, const Vec<D>& r, Real d) {
       const Vec<D> vj = P.velocity[j];
       const Real rhoj = P.density[j];
-      // XSPH (Monaghan 1989, eq. 2.6): v_i += c sum_j m_j / rho_ij (v_j - v_i) W_ij
+      // XSPH (Monaghan 1989; Macklin & Mueller 2013, eq. 17): v_i += c sum_j m_j / rho_ij (v_j - v_i) W_ij,
+      // rho_ij the mean density of the pair
       smooth += (Real(2) * P.mass[j] / (rhoi + rhoj) * Wk.value(d)) * (vj - vi);
       if (viscous && d > 0) {
         const Real dW = Wk.derivative(d);
