@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "sph/solvers/dfsph/dfsph_solver.hpp"
+#include "sph/solvers/pbf/pbf_solver.hpp"
 #include "sph/solvers/wcsph/wcsph_solver.hpp"
 
 namespace sph {
@@ -15,6 +16,7 @@ std::vector<SolverEntry>& table() {
       makeSolverEntry<WcsphSolver, WcsphParams>("wcsph",
                                                 "weakly compressible SPH (Monaghan 1994; Becker & Teschner 2007)"),
       makeSolverEntry<DfsphSolver, DfsphParams>("dfsph", "divergence-free SPH (Bender & Koschier 2015, 2017)"),
+      makeSolverEntry<PbfSolver, PbfParams>("pbf", "position-based fluids (Macklin & Mueller 2013)"),
   };
   static const bool marked = [] {
     for (auto& e : t) e.builtIn = true;
