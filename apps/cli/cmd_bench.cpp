@@ -30,6 +30,8 @@ struct BenchOptions {
   bool json = false;
   int subdivision = 0;  // 0: the solver's default
   bool separateForces = false;
+  std::string solver = "wcsph";
+  double simTime = 0;  // > 0: run to this simulated time instead of a number of steps
 };
 
 // Peak resident memory of this process (VmHWM), bytes; 0 if unknown.
@@ -60,6 +62,13 @@ nlohmann::ordered_json benchOne(int dim, std::size_t requested, int steps, int w
   std::vector<std::string> overrides;
   if (o.subdivision > 0) overrides.push_back("numerics.grid_subdivision=" + std::to_string(o.subdivision));
   if (o.separateForces) overrides.push_back("wcsph.fuse_force_stages=false");
+  if (o.solver != "wcsph") {
+    // the bench scene is written for WCSPH (a fixed step, a wcsph section): another solver takes
+    // its own adaptive step
+    overrides.push_back("solver=\"" + o.solver + "\"");
+    overrides.push_back("wcsph=null");
+    overrides.push_back("time.fixed_dt=0");
+  }
   const sph::SceneDesc scene =
       sph::parseScene(sph::benchDamBreakSceneJson(dim, requested), "sphkit bench scene", overrides);
   sph::AnySimulation sim = sph::makeSimulation(scene);
@@ -74,7 +83,12 @@ nlohmann::ordered_json benchOne(int dim, std::size_t requested, int steps, int w
     neighbours = solver.meanNeighbors() + 1;
     solver.resetTimings();
     const auto t0 = std::chrono::steady_clock::now();
-    for (int k = 0; k < steps; ++k) run.step();
+    if (o.simTime > 0) {
+      steps = 0;
+      for (const double end = run.time() + o.simTime; run.time() < end; ++steps) run.step();
+    } else {
+      for (int k = 0; k < steps; ++k) run.step();
+    }
     wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     stages = solver.timings().entries();
   });
@@ -88,6 +102,19 @@ nlohmann::ordered_json benchOne(int dim, std::size_t requested, int steps, int w
   r["ms_per_step"] = 1e3 * wall / steps;
   r["particle_steps_per_s"] = static_cast<double>(n) * steps / wall;
   r["threads"] = sph::numThreads();
+  if (o.simTime > 0) {
+    r["sim_time_s"] = o.simTime;
+    r["wall_time_s"] = wall;
+  }
+  // the density-error figures of the run (warm-up included) and the solver's own (iterations)
+  r["mean_density_error_pct"] = 100 * sim->counters().maxMeanCompression;
+  r["p99_density_error_pct"] = 100 * sim->counters().maxP99Compression;
+  r["max_density_error_pct"] = 100 * sim->counters().maxCompression;
+  nlohmann::ordered_json diag = nlohmann::ordered_json::object();
+  sph::withDimension(*sim, [&](auto& run) {
+    for (const auto& d : run.solver().diagnostics()) diag[d.key] = d.value;
+  });
+  r["solver_diagnostics"] = diag;
   for (const auto& p : sim->params()) {
     if (p.info.key == "grid_subdivision") r["grid_subdivision"] = static_cast<int>(p.number());
     if (p.info.key == "fuse_force_stages") r["fused_forces"] = p.number() != 0;
@@ -110,7 +137,13 @@ int bench(const BenchOptions& o) {
   for (int d : dims) {
     for (std::size_t n : sizes) {
       if (!o.json) std::fprintf(stderr, "sphkit bench: %dD, ~%zu particles ...\n", d, n);
-      nlohmann::ordered_json r = benchOne(d, n, o.steps, o.warmup, o);
+      nlohmann::ordered_json r;
+      try {
+        r = benchOne(d, n, o.steps, o.warmup, o);
+      } catch (const sph::SceneError& e) {
+        error(e.what());  // an unknown --solver, a value the solver rejects
+        return kBadInput;
+      }
       if (!o.json) {
         std::printf(
             "%dD  particles %9zu  neighbours %5.1f  %9.3f ms/step  %10.4g particle-steps/s  %4.0f B/particle  threads "
@@ -121,6 +154,16 @@ int bench(const BenchOptions& o) {
         std::printf("    stages (ms/step):");
         for (auto it = r["stage_ms_per_step"].begin(); it != r["stage_ms_per_step"].end(); ++it)
           std::printf(" %s %.3f", it.key().c_str(), it.value().get<double>());
+        std::printf("\n");
+        if (o.simTime > 0)
+          std::printf(
+              "    %s: %.3g s simulated in %.2f s wall, %d steps, density error mean %.3f %% p99 %.2f %% max %.1f %%\n",
+              r["solver"].get<std::string>().c_str(), o.simTime, r["wall_time_s"].get<double>(), r["steps"].get<int>(),
+              r["mean_density_error_pct"].get<double>(), r["p99_density_error_pct"].get<double>(),
+              r["max_density_error_pct"].get<double>());
+        std::printf("    solver:");
+        for (auto it = r["solver_diagnostics"].begin(); it != r["solver_diagnostics"].end(); ++it)
+          std::printf(" %s %.4g", it.key().c_str(), it.value().get<double>());
         std::printf("\n");
         std::fflush(stdout);
       }
@@ -150,6 +193,10 @@ Command addBenchCommand(CLI::App& app) {
   sub->add_option("--grid-subdivision", o->subdivision, "Grid cells per support radius (1: the seed's cells of size h)")
       ->check(CLI::Range(1, 4));
   sub->add_flag("--separate-forces", o->separateForces, "Run viscosity and pressure as two passes (not fused)");
+  sub->add_option("--solver", o->solver,
+                  "Solver to time (a registered one: wcsph, dfsph, pbf; others at their adaptive step)");
+  sub->add_option("--sim-time", o->simTime, "Run each size for this simulated time (s) instead of a number of steps")
+      ->check(CLI::PositiveNumber);
   return {sub, [o] { return bench(*o); }};
 }
 

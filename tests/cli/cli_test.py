@@ -128,6 +128,16 @@ def test_version_help_usage(tmp):
     check(c0 > 0 and 0 < dt <= 0.0028575 / c0 * 1.001, f"info c0 {c0}, dt {dt}")
     mass = float(re.search(r"particle mass ([0-9.e+-]+) kg", out).group(1))
     check(abs(mass / (1000 * 0.00142875 ** 2) - 1) < 0.05, f"particle mass {mass} ~ rho0 dx^2")
+    # bench with another solver, for a simulated time: its steps, wall time and iteration counts
+    import json
+    out, _ = run_ok("bench", "--dim", 2, "--particles", 1000, "--solver", "dfsph", "--sim-time", 0.02, "--threads", 1,
+                    "--json")
+    r = json.loads(out)[0]
+    check(r["solver"] == "dfsph" and r["steps"] > 0 and r["sim_time_s"] == 0.02 and r["wall_time_s"] > 0
+          and r["solver_diagnostics"]["mean_density_iterations"] >= 1, f"bench --solver dfsph: {r}")
+    rc, out, err = sphkit("bench", "--dim", 2, "--particles", 1000, "--solver", "nope", "--steps", 1)
+    check(rc == 2 and '"wcsph"' in err and '"dfsph"' in err and '"pbf"' in err and "nope" in err,
+          f"bench --solver nope should exit 2 naming the solvers, got {rc}: {err}")
     for args, what in [(["frobnicate"], ""), (["run", "--threads", "0"], "threads"), (["run", "--bogus"], "bogus"),
                        (["run", "--end-time", "abc"], "end-time"), ([], "")]:
         rc, out, err = sphkit(*args)
