@@ -16,6 +16,7 @@ option(SPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer"
 option(SPH_USE_DOUBLE "Store particle data in double instead of float" OFF)
 option(SPH_NATIVE "Optimise for the building machine (-march=native)" OFF)
 option(SPH_BUILD_APPS "Build the sphkit command and the validation cases (off: the libraries only, as for pip)" ON)
+option(SPH_MPI "Domain decomposition over MPI with Trilinos Zoltan: mpirun -n N sphkit run (docs/mpi.md)" OFF)
 option(SPH_BUILD_PYTHON "Build the Python module sphkit (nanobind; skipped when nanobind or the Python headers are missing)" ON)
 
 add_library(sph_warnings INTERFACE)

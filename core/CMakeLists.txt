@@ -114,3 +114,25 @@ endif()
 add_library(sph::geometry ALIAS sph_geometry)
 target_link_libraries(sph_geometry PUBLIC sph::core PRIVATE sph_warnings)
 set_target_properties(sph_geometry PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# sph::mpi: the domain decomposition over MPI with Zoltan (include/sph/mpi, docs/mpi.md), only
+# with SPH_MPI=ON. sph::core itself never includes MPI: solvers see the Decomposition interface.
+# Debian: libopenmpi-dev openmpi-bin libtrilinos-zoltan-dev libptscotch-dev (Zoltan's CMake
+# config names Scotch's libraries by path; scripts/install-deps.sh installs them with SPH_MPI=1).
+if(SPH_MPI)
+  enable_language(C)  # FindMPI's C component
+  set(MPI_CXX_SKIP_MPICXX ON)  # the C API only, not OpenMPI's deprecated C++ bindings
+  find_package(MPI REQUIRED COMPONENTS C CXX)
+  find_package(Zoltan CONFIG)
+  if(NOT Zoltan_FOUND)
+    message(FATAL_ERROR "SPH_MPI=ON needs Zoltan (Debian: libtrilinos-zoltan-dev libptscotch-dev; "
+                        "SPH_MPI=1 scripts/install-deps.sh installs them)")
+  endif()
+  add_library(sph_mpi STATIC src/mpi/zoltan_decomposition.cpp)
+  add_library(sph::mpi ALIAS sph_mpi)
+  target_include_directories(sph_mpi SYSTEM PUBLIC ${Zoltan_INCLUDE_DIRS})
+  target_link_libraries(sph_mpi PUBLIC sph::core MPI::MPI_C ${Zoltan_LIBRARIES} PRIVATE sph_warnings)
+  # the C API only: without these mpi.h pulls in the C++ bindings, which libmpi does not carry
+  target_compile_definitions(sph_mpi PUBLIC SPH_HAVE_MPI OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+  message(STATUS "sphkit: MPI build (MPI ${MPI_C_VERSION}, Zoltan from ${Zoltan_DIR})")
+endif()

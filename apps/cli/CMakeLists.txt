@@ -10,6 +10,11 @@ add_executable(sphkit
 find_package(nlohmann_json REQUIRED)
 target_link_libraries(sphkit PRIVATE sph::io sph::validation CLI11::CLI11 nlohmann_json::nlohmann_json sph_warnings)
 target_compile_definitions(sphkit PRIVATE SPH_VERSION="${PROJECT_VERSION}" SPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(SPH_MPI)
+  # `mpirun -n N sphkit run SCENE` (docs/mpi.md)
+  target_sources(sphkit PRIVATE mpi_run.cpp)
+  target_link_libraries(sphkit PRIVATE sph::mpi)
+endif()
 
 # `sphkit view` and `sphkit render` when the viewer is built. apps/viewer is configured after
 # this folder, so the check runs at the end of the top-level configure.

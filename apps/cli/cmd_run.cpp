@@ -17,6 +17,9 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#ifdef SPH_HAVE_MPI
+#include "mpi_run.hpp"
+#endif
 #include "scene_input.hpp"
 #include "sph/io/atomic_file.hpp"
 #include "sph/io/checkpoint.hpp"
@@ -153,8 +156,9 @@ class Progress {
 /// progress, Ctrl-C.
 class CliObserver final : public sph::RunObserver {
  public:
-  CliObserver(sph::SimulationBase& sim, const fs::path& outDir, Progress& bar, double start)
+  CliObserver(sph::SimulationBase& sim, const fs::path& outDir, Progress& bar, double start, const void* dist)
       : sim_(sim),
+        dist_(dist),
         outDir_(outDir),
         bar_(bar),
         writer_(outDir, sim.scene().formats, sim.scene().name, sim.scene().fps),
@@ -162,6 +166,15 @@ class CliObserver final : public sph::RunObserver {
         steps0_(sim.stepCount()) {}
   void frame(std::uint64_t index) override {
     if (!writer_.enabled()) return;
+#ifdef SPH_HAVE_MPI
+    if (dist_) {
+      // every rank's particles, gathered on rank 0, which writes them
+      const sph::FrameData f = static_cast<const mpi::Distributed*>(dist_)->frame();
+      if (mpi::rank() == 0) writer_.write(index, f);
+      ++frames_;
+      return;
+    }
+#endif
     sph::withDimension(
         sim_, [&](auto& s) { writer_.write(index, sph::frameOf(s.particles(), s.time(), sim_.scene().outputFields)); });
     ++frames_;
@@ -175,15 +188,25 @@ class CliObserver final : public sph::RunObserver {
     particleSteps_ += static_cast<double>(sim_.particleCount());
     bar_.update(sim_.time(), sim_.stepCount() - steps0_, sim_.particleCount(), elapsed());
   }
-  bool stopRequested() override { return gInterrupted; }
-  std::uint64_t frames() const { return frames_; }
-  double particleSteps() const { return particleSteps_; }
+  bool stopRequested() override {
+#ifdef SPH_HAVE_MPI
+    if (dist_) return mpi::Distributed::any(gInterrupted);  // every rank stops after the same step
+#endif
+    return gInterrupted;
+  }
+  std::uint64_t frames() const {
+    return frames_;
+  }
+  double particleSteps() const {
+    return particleSteps_;
+  }
   double elapsed() const {
     return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count() - start_;
   }
 
  private:
   sph::SimulationBase& sim_;
+  const void* dist_;  // the mpi::Distributed of an MPI run, else nullptr
   fs::path outDir_;
   Progress& bar_;
   sph::FrameWriter writer_;
@@ -198,7 +221,7 @@ double nowSeconds() {
 }
 
 int runLoop(sph::SimulationBase& sim, const RunOptions& o, const std::string& sceneArg, const fs::path& outDir,
-            bool outputNeeded) {
+            bool outputNeeded, const void* dist) {
   const auto& scene = sim.scene();
   const double end = sim.endTime();
   if (!o.quiet) {
@@ -211,7 +234,7 @@ int runLoop(sph::SimulationBase& sim, const RunOptions& o, const std::string& sc
   const double t0 = sim.time();
   const std::uint64_t steps0 = sim.stepCount();
   Progress bar(o.quiet, t0, end);
-  CliObserver obs(sim, outDir, bar, start);
+  CliObserver obs(sim, outDir, bar, start, dist);
   gInterrupted = false;
   auto previous = std::signal(SIGINT, onSigint);
   struct Restore {
@@ -229,6 +252,12 @@ int runLoop(sph::SimulationBase& sim, const RunOptions& o, const std::string& sc
     if (obs.frames())
       error("the " + std::to_string(obs.frames()) + " frames written so far in " + outDir.string() + " are intact");
     return kDiverged;
+  }
+  if (status == sph::RunStatus::Stopped && dist) {
+    bar.done();
+    error("interrupted at t = " + num(sim.time()) + " s, step " + std::to_string(sim.stepCount()) +
+          " (no checkpoint: not supported with MPI yet)");
+    return kInterrupted;
   }
   if (status == sph::RunStatus::Stopped) {
     bar.done();
@@ -255,6 +284,12 @@ int runLoop(sph::SimulationBase& sim, const RunOptions& o, const std::string& sc
   stats.frames = obs.frames();
   if (outputNeeded) stats.outputDir = outDir.string();
   if (o.json) {
+#ifdef SPH_HAVE_MPI
+    auto j = nlohmann::json::parse(sph::summaryJson(sim, stats));
+    j["ranks"] = mpi::size();
+    std::cout << j.dump() << "\n";
+    return kOk;
+#endif
     std::cout << sph::summaryJson(sim, stats) << "\n";
     return kOk;
   }
@@ -278,6 +313,9 @@ int runLoop(sph::SimulationBase& sim, const RunOptions& o, const std::string& sc
     std::printf("%-21s %.6g %s\n", label.c_str(), x.value, x.unit.c_str());
   }
   std::printf("threads               %d\n", sph::numThreads());
+#ifdef SPH_HAVE_MPI
+  std::printf("ranks                 %d (MPI, Zoltan RCB)\n", mpi::size());
+#endif
   if (outputNeeded) {
     std::string fm;
     for (const auto& f : scene.formats) fm += (fm.empty() ? "" : ",") + f;
@@ -318,6 +356,19 @@ int runScene(const RunOptions& o) {
     error(e.what());
     return kBadInput;
   }
+#ifdef SPH_HAVE_MPI
+  // the MPI build always runs decomposed (also on one rank: the same canonical sums, docs/mpi.md)
+  if (auto problems = mpi::problems(*sim, o.checkpointEvery > 0, !o.resume.empty()); !problems.empty()) {
+    std::string msg = scene->name + ": cannot run over MPI:";
+    for (const auto& p : problems) msg += "\n  " + p;
+    error(msg);
+    return kBadInput;
+  }
+  mpi::Distributed dist(*sim);
+  const void* distributed = &dist;
+#else
+  const void* distributed = nullptr;
+#endif
   if (!o.resume.empty()) {
     try {
       sph::readCheckpoint(o.resume, *sim);
@@ -332,11 +383,23 @@ int runScene(const RunOptions& o) {
                                                          : fs::path("out") / scene->name;
   const bool outputNeeded = !scene->formats.empty() || o.checkpointEvery > 0 || !scene->probes.empty();
   if (outputNeeded) {
-    if (int rc = prepareFolder(outDir, scene->name, o.force, isDefault, !o.resume.empty())) return rc;
-    nlohmann::json marker = {{"scene", scene->name}, {"sphkit", SPH_VERSION}, {"scene_file", o.scene}};
-    sph::writeFileAtomic(outDir / kMarker, marker.dump(2) + "\n");
+    int rc = kOk;
+#ifdef SPH_HAVE_MPI
+    // rank 0 alone prepares the folder and writes the files; every rank follows its verdict
+    if (mpi::rank() == 0) rc = prepareFolder(outDir, scene->name, o.force, isDefault, !o.resume.empty());
+    rc = mpi::Distributed::fromRoot(rc);
+    if (rc) return rc;
+    if (mpi::rank() == 0) {
+#else
+    rc = prepareFolder(outDir, scene->name, o.force, isDefault, !o.resume.empty());
+    if (rc) return rc;
+    {
+#endif
+      nlohmann::json marker = {{"scene", scene->name}, {"sphkit", SPH_VERSION}, {"scene_file", o.scene}};
+      sph::writeFileAtomic(outDir / kMarker, marker.dump(2) + "\n");
+    }
   }
-  return runLoop(*sim, o, o.scene, outDir, outputNeeded);
+  return runLoop(*sim, o, o.scene, outDir, outputNeeded, distributed);
 }
 
 }  // namespace

@@ -3,6 +3,9 @@
 #include <iostream>
 
 #include "commands.hpp"
+#ifdef SPH_HAVE_MPI
+#include "mpi_run.hpp"
+#endif
 
 namespace sphkit {
 void error(const std::string& msg) {
@@ -11,6 +14,9 @@ void error(const std::string& msg) {
 }  // namespace sphkit
 
 int main(int argc, char** argv) {
+#ifdef SPH_HAVE_MPI
+  sphkit::mpi::start(argc, argv);  // docs/mpi.md: ranks > 0 are silent
+#endif
   CLI::App app{
       "sphkit: 2D and 3D SPH fluid simulation (weakly compressible SPH).\n"
       "Run `sphkit <command> --help` for the options of a command."};
@@ -45,6 +51,10 @@ int main(int argc, char** argv) {
     try {
       return c.run();
     } catch (const std::exception& e) {
+#ifdef SPH_HAVE_MPI
+      // the other ranks may wait in a collective call: stop them all
+      if (sphkit::mpi::size() > 1) sphkit::mpi::abort(std::string("error: ") + e.what(), sphkit::kError);
+#endif
       sphkit::error(std::string("error: ") + e.what());
       return sphkit::kError;
     }

@@ -109,6 +109,21 @@ void UniformGrid<D>::build(std::span<const Vec<D>> positions, Real h, int subdiv
 
 template <int D>
 requires SupportedDim<D>
+void UniformGrid<D>::build(std::span<const Vec<D>> positions, Real h, int subdivision,
+                           std::span<const std::uint64_t> order) {
+  if (order.size() != positions.size())
+    throw std::invalid_argument("UniformGrid::build: one order key per particle needed");
+  build(positions, h, subdivision);
+  const std::size_t cells = cellCount();
+  parallelFor(cells, [&](std::size_t c) {
+    auto* first = entries_.data() + cellStart_[c];
+    auto* last = entries_.data() + cellStart_[c + 1];
+    if (last - first > 1) std::sort(first, last, [&](std::uint32_t a, std::uint32_t b) { return order[a] < order[b]; });
+  });
+}
+
+template <int D>
+requires SupportedDim<D>
 void UniformGrid<D>::markReordered() {
   const std::size_t cells = cellCount();
   parallelFor(cells, [&](std::size_t c) {

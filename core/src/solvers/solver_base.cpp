@@ -35,7 +35,30 @@ void SolverBase<D>::resetAcceleration() {
 
 template <int D>
 requires SupportedDim<D>
+void SolverBase<D>::setDecomposition(Decomposition<D>* d) {
+  if (d) {
+    const std::string why = this->decompositionProblem();
+    if (!why.empty()) throw std::invalid_argument(why + " cannot run decomposed (docs/mpi.md)");
+    d->attach(particles_);
+  }
+  decomposition_ = d;
+  owned_ = particles_.size();
+  ghosts_ = false;
+}
+
+template <int D>
+requires SupportedDim<D>
 void SolverBase<D>::gridSearch() {
+  if (decomposition_) {
+    // Owned particles first, then the ghosts; within a cell by id (the canonical order), so the
+    // sums do not depend on the ranks or the storage order. No reordering: the ghosts must stay
+    // behind the owned particles.
+    owned_ = decomposition_->exchange(particles_, common_.supportRadius);
+    ghosts_ = true;
+    grid_.build(particles_.position, common_.supportRadius, common_.gridSubdivision, particles_.id);
+    neighbors_.build(grid_, particles_.position, owned_);
+    return;
+  }
   grid_.build(particles_.position, common_.supportRadius, common_.gridSubdivision);
   if (common_.reorderInterval > 0 && steps_ % static_cast<std::uint64_t>(common_.reorderInterval) == 0) {
     // Sort the particles by cell so that neighbours sit close in memory.
@@ -50,7 +73,7 @@ requires SupportedDim<D>
 void SolverBase<D>::checkBoundary() {
   auto& P = particles_;
   withWalls<D>(walls_, [&](const auto& w) {
-    parallelFor(P.size(), [&](std::size_t i) { w.enforce(P.position[i], P.velocity[i]); });
+    parallelFor(ownedCount(), [&](std::size_t i) { w.enforce(P.position[i], P.velocity[i]); });
   });
 }
 
@@ -59,9 +82,22 @@ requires SupportedDim<D>
 void SolverBase<D>::checkFinite(const char* stage, const char* field, const std::vector<Real>* s,
                                 const std::vector<Vec<D>>* v) const {
   if (!common_.checkFinite) return;
-  const std::size_t n = particles_.size();
+  const std::size_t n = ownedCount();
   const std::size_t bad =
       parallelFindFirst(n, [&](std::size_t i) { return s ? !std::isfinite((*s)[i]) : !isFinite<D>((*v)[i]); });
+  if (decomposition_) {
+    // every rank stops, naming the same particle: the smallest id of the culprits of all ranks
+    // (its index is the one on its rank)
+    std::uint64_t id = UINT64_MAX;
+    for (std::size_t i = bad; i < n; ++i)
+      if (s ? !std::isfinite((*s)[i]) : !isFinite<D>((*v)[i])) id = std::min<std::uint64_t>(id, particles_.id[i]);
+    const std::uint64_t first = decomposition_->minAll(id);
+    if (first != UINT64_MAX) {
+      const std::size_t at = first == id ? particles_.indexOf(first) : 0;
+      throw DivergenceError(stage, field, at, first, time_, steps_);
+    }
+    return;
+  }
   if (bad < n) throw DivergenceError(stage, field, bad, particles_.id[bad], time_, steps_);
 }
 
@@ -104,7 +140,7 @@ template <int D>
 requires SupportedDim<D> Real SolverBase<D>::maxSpeed()
 const {
   const auto& v = particles_.velocity;
-  return std::sqrt(parallelMax<Real>(v.size(), 0, [&](std::size_t i) { return lengthSquared<D>(v[i]); }));
+  return std::sqrt(maxOverParticles([&](std::size_t i) { return lengthSquared<D>(v[i]); }));
 }
 
 template class SolverBase<2>;

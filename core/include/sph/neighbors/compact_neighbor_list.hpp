@@ -25,9 +25,11 @@ class CompactNeighborList {
  public:
   static constexpr std::size_t kBlock = 2048;
 
-  /// Lists, for every particle i, the j != i with |x_i - x_j| < h (h = the grid's cell size).
-  void build(const UniformGrid<D>& grid, std::span<const Vec<D>> x) {
-    const std::size_t n = x.size();
+  /// Lists, for every particle i, the j != i with |x_i - x_j| < h (h = the grid's cell size);
+  /// with `count`, only for the first `count` particles (the owned ones of a decomposed run: the
+  /// ghosts after them are neighbours, but need no list of their own).
+  void build(const UniformGrid<D>& grid, std::span<const Vec<D>> x, std::size_t count = SIZE_MAX) {
+    const std::size_t n = std::min(count, x.size());
     const std::size_t blocks = (n + kBlock - 1) / kBlock;
     if (blocks_.size() < blocks) blocks_.resize(blocks);
     sizes_.resize(blocks);

@@ -32,6 +32,10 @@ class UniformGrid {
   /// seed's grid is subdivision 1 (cells of size h); 2 halves the cells, so a query visits 5^D
   /// cells of (h/2)^D instead of 3^D of h^D: fewer candidates for the same neighbours.
   void build(std::span<const Vec<D>> positions, Real h, int subdivision = 1);
+  /// Same, but within each cell the particles are listed by increasing `order` (their ids)
+  /// instead of by index: the canonical order of a decomposed run (docs/mpi.md), in which every
+  /// neighbour sum is the same whichever rank and storage order the particles have.
+  void build(std::span<const Vec<D>> positions, Real h, int subdivision, std::span<const std::uint64_t> order);
 
   /// The search radius h.
   Real cellSize() const { return h_; }

@@ -188,7 +188,8 @@ class Simulation final : public SimulationBase {
 
   double time() const override { return solver_->time(); }
   std::uint64_t stepCount() const override { return solver_->stepCount(); }
-  std::size_t particleCount() const override { return solver_->particles().size(); }
+  /// Over all ranks when the solver runs decomposed (docs/mpi.md).
+  std::size_t particleCount() const override { return solver_->globalParticleCount(); }
   StepInfo step(double dtCap = std::numeric_limits<double>::infinity()) override;
   std::vector<FieldView> fields() override;
   std::vector<ParamRef> params() override;

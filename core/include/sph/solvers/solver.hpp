@@ -15,6 +15,7 @@
 #include "sph/params/param.hpp"
 #include "sph/particles/particle_set.hpp"
 #include "sph/solvers/common_params.hpp"
+#include "sph/solvers/decomposition.hpp"
 
 namespace sph {
 
@@ -163,6 +164,19 @@ class Solver {
   /// Mean number of neighbours per particle in the last neighbour search (the particle itself
   /// not counted).
   virtual double meanNeighbors() const = 0;
+
+  // --- domain decomposition (docs/mpi.md) ---
+  /// Runs the following steps on this rank's share of the particles, with ghosts and reductions
+  /// through `d` (which must outlive the solver's steps); nullptr detaches. Throws
+  /// std::invalid_argument when the solver or its configuration does not support it.
+  virtual void setDecomposition(Decomposition<D>* d) {
+    if (d) throw std::invalid_argument("the " + std::string(name()) + " solver cannot run decomposed");
+  }
+  /// What keeps this solver's configuration from running decomposed ("" : nothing); solvers
+  /// that support it override this (the default: not supported).
+  virtual std::string decompositionProblem() const { return "the " + std::string(name()) + " solver"; }
+  /// Particles on all ranks (particles().size() without a decomposition).
+  virtual std::size_t globalParticleCount() const { return particles().size(); }
 
   // --- parameters ---
   /// Visits the solver's parameters, common then its own (sections as in the scene). Values

@@ -44,6 +44,16 @@ class SolverBase : public Solver<D> {
   void resetTimings() override { timer_.reset(); }
   double meanNeighbors() const override;
   void normalizeLatticeMass(Real spacing, std::size_t first = 0) override;
+  /// Checks supportsDecomposition(), then attaches (the decomposition's attach() keeps one
+  /// copy of every particle).
+  void setDecomposition(Decomposition<D>* d) override;
+  std::size_t globalParticleCount() const override {
+    return decomposition_ ? decomposition_->globalCount() : particles_.size();
+  }
+  /// The particles this rank computes, the first ones of the set: all of them without a
+  /// decomposition; within a decomposed step the owned ones (the ghosts follow).
+  std::size_t ownedCount() const { return ghosts_ ? owned_ : particles_.size(); }
+  Decomposition<D>* decomposition() const { return decomposition_; }
 
   const WallModel<D>& walls() const { return walls_; }
   const WallParams& wallParams() const { return wallParams_; }
@@ -93,8 +103,20 @@ class SolverBase : public Solver<D> {
   void commonChanged();
   /// Visits the common parameters (sections kernel, time, numerics, the top-level gravity).
   void describeCommon(ParamVisitor& v) { common_.describe(v); }
-  /// Largest |v| over the particles, m/s.
+  /// Largest |v| over the particles, m/s (over all ranks).
   Real maxSpeed() const;
+  /// Largest f(i) over the owned particles (0 for none), then over all ranks; f >= 0.
+  template <class F>
+  Real maxOverParticles(F&& f) const {
+    const Real local = parallelMax<Real>(ownedCount(), 0, f);
+    return decomposition_ ? decomposition_->maxAll(local) : local;
+  }
+  /// End of a decomposed step: drops the ghosts (nothing without a decomposition).
+  void dropGhosts() {
+    if (!ghosts_) return;
+    particles_.resize(owned_);
+    ghosts_ = false;
+  }
 
   CommonParams common_;
   WallParams wallParams_;
@@ -106,6 +128,9 @@ class SolverBase : public Solver<D> {
   StageTimer timer_;
   double time_ = 0;
   std::uint64_t steps_ = 0;
+  Decomposition<D>* decomposition_ = nullptr;
+  std::size_t owned_ = 0;  ///< owned particles in a decomposed step
+  bool ghosts_ = false;    ///< between exchange() and dropGhosts(): ghosts follow the owned particles
 };
 
 extern template class SolverBase<2>;

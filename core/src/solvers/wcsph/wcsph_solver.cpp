@@ -90,17 +90,20 @@ void WcsphSolver<D>::initialize() {
     Real height = 0;
     if (g > 0) {
       const Vec<D> up = -this->gravity_ / g;
-      if (!P.empty()) {
-        const Real hi = parallelMax<Real>(P.size(), -1e30f, [&](std::size_t i) { return dot<D>(P.position[i], up); });
-        const Real lo = -parallelMax<Real>(P.size(), -1e30f, [&](std::size_t i) { return -dot<D>(P.position[i], up); });
+      if (this->globalParticleCount() > 0) {
+        // over all ranks when decomposed (an empty rank contributes -1e30)
+        auto all = [&](Real v) { return this->decomposition_ ? this->decomposition_->maxAll(v) : v; };
+        const Real hi =
+            all(parallelMax<Real>(P.size(), -1e30f, [&](std::size_t i) { return dot<D>(P.position[i], up); }));
+        const Real lo =
+            -all(parallelMax<Real>(P.size(), -1e30f, [&](std::size_t i) { return -dot<D>(P.position[i], up); }));
         height = hi - lo + h / 2;
       } else {
         const Domain<D>& dom = this->domain();
         height = std::abs(dot<D>(dom.max - dom.min, up));
       }
     }
-    const Real vmax =
-        std::sqrt(parallelMax<Real>(P.size(), 0, [&](std::size_t i) { return lengthSquared<D>(P.velocity[i]); }));
+    const Real vmax = std::sqrt(this->maxOverParticles([&](std::size_t i) { return lengthSquared<D>(P.velocity[i]); }));
     const Real c0 = std::max(Real(10) * std::sqrt(Real(2) * g * height), Real(10) * vmax);
     if (!(c0 > 0))
       throw SetupError("stiffness",
@@ -203,9 +206,53 @@ void WcsphSolver<D>::densityAndPressure() {
   withKernelAndWalls([&](const auto& k, const auto& w) { densityPass(k, w); });
   auto& P = this->particles_;
   const Real rho0 = this->common_.restDensity;
-  lastError_ = densityError(P.density, rho0, selectBuffer_);
+  if (auto* d = this->decomposition_) {
+    lastError_ = decomposedDensityError(*d);
+  } else {
+    lastError_ = densityError(P.density, rho0, selectBuffer_);
+  }
   this->checkFinite(kStageNames[kDensity], "density", &P.density, nullptr);
   this->checkFinite(kStageNames[kDensity], "pressure", &P.pressure, nullptr);
+  if (auto* d = this->decomposition_) {
+    // the forces read the neighbours' density and pressure: the ghosts get their owners' values,
+    // and 1/rho and P/rho^2 from them as setPressure() computes them
+    d->refresh(P.density);
+    d->refresh(P.pressure);
+    for (std::size_t g = this->ownedCount(); g < P.size(); ++g) {
+      invRho_[g] = Real(1) / P.density[g];
+      pOverRho2_[g] = P.pressure[g] * invRho_[g] * invRho_[g];
+    }
+  }
+}
+
+template <int D>
+requires SupportedDim<D> DensityError WcsphSolver<D>::decomposedDensityError(const Decomposition<D>& d) {
+  // densityError() over all ranks: the exact maximum and percentile, the mean from the ranks'
+  // sums added in rank order
+  const auto& P = this->particles_;
+  const std::size_t n = this->ownedCount();
+  const Real rho0 = this->common_.restDensity;
+  DensityError e;
+  const std::size_t total = d.globalCount();
+  if (total == 0) return e;
+  e.max = d.maxAll(parallelMax<Real>(n, 0, [&](std::size_t i) { return (P.density[i] - rho0) / rho0; }));
+  selectBuffer_.resize(n);
+  parallelFor(n, [&](std::size_t i) { selectBuffer_[i] = std::max((P.density[i] - rho0) / rho0, Real(0)); });
+  const double sum = parallelSum<double>(n, [&](std::size_t i) { return static_cast<double>(selectBuffer_[i]); });
+  e.mean = static_cast<Real>(d.sumAll(sum) / static_cast<double>(total));
+  const std::size_t rank =
+      std::min(total - 1, static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(total))) - 1);
+  e.p99 = d.selectAll(selectBuffer_, rank);
+  return e;
+}
+
+template <int D>
+requires SupportedDim<D> std::string WcsphSolver<D>::decompositionProblem()
+const {
+  if (params_.shifting != ShiftingMethod::None) return "shifting: particle shifting";
+  for (int k = 0; k < D; ++k)
+    if (this->domain().periodic[k]) return "periodic axes";
+  return "";
 }
 
 template <int D>
@@ -213,7 +260,7 @@ requires SupportedDim<D>
 template <class K, class W>
 void WcsphSolver<D>::densityPass(const K& Wk, const W& walls) {
   auto& P = this->particles_;
-  const std::size_t n = P.size();
+  const std::size_t n = this->ownedCount();
   const std::span<const Vec<D>> x = P.position;
   const auto& nbrs = this->neighbors_;
   if (params_.density == DensityMethod::Summation) {
@@ -247,7 +294,7 @@ void WcsphSolver<D>::densityRatePass(const K& Wk, const W& walls) {
   // diffuse the hydrostatic stratification away (Antuono et al. 2012, Comput. Phys. Commun. 183;
   // Fourtakis et al. 2019). hs = h/2 is the smoothing length.
   auto& P = this->particles_;
-  const std::size_t n = P.size();
+  const std::size_t n = this->ownedCount();
   const std::span<const Vec<D>> x = P.position;
   const Real h = this->common_.supportRadius;
   const auto& nbrs = this->neighbors_;
@@ -316,7 +363,7 @@ void WcsphSolver<D>::forcePass(const K& Wk, const W& walls) {
   const auto terms =
       PairForces<D>::make(h, params_.viscosity, params_.alpha, params_.beta, params_.epsilon, soundSpeed_);
   const bool clamp = params_.clampNegativePressure;
-  parallelFor(P.size(), [&](std::size_t i) {
+  parallelFor(this->ownedCount(), [&](std::size_t i) {
     Vec<D> accV(0), accP(0);
     const Vec<D> xi = x[i], vi = P.velocity[i];
     const Real rhoi = P.density[i], pi = pOverRho2_[i], invRhoi = invRho_[i];
@@ -369,12 +416,12 @@ template <int D>
 requires SupportedDim<D> Real WcsphSolver<D>::stableTimeStep()
 const {
   const auto& P = this->particles_;
-  const std::size_t n = P.size();
   const Real h = this->common_.supportRadius;
   const Real hs = h / 2;  // smoothing length of this kernel (support = 2 hs)
-  const Real vmax = std::sqrt(parallelMax<Real>(n, 0, [&](std::size_t i) { return lengthSquared<D>(P.velocity[i]); }));
+  // maxima over all ranks when decomposed: exact, so every rank takes the same step
+  const Real vmax = std::sqrt(this->maxOverParticles([&](std::size_t i) { return lengthSquared<D>(P.velocity[i]); }));
   const Real amax =
-      std::sqrt(parallelMax<Real>(n, 0, [&](std::size_t i) { return lengthSquared<D>(P.acceleration[i]); }));
+      std::sqrt(this->maxOverParticles([&](std::size_t i) { return lengthSquared<D>(P.acceleration[i]); }));
   // CFL: dt = lambda h / (c0 + max|v|) (the seed's eq. 10 with the sound speed added, as WCSPH
   // needs: Monaghan 1992; Becker & Teschner 2007 eq. 12).
   Real dt = this->common_.cflFactor * h / (soundSpeed_ + vmax);
@@ -396,15 +443,17 @@ requires SupportedDim<D> Real WcsphSolver<D>::moveStep(Real dtCap) {
     // with the new velocities (at the old positions, on this step's neighbour lists). With the
     // old velocities the pair (rho, v) would be integrated by forward Euler, which amplifies
     // every acoustic wave a little each step (a Taylor-Green vortex blew up within 0.2 s).
-    parallelFor(P.size(), [&](std::size_t i) { P.velocity[i] += dt * P.acceleration[i]; });
+    const std::size_t n = this->ownedCount();
+    parallelFor(n, [&](std::size_t i) { P.velocity[i] += dt * P.acceleration[i]; });
+    if (auto* d = this->decomposition_) d->refresh(P.velocity);  // the rate reads the new velocities
     withKernelAndWalls([&](const auto& k, const auto& w) { densityRatePass(k, w); });
-    parallelFor(P.size(), [&](std::size_t i) {
+    parallelFor(n, [&](std::size_t i) {
       P.position[i] += dt * P.velocity[i];
       P.density[i] += dt * densityRate_[i];
     });
     this->checkFinite(kStageNames[kMove], "density", &P.density, nullptr);
   } else {
-    parallelFor(P.size(), [&](std::size_t i) {
+    parallelFor(this->ownedCount(), [&](std::size_t i) {
       P.velocity[i] += dt * P.acceleration[i];
       P.position[i] += dt * P.velocity[i];
     });
@@ -546,6 +595,7 @@ requires SupportedDim<D> StepInfo WcsphSolver<D>::step(Real dtCap) {
   info.meanCompression = lastError_.mean;
   info.p99Compression = lastError_.p99;
   info.maxSpeed = this->maxSpeed();
+  this->dropGhosts();
   return info;
 }
 

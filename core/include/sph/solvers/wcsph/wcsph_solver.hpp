@@ -63,9 +63,12 @@ class WcsphSolver final : public SolverBase<D> {
   void particleShifting(Real dt);
 
   Real lastMaxCompression() const { return lastError_.max; }
+  /// "" : runs decomposed (summation or continuity density, box walls); else what prevents it.
+  std::string decompositionProblem() const override;
 
  private:
   Real pressureOf(Real rho) const;
+  DensityError decomposedDensityError(const Decomposition<D>& d);
   template <class K, class W>
   void densityPass(const K& kernel, const W& walls);
   template <class K, class W>

@@ -1,0 +1,45 @@
+#pragma once
+// What `sphkit run` does differently under mpirun (the SPH_MPI build only; docs/mpi.md): the
+// simulation runs decomposed over the ranks (sph/mpi/zoltan_decomposition.hpp), rank 0 writes
+// the files (frames gathered from every rank, sorted by id) and prints; the other ranks are
+// silent (their stdout and stderr go to /dev/null, except a fatal error of their own).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sph/io/frame_writers.hpp"
+#include "sph/scene/simulation.hpp"
+
+namespace sphkit::mpi {
+
+/// This process's rank and the number of ranks (0 and 1 before start()).
+int rank();
+int size();
+/// Starts MPI and Zoltan (MPI_Finalize when `stop()` runs or at exit); silences ranks > 0.
+void start(int& argc, char**& argv);
+void stop();
+/// A fatal error of this rank on its own stderr (also on ranks > 0), then MPI_Abort(code).
+[[noreturn]] void abort(const std::string& message, int code);
+
+/// What keeps a scene or the run's options from running decomposed, one "/json/path: ..." per
+/// problem (empty: it can).
+std::vector<std::string> problems(sph::SimulationBase& sim, bool checkpoints, bool resume);
+
+/// The decomposition of one simulation (attached to its solver for the life of the object).
+class Distributed {
+ public:
+  explicit Distributed(sph::SimulationBase& sim);
+  ~Distributed();
+  /// The frame of every rank's particles on rank 0, sorted by id (empty elsewhere). Collective.
+  sph::FrameData frame() const;
+  /// True on every rank when `local` is true on one of them. Collective.
+  static bool any(bool local);
+  /// rank 0's value on every rank. Collective.
+  static int fromRoot(int value);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sphkit::mpi

@@ -1,0 +1,107 @@
+#pragma once
+// Domain decomposition over MPI with Trilinos Zoltan (target sph::mpi, only in the SPH_MPI
+// build; docs/mpi.md). Recursive coordinate bisection (RCB) of the particles gives every rank a
+// box; Zoltan_Migrate moves the particles that leave a box with every State array of the set
+// (ParticleSet::forEachField: the built-in arrays and the ones solvers registered); the halo is
+// every particle of another rank within Decomposition::ghostRadius(h) of a box (Zoltan_RCB_Box,
+// Zoltan_LB_Box_PP_Assign, then an exact point-box distance), sent with a Zoltan
+// communication plan built once per exchange and reused by every refresh of the step.
+//
+// Ownership after the first partition: the cut tree is kept (KEEP_CUTS) and each step a
+// particle belongs to the box Zoltan_LB_Point_Assign gives for its position (a particle exactly
+// on a cut goes to the lower side, boxes being closed the other side sees it as a ghost).
+// requestRepartition() runs RCB again at the next exchange.
+#include <mpi.h>
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "sph/solvers/decomposition.hpp"
+
+namespace sph::mpi {
+
+/// MPI (MPI_THREAD_FUNNELED: only the main thread calls MPI) and Zoltan for the life of the
+/// object; MPI_Finalize at the end.
+class Session {
+ public:
+  Session(int& argc, char**& argv);
+  ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+
+ private:
+  int rank_ = 0, size_ = 1;
+};
+
+/// An axis-aligned region (the unused axes of 2D are [0, 0]); +-DBL_MAX on open sides.
+struct Box {
+  std::array<double, 3> lo{}, hi{};
+  /// Squared distance from x (D coordinates) to the box, 0 inside.
+  template <int D>
+  double distance2(const Vec<D>& x) const {
+    double s = 0;
+    for (int k = 0; k < D; ++k) {
+      const double v = static_cast<double>(x[k]);
+      const double d = v < lo[static_cast<std::size_t>(k)]   ? lo[static_cast<std::size_t>(k)] - v
+                       : v > hi[static_cast<std::size_t>(k)] ? v - hi[static_cast<std::size_t>(k)]
+                                                             : 0.0;
+      s += d * d;
+    }
+    return s;
+  }
+};
+
+template <int D>
+class ZoltanDecomposition final : public Decomposition<D> {
+ public:
+  explicit ZoltanDecomposition(MPI_Comm comm = MPI_COMM_WORLD);
+  ~ZoltanDecomposition() override;
+  ZoltanDecomposition(const ZoltanDecomposition&) = delete;
+  ZoltanDecomposition& operator=(const ZoltanDecomposition&) = delete;
+
+  void attach(ParticleSet<D>& particles) override;
+  std::size_t exchange(ParticleSet<D>& particles, Real h) override;
+  void refreshBytes(void* data, std::size_t elementSize) override;
+  std::size_t globalCount() const override { return global_; }
+  Real maxAll(Real local) const override;
+  std::uint64_t minAll(std::uint64_t local) const override;
+  double sumAll(double local) const override;
+  Real selectAll(std::span<const Real> values, std::uint64_t k) const override;
+
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  MPI_Comm comm() const { return comm_; }
+  /// The region of rank r after the last exchange (everything with one rank or before it).
+  Box region(int r) const;
+  /// Partition again (RCB, reusing the previous cuts as a start) at the next exchange.
+  void requestRepartition() { repartition_ = true; }
+  /// Owned particles and ghosts of the last exchange on this rank; particles this rank sent
+  /// away in it (migration).
+  std::size_t ownedCount() const { return owned_; }
+  std::size_t ghostCount() const { return ghosts_; }
+  std::size_t exportedCount() const { return exported_; }
+
+  /// Every particle of every rank (the whole set, ghosts not counted: `particles` must hold
+  /// owned particles only, as between steps) on `root`, sorted by id, in a copy of `particles`
+  /// (the same registered arrays); other ranks get an empty copy. Collective.
+  ParticleSet<D> gather(const ParticleSet<D>& particles, int root = 0) const;
+
+  struct Impl;  // Zoltan callbacks and plans (zoltan_decomposition.cpp)
+
+ private:
+  MPI_Comm comm_;
+  int rank_ = 0, size_ = 1;
+  std::size_t global_ = 0, owned_ = 0, ghosts_ = 0, exported_ = 0;
+  bool repartition_ = true;
+  std::unique_ptr<Impl> impl_;
+};
+
+extern template class ZoltanDecomposition<2>;
+extern template class ZoltanDecomposition<3>;
+
+}  // namespace sph::mpi

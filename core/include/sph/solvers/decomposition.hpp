@@ -1,0 +1,62 @@
+#pragma once
+// The seam between a solver and a domain decomposition (docs/mpi.md). sph::core stays free of
+// MPI: a solver only sees this interface; the MPI build implements it with Zoltan
+// (sph/mpi/zoltan_decomposition.hpp).
+//
+// With a decomposition attached, a step runs on this rank's particles (the owned ones) plus
+// ghost copies of other ranks' particles near this rank's region:
+//
+//   exchange()  at the start of the step: owned particles that left the region move to their
+//               new owner (every State array travels); then ghosts are appended after the owned
+//               particles, with position, velocity, mass and id;
+//   refresh()   before a stage that reads a field of the neighbours that this step computed
+//               (WCSPH: density and pressure before the forces), with the plan of exchange();
+//   the solver drops the ghosts at the end of the step.
+//
+// Global figures (the time step, maxima, sums, a percentile) go through the reductions below,
+// in a fixed order.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "sph/math/vec.hpp"
+#include "sph/particles/particle_set.hpp"
+
+namespace sph {
+
+template <int D>
+class Decomposition {
+ public:
+  virtual ~Decomposition() = default;
+
+  /// Called once when the decomposition is attached to a solver whose particle set holds the
+  /// same particles on every rank: keeps one copy of each (the first exchange distributes them).
+  virtual void attach(ParticleSet<D>& particles) = 0;
+  /// Start of a step (the set holds owned particles only): migration, then the ghosts of every
+  /// particle of another rank within ghostRadius(h) of this rank's region. Returns the number of
+  /// owned particles, which come first in the set.
+  virtual std::size_t exchange(ParticleSet<D>& particles, Real h) = 0;
+  /// Copies the owners' values of a per-particle array into the ghosts (plan of the last
+  /// exchange).
+  virtual void refreshBytes(void* data, std::size_t elementSize) = 0;
+  template <class T>
+  void refresh(std::vector<T>& field) {
+    refreshBytes(field.data(), sizeof(T));
+  }
+
+  /// Particles on all ranks (after the last exchange or attach).
+  virtual std::size_t globalCount() const = 0;
+  virtual Real maxAll(Real local) const = 0;
+  virtual std::uint64_t minAll(std::uint64_t local) const = 0;
+  /// Sum over the ranks, added in rank order.
+  virtual double sumAll(double local) const = 0;
+  /// The k-th smallest (0-based) of the non-negative values of all ranks together (exact).
+  virtual Real selectAll(std::span<const Real> values, std::uint64_t k) const = 0;
+
+  /// The ghost radius for support radius h: h widened by 1e-4 h, so that a pair the float
+  /// distance test d2 < h2 accepts is never missed by the double-precision region test.
+  static double ghostRadius(Real h) { return static_cast<double>(h) * (1.0 + 1e-4); }
+};
+
+}  // namespace sph
