@@ -5,7 +5,7 @@ BUILD_DIR := build/$(PRESET)
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 SPHKIT := $(BUILD_DIR)/apps/cli/sphkit
 
-.PHONY: all deps configure build run test test-unit bench bench-peer clean format validate wheel
+.PHONY: all deps configure build run test test-unit test-mpi build-mpi bench bench-peer clean format validate wheel
 
 all: build
 
@@ -22,8 +22,22 @@ build: configure
 run: build
 	$(SPHKIT) run
 
+# The whole suite; then, when the MPI packages are installed (SPH_MPI=1 make test installs them),
+# the MPI build's tests (label mpi, docs/mpi.md) against this build's sphkit.
 test: build
 	@scripts/run-tests.sh $(BUILD_DIR)
+	@if scripts/install-deps.sh --mpi-present; then $(MAKE) --no-print-directory test-mpi; \
+	else echo "[make test] label mpi skipped: the MPI packages are not installed (SPH_MPI=1 make test installs them)"; fi
+
+# The MPI build (build/mpi: SPH_MPI=ON, no viewer, no Python) and its tests, which compare
+# `mpirun -n 1, 2, 3 sphkit run` with this preset's serial sphkit.
+build-mpi:
+	@SPH_MPI=1 scripts/install-deps.sh
+	@cmake --preset mpi -DSPH_SERIAL_SPHKIT=$(abspath $(SPHKIT)) >/dev/null
+	@cmake --build --preset mpi -j $(JOBS) --target sphkit mpi_tests
+
+test-mpi: build build-mpi
+	cd build/mpi && OMP_WAIT_POLICY=passive ctest -L mpi --output-on-failure -j $(JOBS) --timeout 600
 
 # The validation cases against experiments and analytic solutions: writes docs/validation/report.md
 # (RESOLUTION=low for a quick look).

@@ -3,6 +3,9 @@
 #
 #   scripts/install-deps.sh            core build + tests (+ viewer, bench tools when their groups are set)
 #   SPH_DEPS_DRY_RUN=1 scripts/...     print what would be installed, install nothing
+#   SPH_MPI=1 scripts/install-deps.sh  also the MPI build's packages (OpenMPI, Zoltan; docs/mpi.md)
+#   scripts/install-deps.sh --mpi-present   exit 0 when the MPI build's packages are installed
+#                                           (installs nothing; `make test` asks before label mpi)
 #
 # On Debian/Ubuntu it uses apt-get (as root, or through sudo). Elsewhere it prints the
 # packages to install and stops with exit code 1.
@@ -20,6 +23,17 @@ PYTHON_PKGS=(python3-dev python3-venv)
 # About 280 MB installed, most of it the Boost headers (135 MB) and ICU (47 MB) they pull in.
 MESH_PKGS=(libassimp-dev libopenvdb-dev libboost-iostreams-dev)
 EXTRA_PKGS=()
+# The MPI build (SPH_MPI=ON, preset mpi, docs/mpi.md), only when asked (SPH_MPI=1): OpenMPI and
+# Trilinos Zoltan built against it; Zoltan's CMake config names PT-Scotch, Scotch and zlib's
+# libraries by path, so their -dev packages must be there too.
+MPI_PKGS=(libopenmpi-dev openmpi-bin libtrilinos-zoltan-dev libptscotch-dev libscotch-dev zlib1g-dev)
+if [[ ${1:-} == --mpi-present ]]; then
+  for p in "${MPI_PKGS[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || exit 1
+  done
+  exit 0
+fi
+if [[ -n ${SPH_MPI:-} && ${SPH_MPI} != 0 ]]; then EXTRA_PKGS+=("${MPI_PKGS[@]}"); fi
 
 ALL_PKGS=("${CORE_PKGS[@]}" "${VIEWER_PKGS[@]}" "${BENCH_PKGS[@]}" "${PYTHON_PKGS[@]}" "${MESH_PKGS[@]}" "${EXTRA_PKGS[@]}")
 

@@ -287,6 +287,7 @@ int runLoop(sph::SimulationBase& sim, const RunOptions& o, const std::string& sc
 #ifdef SPH_HAVE_MPI
     auto j = nlohmann::json::parse(sph::summaryJson(sim, stats));
     j["ranks"] = mpi::size();
+    if (dist) j["particles_migrated"] = static_cast<const mpi::Distributed*>(dist)->migrated();
     std::cout << j.dump() << "\n";
     return kOk;
 #endif
@@ -314,7 +315,9 @@ int runLoop(sph::SimulationBase& sim, const RunOptions& o, const std::string& sc
   }
   std::printf("threads               %d\n", sph::numThreads());
 #ifdef SPH_HAVE_MPI
-  std::printf("ranks                 %d (MPI, Zoltan RCB)\n", mpi::size());
+  if (dist)
+    std::printf("ranks                 %d (MPI, Zoltan RCB; %llu particles migrated after the first partition)\n",
+                mpi::size(), static_cast<unsigned long long>(static_cast<const mpi::Distributed*>(dist)->migrated()));
 #endif
   if (outputNeeded) {
     std::string fm;

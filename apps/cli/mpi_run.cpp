@@ -122,6 +122,12 @@ sph::FrameData Distributed::frame() const {
   });
 }
 
+std::uint64_t Distributed::migrated() const {
+  unsigned long long local = impl_->d2 ? impl_->d2->exportedTotal() : impl_->d3->exportedTotal(), total = 0;
+  MPI_Allreduce(&local, &total, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, MPI_COMM_WORLD);
+  return total;
+}
+
 bool Distributed::any(bool local) {
   int in = local ? 1 : 0, out = 0;
   MPI_Allreduce(&in, &out, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);

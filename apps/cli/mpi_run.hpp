@@ -32,6 +32,8 @@ class Distributed {
   ~Distributed();
   /// The frame of every rank's particles on rank 0, sorted by id (empty elsewhere). Collective.
   sph::FrameData frame() const;
+  /// Particles migrated between ranks so far (all ranks). Collective.
+  std::uint64_t migrated() const;
   /// True on every rank when `local` is true on one of them. Collective.
   static bool any(bool local);
   /// rank 0's value on every rank. Collective.

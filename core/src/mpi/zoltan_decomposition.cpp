@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cfloat>
+#include <cmath>
 #include <cstring>
 #include <numeric>
 #include <stdexcept>
@@ -59,7 +60,8 @@ struct ZoltanDecomposition<D>::Impl {
   std::vector<int> sendTo;          // its rank
   std::size_t ghostBegin = 0;       // first ghost in the set
   std::vector<char> sendBuf, recvBuf;
-  bool cuts = false;  // a partition has been computed (cut tree kept)
+  bool cuts = false;         // a partition has been computed (cut tree kept)
+  std::vector<Box> regions;  // per rank: the bounding box of its owned particles
 
   ~Impl() {
     if (plan) Zoltan_Comm_Destroy(&plan);
@@ -155,7 +157,7 @@ ZoltanDecomposition<D>::ZoltanDecomposition(MPI_Comm comm) : comm_(comm), impl_(
       {"NUM_LID_ENTRIES", "1"},
       {"OBJ_WEIGHT_DIM", "0"},
       {"RETURN_LISTS", "EXPORT"},  // Zoltan_Migrate works out the imports
-      {"KEEP_CUTS", "1"},          // for RCB_Box, Box_PP_Assign and Point_Assign
+      {"KEEP_CUTS", "1"},          // for Point_Assign and RCB_Box
       {"RCB_REUSE", "1"},          // a repartition starts from the previous cuts
       {"AVERAGE_CUTS", "1"},       // a cut halfway between the particles on either side
       {"RCB_LOCK_DIRECTIONS", "1"},
@@ -187,7 +189,7 @@ void ZoltanDecomposition<D>::attach(ParticleSet<D>& P) {
 }
 
 template <int D>
-Box ZoltanDecomposition<D>::region(int r) const {
+Box ZoltanDecomposition<D>::cutBox(int r) const {
   Box b;
   for (std::size_t k = 0; k < 3; ++k) {
     b.lo[k] = k < static_cast<std::size_t>(D) ? -DBL_MAX : 0.0;
@@ -202,6 +204,12 @@ Box ZoltanDecomposition<D>::region(int r) const {
 }
 
 template <int D>
+Box ZoltanDecomposition<D>::region(int r) const {
+  if (static_cast<std::size_t>(r) < impl_->regions.size()) return impl_->regions[static_cast<std::size_t>(r)];
+  return cutBox(r);  // before the first exchange, or with one rank: everything
+}
+
+template <int D>
 std::size_t ZoltanDecomposition<D>::exchange(ParticleSet<D>& P, Real h) {
   Impl& I = *impl_;
   I.P = &P;
@@ -210,6 +218,7 @@ std::size_t ZoltanDecomposition<D>::exchange(ParticleSet<D>& P, Real h) {
   I.sendIndex.clear();
   I.sendTo.clear();
   exported_ = 0;
+  I.regions.clear();
   if (size_ == 1) {
     owned_ = P.size();
     ghosts_ = 0;
@@ -219,7 +228,8 @@ std::size_t ZoltanDecomposition<D>::exchange(ParticleSet<D>& P, Real h) {
   }
 
   // 1. migration: a new partition, or the particles that left their box under the kept cuts
-  if (repartition_ || !I.cuts) {
+  const bool first = !I.cuts;  // the first partition distributes rank 0's particles: not counted
+  if (repartition_ || first) {
     int changes = 0, ngid = 0, nlid = 0, nImp = 0, nExp = 0;
     ZOLTAN_ID_PTR iGid = nullptr, iLid = nullptr, eGid = nullptr, eLid = nullptr;
     int *iProc = nullptr, *iPart = nullptr, *eProc = nullptr, *ePart = nullptr;
@@ -228,7 +238,7 @@ std::size_t ZoltanDecomposition<D>::exchange(ParticleSet<D>& P, Real h) {
           "LB_Partition");
     I.cuts = true;
     repartition_ = false;
-    exported_ = static_cast<std::size_t>(nExp);
+    exported_ = first ? 0 : static_cast<std::size_t>(nExp);
     const int rc = Zoltan_Migrate(I.zz, -1, nullptr, nullptr, nullptr, nullptr, nExp, eGid, eLid, eProc, ePart);
     Zoltan_LB_Free_Part(&iGid, &iLid, &iProc, &iPart);
     Zoltan_LB_Free_Part(&eGid, &eLid, &eProc, &ePart);
@@ -258,41 +268,39 @@ std::size_t ZoltanDecomposition<D>::exchange(ParticleSet<D>& P, Real h) {
           "Migrate");
   }
   owned_ = P.size();
+  exportedTotal_ += exported_;
   {
     unsigned long long local = owned_, total = 0;
     MPI_Allreduce(&local, &total, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm_);
     global_ = static_cast<std::size_t>(total);
   }
 
-  // 2. halo: every owned particle within the ghost radius of another rank's box
-  std::vector<Box> boxes(static_cast<std::size_t>(size_));
-  for (int r = 0; r < size_; ++r) boxes[static_cast<std::size_t>(r)] = region(r);
+  // 2. halo: every owned particle within the ghost radius of another rank's region, the bounding
+  // box of that rank's owned particles: exactly what its neighbour sums need, and sound where
+  // Zoltan's boxes are not (with an empty part, 2 particles on 3 ranks, Zoltan_RCB_Box returned
+  // the inverted box [8.99e307, 0.05] along x for a part, and the halo of those boxes lost a pair)
+  {
+    double mine[6];
+    for (int k = 0; k < 3; ++k) mine[k] = k < D ? HUGE_VAL : 0.0, mine[3 + k] = k < D ? -HUGE_VAL : 0.0;
+    for (std::size_t i = 0; i < owned_; ++i)
+      for (int k = 0; k < D; ++k) {
+        const double v = static_cast<double>(P.position[i][k]);
+        mine[k] = std::min(mine[k], v);
+        mine[3 + k] = std::max(mine[3 + k], v);
+      }
+    std::vector<double> all(6 * static_cast<std::size_t>(size_));
+    MPI_Allgather(mine, 6, MPI_DOUBLE, all.data(), 6, MPI_DOUBLE, comm_);
+    I.regions.resize(static_cast<std::size_t>(size_));
+    for (std::size_t r = 0; r < I.regions.size(); ++r)
+      for (std::size_t k = 0; k < 3; ++k) I.regions[r].lo[k] = all[6 * r + k], I.regions[r].hi[k] = all[6 * r + 3 + k];
+  }
   const double rq = Decomposition<D>::ghostRadius(h), rq2 = rq * rq;
-  const Box& mine = boxes[static_cast<std::size_t>(rank_)];
-  std::vector<int> procs(static_cast<std::size_t>(size_)), parts(static_cast<std::size_t>(size_));
-  for (std::size_t i = 0; i < owned_; ++i) {
-    double x[3] = {0, 0, 0};
-    bool nearFace = false;
-    for (int k = 0; k < D; ++k) {
-      const auto ku = static_cast<std::size_t>(k);
-      x[k] = static_cast<double>(P.position[i][k]);
-      nearFace = nearFace || x[k] - mine.lo[ku] <= rq || mine.hi[ku] - x[k] <= rq;
-    }
-    if (!nearFace) continue;  // deeper than rq inside its own box: no other box is that close
-    int np = 0, npart = 0;
-    check(Zoltan_LB_Box_PP_Assign(I.zz, x[0] - rq, x[1] - rq, x[2] - rq, x[0] + rq, x[1] + rq, x[2] + rq, procs.data(),
-                                  &np, parts.data(), &npart),
-          "Box_PP_Assign");
-    std::sort(procs.begin(), procs.begin() + np);
-    for (int j = 0; j < np; ++j) {
-      const int r = procs[static_cast<std::size_t>(j)];
-      if (r == rank_ || (j > 0 && r == procs[static_cast<std::size_t>(j - 1)])) continue;
-      if (boxes[static_cast<std::size_t>(r)].distance2<D>(P.position[i]) <= rq2) {
+  for (std::size_t i = 0; i < owned_; ++i)
+    for (int r = 0; r < size_; ++r)
+      if (r != rank_ && I.regions[static_cast<std::size_t>(r)].template distance2<D>(P.position[i]) <= rq2) {
         I.sendIndex.push_back(static_cast<int>(i));
         I.sendTo.push_back(r);
       }
-    }
-  }
   int nRecv = 0;
   check(Zoltan_Comm_Create(&I.plan, static_cast<int>(I.sendTo.size()), I.sendTo.data(), comm_, kTagHaloCreate, &nRecv),
         "Comm_Create");

@@ -3,9 +3,10 @@
 // build; docs/mpi.md). Recursive coordinate bisection (RCB) of the particles gives every rank a
 // box; Zoltan_Migrate moves the particles that leave a box with every State array of the set
 // (ParticleSet::forEachField: the built-in arrays and the ones solvers registered); the halo is
-// every particle of another rank within Decomposition::ghostRadius(h) of a box (Zoltan_RCB_Box,
-// Zoltan_LB_Box_PP_Assign, then an exact point-box distance), sent with a Zoltan
-// communication plan built once per exchange and reused by every refresh of the step.
+// every particle of another rank within Decomposition::ghostRadius(h) of the bounding box of a
+// rank's owned particles (an exact point-box distance; Zoltan's own boxes are not used for it,
+// see region()), sent with a Zoltan communication plan built once per exchange and reused by
+// every refresh of the step.
 //
 // Ownership after the first partition: the cut tree is kept (KEEP_CUTS) and each step a
 // particle belongs to the box Zoltan_LB_Point_Assign gives for its position (a particle exactly
@@ -76,15 +77,23 @@ class ZoltanDecomposition final : public Decomposition<D> {
   int rank() const { return rank_; }
   int size() const { return size_; }
   MPI_Comm comm() const { return comm_; }
-  /// The region of rank r after the last exchange (everything with one rank or before it).
+  /// The region of rank r in the last exchange: the bounding box of its owned particles (empty,
+  /// lo > hi, for a rank without any); the ghosts of r are the particles of the other ranks
+  /// within the ghost radius of it. Everything with one rank or before the first exchange.
   Box region(int r) const;
+  /// The box of part r of Zoltan's cut tree (Zoltan_RCB_Box; open sides +-DBL_MAX): where
+  /// Point_Assign puts a position. Everything with one rank or before the first partition.
+  Box cutBox(int r) const;
   /// Partition again (RCB, reusing the previous cuts as a start) at the next exchange.
   void requestRepartition() { repartition_ = true; }
   /// Owned particles and ghosts of the last exchange on this rank; particles this rank sent
-  /// away in it (migration).
+  /// away in it (migration; the first partition, which hands out rank 0's particles, is not
+  /// counted).
   std::size_t ownedCount() const { return owned_; }
   std::size_t ghostCount() const { return ghosts_; }
   std::size_t exportedCount() const { return exported_; }
+  /// Particles this rank sent away in all exchanges so far.
+  std::uint64_t exportedTotal() const { return exportedTotal_; }
 
   /// Every particle of every rank (the whole set, ghosts not counted: `particles` must hold
   /// owned particles only, as between steps) on `root`, sorted by id, in a copy of `particles`
@@ -97,6 +106,7 @@ class ZoltanDecomposition final : public Decomposition<D> {
   MPI_Comm comm_;
   int rank_ = 0, size_ = 1;
   std::size_t global_ = 0, owned_ = 0, ghosts_ = 0, exported_ = 0;
+  std::uint64_t exportedTotal_ = 0;
   bool repartition_ = true;
   std::unique_ptr<Impl> impl_;
 };

@@ -1,0 +1,94 @@
+#!/usr/bin/env bash
+# compare_serial.sh SERIAL_SPHKIT MPI_SPHKIT CASE RANKS OUT_DIR MPIEXEC  (label mpi, docs/mpi.md)
+#
+# Runs CASE with the serial sphkit (the default build, --set numerics.reorder_interval=0: its
+# neighbour sums are then in the canonical order, cell then id) and with `mpirun -n RANKS` of
+# the MPI build, and compares every CSV frame byte for byte (9 significant digits read back to
+# the same float, so equal files are equal floats; both list the particles by id).
+# CASE `refused`: a scene the MPI build cannot run yet must fail with exit 2 naming the JSON path.
+# Exit 77 (skipped) when the serial sphkit is missing.
+set -euo pipefail
+serial=$1 mpi=$2 case=$3 ranks=$4 out=$5 mpiexec=$6
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+scenes="$here/../../scenes"
+rm -rf "$out"
+mkdir -p "$out"
+mpirun=("$mpiexec" --oversubscribe -n "$ranks")
+
+if [[ $case == refused ]]; then
+  set +e
+  "${mpirun[@]}" "$mpi" run "$scenes/fountain_3d.json" --out "$out/run" --quiet >"$out/stdout" 2>"$out/stderr"
+  rc=$?
+  set -e
+  if [[ $rc -ne 2 ]] || ! grep -q "/emitters: emitters (not supported with MPI yet" "$out/stderr"; then
+    echo "FAIL: fountain_3d over MPI: exit $rc (want 2 and the /emitters path)"
+    cat "$out/stderr"
+    exit 1
+  fi
+  echo "ok: refused with exit 2: $(grep /emitters "$out/stderr")"
+  exit 0
+fi
+
+if [[ -z $serial || ! -x $serial ]]; then
+  echo "SKIP: no serial sphkit (SPH_SERIAL_SPHKIT='$serial'; build the release preset first)"
+  exit 77
+fi
+
+args=(--format csv --quiet)
+case $case in
+  dam_break_2d) scene="$scenes/dam_break_2d.json" args+=(--end-time 0.12 --fps 25) ;;
+  dam_break_3d)
+    # 7,500 particles at 8 mm; at 16 mm about 940, to keep the test short
+    scene="$scenes/dam_break_3d.json"
+    args+=(--end-time 0.2 --fps 20 --set particle_spacing=0.016 --set kernel.support_radius=0.032)
+    ;;
+  two_particles_3d)
+    # fewer particles than ranks: with 3 ranks one owns nothing
+    scene="$out/two_particles_3d.json"
+    cat >"$scene" <<'JSON'
+{
+  "name": "two_particles_3d",
+  "dimension": 3,
+  "domain": { "min": [0, 0, 0], "max": [0.1, 0.1, 0.1] },
+  "particle_spacing": 0.01,
+  "gravity": [0, 0, -9.81],
+  "fluids": [ { "shape": "box", "min": [0.04, 0.05, 0.0], "max": [0.06, 0.06, 0.01] } ],
+  "kernel": { "type": "cubic_spline", "support_radius": 0.02 },
+  "wcsph": { "stiffness": 100 },
+  "time": { "end": 0.1 },
+  "output": { "fps": 20, "formats": ["csv"] }
+}
+JSON
+    ;;
+  *) echo "unknown case $case"; exit 2 ;;
+esac
+
+"$serial" run "$scene" "${args[@]}" --set numerics.reorder_interval=0 --out "$out/serial" >"$out/serial.txt"
+start=$(date +%s.%N)
+"${mpirun[@]}" "$mpi" run "$scene" "${args[@]}" --out "$out/mpi" >"$out/mpi.txt"
+end=$(date +%s.%N)
+particles=$(awk '/^particles/ {print $2}' "$out/serial.txt")
+[[ $(awk '/^particles/ {print $2}' "$out/mpi.txt") == "$particles" ]] || { echo "FAIL: particle counts differ"; exit 1; }
+[[ $(awk '/^ranks/ {print $2}' "$out/mpi.txt") == "$ranks" ]] || { echo "FAIL: the MPI run did not report $ranks ranks"; exit 1; }
+frames=0
+for f in "$out"/serial/frame_*.csv; do
+  m="$out/mpi/$(basename "$f")"
+  [[ -f $m ]] || { echo "FAIL: $(basename "$f") missing from the MPI run"; exit 1; }
+  if ! cmp -s "$f" "$m"; then
+    echo "FAIL: $(basename "$f") differs:"
+    diff "$f" "$m" | head -5
+    exit 1
+  fi
+  frames=$((frames + 1))
+done
+((frames >= 3)) || { echo "FAIL: only $frames frames compared"; exit 1; }
+[[ $(ls "$out"/mpi/frame_*.csv | wc -l) -eq $frames ]] || { echo "FAIL: frame counts differ"; exit 1; }
+steps=$(awk '/^steps/ {print $2}' "$out/mpi.txt")
+migrated=$(sed -n 's/^ranks .*; \([0-9]*\) particles migrated after the first partition.*/\1/p' "$out/mpi.txt")
+[[ -n $migrated ]] || { echo "FAIL: no migration count in the summary"; exit 1; }
+if [[ $case != two_particles_3d ]] && ((ranks > 1 && migrated == 0)); then
+  echo "FAIL: no particle changed ranks: the run did not test migration"
+  exit 1
+fi
+printf 'ok: %s on %s ranks: %d frames of %s particles (%s steps, %s migrations) byte-identical to the serial build (%.1f s)\n' \
+  "$case" "$ranks" "$frames" "$particles" "$steps" "$migrated" "$(awk -v s="$start" -v e="$end" 'BEGIN { print e - s }')"
