@@ -1,7 +1,9 @@
 # The MPI build's tests (label mpi; registered only with SPH_MPI=ON, docs/mpi.md). Each runs
 # under mpirun on 1, 2 and 3 ranks (more ranks than cores: --oversubscribe), one OpenMP thread
 # per rank; as root OpenMPI needs the two OMPI_ALLOW_RUN_AS_ROOT variables.
-set(SPH_MPI_ENV OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1 OMP_WAIT_POLICY=passive)
+# waiting ranks yield the core (OpenMPI spins otherwise, which stalls oversubscribed ranks)
+set(SPH_MPI_ENV OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1 OMP_WAIT_POLICY=passive
+                OMPI_MCA_mpi_yield_when_idle=1)
 set(SPH_MPIRUN ${MPIEXEC_EXECUTABLE} --oversubscribe ${MPIEXEC_NUMPROC_FLAG})
 
 # The decomposition itself, and decomposed WCSPH steps against undecomposed ones in-process.
