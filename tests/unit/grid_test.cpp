@@ -220,6 +220,45 @@ TYPED_TEST(GridTest, SortedIndicesArePermutationInCellOrder) {
   }
 }
 
+// The canonical order of a decomposed run (docs/mpi.md): with an order key, each cell lists its
+// particles by key; the neighbour list of the first `count` particles then visits, for any
+// storage order, the same neighbours in the same (cell, key) order.
+TYPED_TEST(GridTest, OrderKeySortsWithinCellsAndFixesTheVisitOrder) {
+  constexpr int D = TestFixture::D;
+  std::mt19937 rng(11);
+  std::vector<Vec<D>> pts;
+  for (int i = 0; i < 600; ++i) pts.push_back(test::randomVec<D>(rng, -1.0f, 1.0f));
+  std::vector<std::uint64_t> key(pts.size());
+  for (std::size_t i = 0; i < key.size(); ++i) key[i] = (i * 7919) % 1000;  // distinct, not the index order
+  // the same particles stored in reverse, keys travelling with them
+  std::vector<Vec<D>> rev(pts.rbegin(), pts.rend());
+  std::vector<std::uint64_t> revKey(key.rbegin(), key.rend());
+  UniformGrid<D> a, b;
+  a.build(pts, 0.25f, 2, key);
+  b.build(rev, 0.25f, 2, revKey);
+  const auto sa = a.sortedIndices();
+  const auto cells = a.cellOfParticle();
+  for (std::size_t k = 1; k < sa.size(); ++k) {
+    EXPECT_LE(cells[sa[k - 1]], cells[sa[k]]);
+    if (cells[sa[k - 1]] == cells[sa[k]]) EXPECT_LT(key[sa[k - 1]], key[sa[k]]);
+  }
+  const std::size_t count = pts.size() / 3;
+  CompactNeighborList<D> la, lb;
+  la.build(a, pts, count);
+  lb.build(b, rev, pts.size());
+  std::size_t pairs = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    std::vector<std::uint64_t> ka, kb;
+    for (std::uint32_t j : la.of(i)) ka.push_back(key[j]);
+    for (std::uint32_t j : lb.of(pts.size() - 1 - i)) kb.push_back(revKey[j]);
+    EXPECT_EQ(ka, kb) << "particle " << i;
+    pairs += ka.size();
+  }
+  EXPECT_GT(pairs, count);
+  std::vector<std::uint64_t> wrong(3);
+  EXPECT_THROW(a.build(pts, 0.25f, 2, wrong), std::invalid_argument);
+}
+
 TYPED_TEST(GridTest, EmptyAndSingle) {
   constexpr int D = TestFixture::D;
   std::vector<Vec<D>> none;

@@ -44,8 +44,8 @@ class SolverBase : public Solver<D> {
   void resetTimings() override { timer_.reset(); }
   double meanNeighbors() const override;
   void normalizeLatticeMass(Real spacing, std::size_t first = 0) override;
-  /// Checks supportsDecomposition(), then attaches (the decomposition's attach() keeps one
-  /// copy of every particle).
+  /// Refuses (std::invalid_argument) when decompositionProblem() names one, else attaches (the
+  /// decomposition's attach() keeps one copy of every particle).
   void setDecomposition(Decomposition<D>* d) override;
   std::size_t globalParticleCount() const override {
     return decomposition_ ? decomposition_->globalCount() : particles_.size();
