@@ -44,5 +44,5 @@ print("sphkit        DFSPH 3D particles=%d steps=%d wall_s=%.1f density_iteratio
 print(d["wall_time_s"])')
 peer_line=$(bash "$peers/run_splishsplash.sh" --method DFSPH --radius 0.0131 --cfl 1 --cfl-max-dt 0.005 --time 1.0 2>/dev/null | tail -n 1)
 echo "splishsplash  $peer_line"
-peer_wall=$(printf '%s' "$peer_line" | sed -n 's/.*wall_s=\([0-9.eE+-]*\).*/\1/p')
+peer_wall=$(printf '%s' "$peer_line" | sed -n 's/.* wall_s=\([0-9.eE+-]*\).*/\1/p')
 python3 -c "print('time to solution sphkit DFSPH / SPlisHSPlasH DFSPH = %.2f (below 0.5 is the goal of issue 11)' % ($ours_wall / $peer_wall))"
