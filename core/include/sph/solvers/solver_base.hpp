@@ -102,6 +102,30 @@ class SolverBase : public Solver<D> {
   std::vector<std::string> setupProblems() const;
   /// Throws SetupError listing `problems` (if any) under a heading naming the solver.
   void throwIfProblems(const std::vector<std::string>& problems) const;
+  /// The problems of the common parameters and of a solver's own `params` (each key against its
+  /// range, then the rules between keys, "key: ..." each): what paramsChanged() reports.
+  template <class P>
+  std::vector<std::string> paramProblems(const P& params) const {
+    std::vector<std::string> problems = common_.validate(D);
+    P copy = params;
+    for (auto& s : rangeProblems(copy, D)) problems.push_back(std::move(s));
+    for (auto& s : params.crossProblems(common_)) problems.push_back(std::move(s));
+    return problems;
+  }
+  /// What initialize() checks first for a solver with its own `params`: a rule between its keys
+  /// throws SetupError with that key's path (the runner reports it there), then
+  /// setupProblems() and the keys' ranges are thrown together by throwIfProblems().
+  template <class P>
+  void throwIfSetupProblems(const P& params) const {
+    std::vector<std::string> problems = setupProblems();
+    P copy = params;
+    for (auto& s : rangeProblems(copy, D)) problems.push_back(std::move(s));
+    for (const auto& s : params.crossProblems(common_)) {
+      const auto colon = s.find(": ");
+      throw SetupError(s.substr(0, colon), colon == std::string::npos ? s : s.substr(colon + 2));
+    }
+    throwIfProblems(problems);
+  }
   /// Applies changed common and wall parameters (after describeParams).
   void commonChanged();
   /// Visits the common parameters (sections kernel, time, numerics, the top-level gravity).

@@ -61,10 +61,7 @@ void DfsphSolver<D>::describeParams(ParamVisitor& v) {
 
 template <int D>
 requires SupportedDim<D> std::vector<std::string> DfsphSolver<D>::paramsChanged() {
-  std::vector<std::string> problems = this->common_.validate(D);
-  DfsphParams copy = params_;
-  for (auto& s : rangeProblems(copy, D)) problems.push_back(std::move(s));
-  for (auto& s : params_.crossProblems(this->common_)) problems.push_back(std::move(s));
+  std::vector<std::string> problems = this->paramProblems(params_);
   if (!problems.empty()) return problems;
   this->commonChanged();
   initialized_ = false;
@@ -74,15 +71,7 @@ requires SupportedDim<D> std::vector<std::string> DfsphSolver<D>::paramsChanged(
 template <int D>
 requires SupportedDim<D>
 void DfsphSolver<D>::initialize() {
-  std::vector<std::string> problems = this->setupProblems();
-  DfsphParams copy = params_;
-  for (auto& s : rangeProblems(copy, D)) problems.push_back(std::move(s));
-  for (const auto& s : params_.crossProblems(this->common_)) {
-    // a rule between the solver's keys: reported with the key's JSON path by the runner
-    const auto colon = s.find(": ");
-    throw SetupError(s.substr(0, colon), colon == std::string::npos ? s : s.substr(colon + 2));
-  }
-  this->throwIfProblems(problems);
+  this->throwIfSetupProblems(params_);
   const Real dx = this->spacing_, h = this->common_.supportRadius;
   // A particle with far fewer neighbours than one inside the fluid (a splash, the free surface)
   // gets no divergence correction: its velocity divergence is a sampling artefact.

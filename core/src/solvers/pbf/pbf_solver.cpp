@@ -69,10 +69,7 @@ void PbfSolver<D>::describeParams(ParamVisitor& v) {
 
 template <int D>
 requires SupportedDim<D> std::vector<std::string> PbfSolver<D>::paramsChanged() {
-  std::vector<std::string> problems = this->common_.validate(D);
-  PbfParams copy = params_;
-  for (auto& s : rangeProblems(copy, D)) problems.push_back(std::move(s));
-  for (auto& s : params_.crossProblems(this->common_)) problems.push_back(std::move(s));
+  std::vector<std::string> problems = this->paramProblems(params_);
   if (!problems.empty()) return problems;
   this->commonChanged();
   initialized_ = false;
@@ -82,15 +79,7 @@ requires SupportedDim<D> std::vector<std::string> PbfSolver<D>::paramsChanged() 
 template <int D>
 requires SupportedDim<D>
 void PbfSolver<D>::initialize() {
-  std::vector<std::string> problems = this->setupProblems();
-  PbfParams copy = params_;
-  for (auto& s : rangeProblems(copy, D)) problems.push_back(std::move(s));
-  for (const auto& s : params_.crossProblems(this->common_)) {
-    // a rule between the solver's keys: reported with the key's JSON path by the runner
-    const auto colon = s.find(": ");
-    throw SetupError(s.substr(0, colon), colon == std::string::npos ? s : s.substr(colon + 2));
-  }
-  this->throwIfProblems(problems);
+  this->throwIfSetupProblems(params_);
   const Real dx = this->spacing_, h = this->common_.supportRadius, rho0 = this->common_.restDensity;
   const Real latticeMass = rho0 * cellVolume<D>(dx) / latticeDensitySum<D>(this->common_.kernel, h, dx);
   // the walls as static boundary particles of the fluid's lattice (with mirror walls; reflecting
