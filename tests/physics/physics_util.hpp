@@ -1,10 +1,15 @@
 #pragma once
 // Scenes for the physics tests, written as scene text and loaded like files (scenes are built
 // one way), and direct WCSPH set-ups for the tests of single stages.
+#include <unistd.h>
+
+#include <filesystem>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "sph/io/checkpoint.hpp"
 #include "sph/parallel/parallel_for.hpp"
 #include "sph/scene/builtin_scenes.hpp"
 #include "sph/scene/scene_loader.hpp"
@@ -53,6 +58,25 @@ std::vector<Vec<D>> movingColumnPositions(int threads, int steps, const std::vec
   for (int n = 0; n < steps; ++n) s->step();
   setNumThreads(0);
   return s->particles().position;
+}
+
+/// Two runs of the scene `json`: one for 2 x `steps` steps, and one that writes a checkpoint after
+/// `steps`, is read back into a fresh simulation and runs the rest. Returns {uninterrupted,
+/// resumed}, for the caller to compare.
+template <int D>
+std::pair<std::unique_ptr<Simulation<D>>, std::unique_ptr<Simulation<D>>> resumedRun(
+    const std::string& json, const std::vector<std::string>& overrides, const std::string& tag, int steps = 25) {
+  auto ref = simulationOf<D>(json, overrides);
+  auto a = simulationOf<D>(json, overrides);
+  for (int n = 0; n < steps; ++n) ref->step(), a->step();
+  const auto file =
+      std::filesystem::temp_directory_path() / ("sph_" + tag + "_" + std::to_string(::getpid()) + ".sphc");
+  writeCheckpoint(file, *a);
+  auto b = simulationOf<D>(json, overrides);
+  readCheckpoint(file, *b);
+  std::filesystem::remove(file);
+  for (int n = 0; n < steps; ++n) ref->step(), b->step();
+  return {std::move(ref), std::move(b)};
 }
 
 }  // namespace sph::test

@@ -3,14 +3,11 @@
 // same for any thread count and across a checkpoint.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
 
 #include "../../physics/physics_util.hpp"
 #include "../../unit/test_util.hpp"
-#include "sph/io/checkpoint.hpp"
 #include "sph/parallel/parallel_for.hpp"
 
 namespace sph {
@@ -132,15 +129,7 @@ TYPED_TEST(DfsphTest, ResumeFromCheckpointIsBitwise) {
   constexpr int D = TestFixture::D;
   const std::string json = test::hydrostaticColumnJson(D, 0.2f, 0.1f, D == 2 ? 0.005f : 0.01f);
   const auto overrides = dfsph({"fluids.0.max=" + std::string(D == 2 ? "[0.08,0.1]" : "[0.08,0.1,0.1]")});
-  auto ref = test::simulationOf<D>(json, overrides);
-  auto a = test::simulationOf<D>(json, overrides);
-  for (int n = 0; n < 25; ++n) ref->step(), a->step();
-  const auto file = std::filesystem::temp_directory_path() / ("sph_dfsph_" + std::to_string(::getpid()) + ".sphc");
-  writeCheckpoint(file, *a);
-  auto b = test::simulationOf<D>(json, overrides);
-  readCheckpoint(file, *b);
-  std::filesystem::remove(file);
-  for (int n = 0; n < 25; ++n) ref->step(), b->step();
+  const auto [ref, b] = test::resumedRun<D>(json, overrides, "dfsph");
   const auto& A = ref->particles();
   const auto& B = b->particles();
   ASSERT_EQ(A.size(), B.size());

@@ -5,19 +5,15 @@
 // a checkpoint.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <iterator>
 
 #include "../../physics/physics_util.hpp"
 #include "../../unit/test_util.hpp"
-#include "sph/io/checkpoint.hpp"
 #include "sph/parallel/parallel_for.hpp"
 #include "sph/solvers/pbf/pbf_solver.hpp"
 
@@ -186,15 +182,7 @@ TYPED_TEST(PbfTest, ResumeFromCheckpointIsBitwise) {
   const std::string json = test::hydrostaticColumnJson(D, 0.2f, 0.1f, D == 2 ? 0.005f : 0.01f);
   const auto overrides = pbf({"fluids.0.max=" + std::string(D == 2 ? "[0.08,0.1]" : "[0.08,0.1,0.1]"),
                               "pbf.vorticity=0.01", "pbf.time_step=\"iterations\""});
-  auto ref = test::simulationOf<D>(json, overrides);
-  auto a = test::simulationOf<D>(json, overrides);
-  for (int n = 0; n < 25; ++n) ref->step(), a->step();
-  const auto file = std::filesystem::temp_directory_path() / ("sph_pbf_" + std::to_string(::getpid()) + ".sphc");
-  writeCheckpoint(file, *a);
-  auto b = test::simulationOf<D>(json, overrides);
-  readCheckpoint(file, *b);
-  std::filesystem::remove(file);
-  for (int n = 0; n < 25; ++n) ref->step(), b->step();
+  const auto [ref, b] = test::resumedRun<D>(json, overrides, "pbf");
   const auto& A = ref->particles();
   const auto& B = b->particles();
   ASSERT_EQ(A.size(), B.size());
