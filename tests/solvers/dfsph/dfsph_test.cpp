@@ -9,6 +9,7 @@
 #include "../../physics/physics_util.hpp"
 #include "../../unit/test_util.hpp"
 #include "sph/parallel/parallel_for.hpp"
+#include "sph/scene/builtin_scenes.hpp"
 
 namespace sph {
 namespace {
@@ -136,6 +137,30 @@ TYPED_TEST(DfsphTest, ResumeFromCheckpointIsBitwise) {
   EXPECT_EQ(ref->time(), b->time());
   EXPECT_EQ(0, std::memcmp(A.position.data(), B.position.data(), A.size() * sizeof(Vec<D>)));
   EXPECT_EQ(0, std::memcmp(A.velocity.data(), B.velocity.data(), A.size() * sizeof(Vec<D>)));
+}
+
+// The bench dam break in 2D (sphkit bench --solver dfsph): 100 rows of particles fall 5 cm onto
+// the floor. The incompressible solve has to stop the column's bottom within one step; it
+// cannot converge there in max_iterations, and what it leaves compressed is pushed apart over
+// the next steps. Those steps are shorter (the jets of the impact are fast), and when the warm
+// start carried kappa dt^2 to them, the impact's pressure came back as an ever larger impulse:
+// at 0.3 s the fluid had 8.8 x its initial mechanical energy (particles at 42 m/s), or the run
+// was stopped as flung out. Energy can only be lost after t = 0 (walls and impact are
+// inelastic, nothing drives the fluid): kinetic + potential energy at 0.3 s must be below the
+// initial potential energy. Measured: 0.93 E0 (the energy overshoots by up to 9 % for a few
+// steps at the impact, then drops).
+TEST(DfsphImpact, ColumnLandingOnTheFloorLosesEnergy) {
+  auto s = test::simulationOf<2>(benchDamBreakSceneJson(2, 10000), dfsph({"time.fixed_dt=0"}));
+  const auto energy = [&] {
+    const auto& P = s->particles();
+    double e = 0;
+    for (std::size_t i = 0; i < P.size(); ++i)
+      e += P.mass[i] * (0.5 * lengthSquared<2>(P.velocity[i]) + 9.81 * P.position[i][1]);
+    return e;
+  };
+  const double e0 = energy();
+  while (s->time() < 0.3f) s->step();
+  EXPECT_LT(energy(), e0);
 }
 
 }  // namespace

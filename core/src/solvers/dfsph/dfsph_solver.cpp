@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <stdexcept>
 
@@ -13,6 +14,10 @@ namespace sph {
 namespace {
 /// The share of the previous step's pressure a solve starts from.
 constexpr Real kWarmStartShare = 0.5;
+/// A step whose solve leaves a particle faster than kMaxReach x cfl_factor spacings per step is
+/// taken again (at most kMaxRetries times) with a shorter step.
+constexpr Real kMaxReach = 1.5;
+constexpr int kMaxRetries = 3;
 
 enum Stage : std::size_t {
   kReset,
@@ -33,7 +38,9 @@ const char* const kStageNames[] = {"resetAcceleration", "gridSearch", "densityAn
 struct SavedState {
   Real lastDt, lastStepDt, scale, lastPredictedError;
   std::uint64_t densityIterations, divergenceIterations, solves, unconvergedDensity, unconvergedDivergence;
+  std::uint64_t rejectedSteps;  // added after the first release: a state without it is read as 0
 };
+constexpr std::size_t kSavedStateV1 = offsetof(SavedState, rejectedSteps);
 
 }  // namespace
 
@@ -119,7 +126,8 @@ const {
                      divergenceIterations_,
                      solves_,
                      unconvergedDensity_,
-                     unconvergedDivergence_};
+                     unconvergedDivergence_,
+                     rejectedSteps_};
   std::string out(sizeof s, '\0');
   std::memcpy(out.data(), &s, sizeof s);
   return out;
@@ -128,10 +136,10 @@ const {
 template <int D>
 requires SupportedDim<D>
 void DfsphSolver<D>::restoreState(std::string_view data) {
-  SavedState s;
-  if (data.size() != sizeof s)
+  SavedState s{};
+  if (data.size() != sizeof s && data.size() != kSavedStateV1)
     throw std::invalid_argument("dfsph state: expected " + std::to_string(sizeof s) + " bytes");
-  std::memcpy(&s, data.data(), sizeof s);
+  std::memcpy(&s, data.data(), data.size());
   if (!(std::isfinite(s.lastDt) && s.lastDt >= 0 && std::isfinite(s.scale) && s.scale > 0))
     throw std::invalid_argument("dfsph state: not finite");
   lastDt_ = s.lastDt;
@@ -140,6 +148,7 @@ void DfsphSolver<D>::restoreState(std::string_view data) {
   lastPredictedError_ = s.lastPredictedError;
   densityIterations_ = s.densityIterations, divergenceIterations_ = s.divergenceIterations, solves_ = s.solves;
   unconvergedDensity_ = s.unconvergedDensity, unconvergedDivergence_ = s.unconvergedDivergence;
+  rejectedSteps_ = s.rejectedSteps;
   initialized_ = false;
 }
 
@@ -155,6 +164,8 @@ const {
            "steps whose density solve stopped at max_iterations"},
           {"unconverged_divergence_steps", static_cast<double>(unconvergedDivergence_), "",
            "steps whose divergence solve stopped at max_divergence_iterations"},
+          {"rejected_steps", static_cast<double>(rejectedSteps_), "",
+           "steps taken again, shorter, because their solve made the fluid too fast for them"},
           {"predicted_density_error_pct", 100.0 * lastPredictedError_, "%",
            "mean predicted compression at the end of the last density solve"},
           {"time_step", lastDt_, "s", "the last step"}};
@@ -341,9 +352,14 @@ int DfsphSolver<D>::solve(bool density, Real dt) {
     // Warm start: half the previous step's pressure, only where the fluid is headed for
     // compression (elsewhere a pressure could only push particles apart that nothing stops; the
     // solve's corrections are one-sided). The density solve's kappa corrects an error within its
-    // step, so kappa dt^2 carries over to a step of another length.
+    // step, so kappa dt^2 carries over to a longer step; to a shorter one kappa carries over as
+    // it is: its velocity change dt kappa-gradient then shrinks with the step. (Scaled by
+    // (dt_last / dt)^2 there, the impulse of an impact the last step stopped came back ever
+    // larger as the steps after it shortened: the 2D bench dam break, 100 rows falling 5 cm onto
+    // the floor, blew up at 0.103 s.)
     densityRatePass(k, w);
-    const Real rescale = density && lastStepDt_ > 0 ? (lastStepDt_ / dt) * (lastStepDt_ / dt) : Real(1);
+    const Real rescale =
+        density && lastStepDt_ > 0 ? std::min(Real(1), (lastStepDt_ / dt) * (lastStepDt_ / dt)) : Real(1);
     const Real wf = kWarmStartShare * rescale;
     parallelFor(n, [&](std::size_t i) {
       const bool compressing =
@@ -477,13 +493,35 @@ requires SupportedDim<D> StepInfo DfsphSolver<D>::step(Real dtCap) {
   clock.lap(stageIds_[kViscosity]);
   // A step shortened by the caller (to land on a frame time) corrects only its share of the
   // density error already there: undoing it within a tiny step would take huge velocities.
-  const Real nominal = timeStep(std::numeric_limits<Real>::infinity());
-  const Real dt = std::min(nominal, dtCap);
-  errorShare_ = dt / nominal;
-  parallelFor(P.size(), [&](std::size_t i) { P.velocity[i] += dt * P.acceleration[i]; });
-  clock.lap(stageIds_[kPredict]);
-  lastDensityIterations_ = densitySolve(dt);
-  clock.lap(stageIds_[kDensitySolve]);
+  Real nominal = timeStep(std::numeric_limits<Real>::infinity());
+  Real dt = 0;
+  // The step is chosen from the velocities before the solve; a solve that makes the fluid much
+  // faster (the jets of an impact) would move it further than its linear prediction holds. Such a
+  // step is taken again, from the same velocities and warm start, with the CFL step of the
+  // velocities the solve produced.
+  const Real reach = kMaxReach * this->common_.cflFactor * this->spacing_;
+  for (int attempt = 0;; ++attempt) {
+    dt = std::min(nominal, dtCap);
+    errorShare_ = dt / nominal;
+    const bool retry = attempt < kMaxRetries && dt > params_.step.minTimeStep;
+    if (retry) {
+      savedVelocity_.assign(P.velocity.begin(), P.velocity.end());
+      savedKappa_.assign(kappa_.begin(), kappa_.end());
+    }
+    parallelFor(P.size(), [&](std::size_t i) { P.velocity[i] += dt * P.acceleration[i]; });
+    clock.lap(stageIds_[kPredict]);
+    lastDensityIterations_ = densitySolve(dt);
+    densityIterations_ += static_cast<std::uint64_t>(lastDensityIterations_);
+    clock.lap(stageIds_[kDensitySolve]);
+    if (!retry) break;
+    const Real vmax = this->maxSpeed();
+    if (!(vmax * dt > reach)) break;
+    ++rejectedSteps_;
+    std::copy(savedVelocity_.begin(), savedVelocity_.end(), P.velocity.begin());
+    std::copy(savedKappa_.begin(), savedKappa_.end(), kappa_.begin());
+    nominal =
+        std::max(params_.step.minTimeStep, std::min(nominal / 2, this->common_.cflFactor * this->spacing_ / vmax));
+  }
   parallelFor(P.size(), [&](std::size_t i) {
     P.position[i] += dt * P.velocity[i];
     P.pressure[i] = kappa_[i] * P.density[i];  // p = kappa rho, the pressure of this step's solve
@@ -492,7 +530,6 @@ requires SupportedDim<D> StepInfo DfsphSolver<D>::step(Real dtCap) {
   clock.lap(stageIds_[kMove]);
   this->checkBoundary();
   clock.lap(stageIds_[kBoundary]);
-  densityIterations_ += static_cast<std::uint64_t>(lastDensityIterations_);
   divergenceIterations_ += static_cast<std::uint64_t>(lastDivergenceIterations_);
   ++solves_;
   scale_.update(params_.step, lastDensityIterations_);

@@ -121,7 +121,10 @@ class DfsphSolver final : public SolverBase<D> {
   Real predictionGap_ = 0;       // this step's measured mean compression less the last prediction
   // counters over the run (checkpointed in saveState)
   std::uint64_t densityIterations_ = 0, divergenceIterations_ = 0, solves_ = 0;
-  std::uint64_t unconvergedDensity_ = 0, unconvergedDivergence_ = 0;
+  std::uint64_t unconvergedDensity_ = 0, unconvergedDivergence_ = 0, rejectedSteps_ = 0;
+  // a step's velocities and warm start before its density solve (to take it again, shorter)
+  std::vector<Vec<D>> savedVelocity_;
+  std::vector<Real> savedKappa_;
   int lastDensityIterations_ = 0, lastDivergenceIterations_ = 0;
   std::size_t stageIds_[10] = {};
 };
