@@ -134,6 +134,7 @@ int bench(const BenchOptions& o) {
   std::vector<std::size_t> sizes =
       o.particles.empty() ? std::vector<std::size_t>{10'000, 100'000, 1'000'000} : o.particles;
   nlohmann::ordered_json all = nlohmann::ordered_json::array();
+  bool diverged = false;
   for (int d : dims) {
     for (std::size_t n : sizes) {
       if (!o.json) std::fprintf(stderr, "sphkit bench: %dD, ~%zu particles ...\n", d, n);
@@ -143,6 +144,16 @@ int bench(const BenchOptions& o) {
       } catch (const sph::SceneError& e) {
         error(e.what());  // an unknown --solver, a value the solver rejects
         return kBadInput;
+      } catch (const sph::DivergenceError& e) {
+        // one size blowing up is a result: say so, go on with the others, exit 3 at the end
+        diverged = true;
+        if (o.json) {
+          all.push_back({{"dim", d}, {"requested_particles", n}, {"solver", o.solver}, {"diverged", e.what()}});
+        } else {
+          std::printf("%dD  ~%zu particles  %s: diverged: %s\n", d, n, o.solver.c_str(), e.what());
+          std::fflush(stdout);
+        }
+        continue;
       }
       if (!o.json) {
         std::printf(
@@ -174,7 +185,7 @@ int bench(const BenchOptions& o) {
     std::printf("%s\n", all.dump(2).c_str());
   else
     std::printf("peak resident memory  %.1f MiB\n", static_cast<double>(peakResidentBytes()) / (1024.0 * 1024.0));
-  return kOk;
+  return diverged ? kDiverged : kOk;
 }
 
 }  // namespace
