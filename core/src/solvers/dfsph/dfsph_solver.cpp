@@ -252,7 +252,8 @@ void DfsphSolver<D>::densityRatePass(const K& Wk, const W& walls) {
     this->forEachGhost(walls, xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
       if (nb.distance <= 0) return;
       const Vec<D> r = m.linear(nb.radiusVector);
-      rate += P.mass[j] * dot<D>(vi - m.linear(P.velocity[j]), r) * (Wk.derivative(nb.distance) / nb.distance);
+      const Vec<D> g = (P.mass[j] * Wk.derivative(nb.distance) / nb.distance) * r;
+      rate += dot<D>(vi - m.linear(P.velocity[j]), g);
     });
     rate_[i] = rate;
   });
@@ -279,7 +280,8 @@ void DfsphSolver<D>::pressurePass(const K& Wk, const W& walls, const std::vector
     this->forEachGhost(walls, xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
       if (nb.distance <= 0) return;
       const Vec<D> r = m.linear(nb.radiusVector);
-      acc -= (P.mass[j] * (ki + kappa[j] * invRho_[j]) * Wk.derivative(nb.distance) / nb.distance) * r;
+      const Vec<D> g = (P.mass[j] * Wk.derivative(nb.distance) / nb.distance) * r;
+      acc -= (ki + kappa[j] * invRho_[j]) * g;
     });
     P.velocity[i] += dt * acc;
   });
