@@ -176,11 +176,32 @@ const {
 template <int D>
 requires SupportedDim<D>
 void DfsphSolver<D>::densityAndFactors() {
-  withKernelAndWalls([&](const auto& k, const auto& w) { densityPass(k, w); });
+  withKernelAndWalls([&](const auto& k, const auto& w) {
+    countGhosts(w);
+    densityPass(k, w);
+  });
   auto& P = this->particles_;
   lastError_ = densityError(P.density, this->common_.restDensity, selectBuffer_);
   predictionGap_ = lastError_.mean - lastPredictedError_;
   this->checkFinite(kStageNames[kDensity], "density", &P.density, nullptr);
+}
+
+template <int D>
+requires SupportedDim<D>
+template <class W>
+void DfsphSolver<D>::countGhosts(const W& walls) {
+  auto& P = this->particles_;
+  const std::size_t n = P.size();
+  const std::span<const Vec<D>> x = P.position;
+  ghostBegin_.assign(n + 1, 0);
+  parallelFor(n, [&](std::size_t i) {
+    std::uint32_t c = 0;
+    this->forEachGhost(walls, x[i],
+                       [&](const BoundaryImage<D>&, std::size_t, const NeighborInfo<D>& nb) { c += nb.distance > 0; });
+    ghostBegin_[i + 1] = c;
+  });
+  for (std::size_t i = 0; i < n; ++i) ghostBegin_[i + 1] += ghostBegin_[i];
+  ghostPairs_.resize(ghostBegin_[n]);
 }
 
 template <int D>
@@ -216,12 +237,14 @@ void DfsphSolver<D>::densityPass(const K& Wk, const W& walls) {
     }
     // the ghosts: mirror images beyond the walls, periodic images across the seams; a ghost
     // carries the kappa of the particle it images (the pressure mirrored, as the WCSPH solver's)
+    GhostPair* ghost = ghostPairs_.data() + ghostBegin_[i];
     this->forEachGhost(walls, xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
       ++count;
       rho += P.mass[j] * Wk.value(nb.distance);
       if (nb.distance <= 0) return;
       const Vec<D> r = m.linear(nb.radiusVector);
       const Vec<D> g = (P.mass[j] * Wk.derivative(nb.distance) / nb.distance) * r;
+      *ghost++ = {static_cast<std::uint32_t>(j), m.sign, g};
       sumF += g;
       sumSq += dot<D>(g, g);
     });
@@ -236,38 +259,31 @@ void DfsphSolver<D>::densityPass(const K& Wk, const W& walls) {
 
 template <int D>
 requires SupportedDim<D>
-template <class K, class W>
-void DfsphSolver<D>::densityRatePass(const K& Wk, const W& walls) {
+void DfsphSolver<D>::densityRatePass() {
   auto& P = this->particles_;
-  const std::span<const Vec<D>> x = P.position;
   const auto& nbrs = this->neighbors_;
   parallelFor(P.size(), [&](std::size_t i) {
-    const Vec<D> xi = x[i], vi = P.velocity[i];
+    const Vec<D> vi = P.velocity[i];
     Real rate = 0;
     const auto range = nbrs.rangeOf(i);
     const std::span<const std::uint32_t> js = nbrs.of(i);
     const Vec<D>* grad = pairGradient_[range.block].data() + range.begin;
     for (std::size_t k = 0; k < js.size(); ++k) rate += dot<D>(vi - P.velocity[js[k]], grad[k]);
     // a wall's ghost moves with the free-slip image of its particle's velocity
-    this->forEachGhost(walls, xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
-      if (nb.distance <= 0) return;
-      const Vec<D> r = m.linear(nb.radiusVector);
-      const Vec<D> g = (P.mass[j] * Wk.derivative(nb.distance) / nb.distance) * r;
-      rate += dot<D>(vi - m.linear(P.velocity[j]), g);
-    });
+    for (std::uint32_t k = ghostBegin_[i]; k < ghostBegin_[i + 1]; ++k) {
+      const GhostPair& G = ghostPairs_[k];
+      rate += dot<D>(vi - G.sign * P.velocity[G.source], G.g);
+    }
     rate_[i] = rate;
   });
 }
 
 template <int D>
 requires SupportedDim<D>
-template <class K, class W>
-void DfsphSolver<D>::pressurePass(const K& Wk, const W& walls, const std::vector<Real>& kappa, Real dt) {
+void DfsphSolver<D>::pressurePass(const std::vector<Real>& kappa, Real dt) {
   auto& P = this->particles_;
-  const std::span<const Vec<D>> x = P.position;
   const auto& nbrs = this->neighbors_;
   parallelFor(P.size(), [&](std::size_t i) {
-    const Vec<D> xi = x[i];
     const Real ki = kappa[i] * invRho_[i];
     Vec<D> acc(0);
     const auto range = nbrs.rangeOf(i);
@@ -277,12 +293,10 @@ void DfsphSolver<D>::pressurePass(const K& Wk, const W& walls, const std::vector
       const std::uint32_t j = js[k];
       acc -= (ki + kappa[j] * invRho_[j]) * grad[k];
     }
-    this->forEachGhost(walls, xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
-      if (nb.distance <= 0) return;
-      const Vec<D> r = m.linear(nb.radiusVector);
-      const Vec<D> g = (P.mass[j] * Wk.derivative(nb.distance) / nb.distance) * r;
-      acc -= (ki + kappa[j] * invRho_[j]) * g;
-    });
+    for (std::uint32_t k = ghostBegin_[i]; k < ghostBegin_[i + 1]; ++k) {
+      const GhostPair& G = ghostPairs_[k];
+      acc -= (ki + kappa[G.source] * invRho_[G.source]) * G.g;
+    }
     P.velocity[i] += dt * acc;
   });
 }
@@ -346,11 +360,9 @@ int DfsphSolver<D>::solve(bool density, Real dt) {
   const Real apply = density ? dt : Real(1);
   const Real invDt2 = Real(1) / (dt * dt);
   if (n == 0) return 0;
-  withKernelAndWalls([&](const auto& k, const auto& w) {
-    if (!params_.warmStart) {
-      std::fill(total.begin(), total.end(), Real(0));
-      return;
-    }
+  if (!params_.warmStart) {
+    std::fill(total.begin(), total.end(), Real(0));
+  } else {
     // Warm start: half the previous step's pressure, only where the fluid is headed for
     // compression (elsewhere a pressure could only push particles apart that nothing stops; the
     // solve's corrections are one-sided). The density solve's kappa corrects an error within its
@@ -359,7 +371,7 @@ int DfsphSolver<D>::solve(bool density, Real dt) {
     // (dt_last / dt)^2 there, the impulse of an impact the last step stopped came back ever
     // larger as the steps after it shortened: the 2D bench dam break, 100 rows falling 5 cm onto
     // the floor, blew up at 0.103 s.)
-    densityRatePass(k, w);
+    densityRatePass();
     const Real rescale =
         density && lastStepDt_ > 0 ? std::min(Real(1), (lastStepDt_ / dt) * (lastStepDt_ / dt)) : Real(1);
     const Real wf = kWarmStartShare * rescale;
@@ -368,12 +380,12 @@ int DfsphSolver<D>::solve(bool density, Real dt) {
           density ? (P.density[i] - rho0) * errorShare_ + dt * rate_[i] > 0 : rate_[i] > 0 && count_[i] >= fullCount_;
       total[i] = compressing ? wf * total[i] : Real(0);
     });
-    pressurePass(k, w, total, apply);
-  });
+    pressurePass(total, apply);
+  }
   int it = 0;
   Real error = 0;
   while (true) {
-    withKernelAndWalls([&](const auto& k, const auto& w) { densityRatePass(k, w); });
+    densityRatePass();
     // Jacobi (Bender & Koschier 2017, algorithms 2 and 3): each particle's own correction of its
     // predicted compression, one-sided: an expanding particle (the free surface, a splash) gets
     // none, so kappa only grows within a step
@@ -400,7 +412,7 @@ int DfsphSolver<D>::solve(bool density, Real dt) {
       break;
     }
     parallelFor(n, [&](std::size_t i) { total[i] += step_[i]; });
-    withKernelAndWalls([&](const auto& k, const auto& w) { pressurePass(k, w, step_, apply); });
+    pressurePass(step_, apply);
     ++it;
   }
   if (density) lastPredictedError_ = error;

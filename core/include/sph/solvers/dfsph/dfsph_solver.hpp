@@ -83,17 +83,18 @@ class DfsphSolver final : public SolverBase<D> {
   void withKernelAndWalls(F&& f) const {
     this->withSolverKernel([&](const auto& k) { withWalls<D>(this->walls_, [&](const auto& w) { f(k, w); }); });
   }
+  /// ghostBegin_: where each particle's ghosts (those at a distance > 0) start in ghostPairs_.
+  template <class W>
+  void countGhosts(const W& walls);
   template <class K, class W>
   void densityPass(const K& kernel, const W& walls);
   template <class K, class W>
   void viscosityPass(const K& kernel, const W& walls);
   /// rate_i = sum_j m_j (v_i - v_j).grad W_ij over neighbours and ghosts (a wall's ghost moving
   /// with the mirrored velocity): D rho_i/Dt, kg/m^3/s.
-  template <class K, class W>
-  void densityRatePass(const K& kernel, const W& walls);
+  void densityRatePass();
   /// v_i -= dt a_i(kappa) over neighbours and ghosts (a ghost with its particle's kappa).
-  template <class K, class W>
-  void pressurePass(const K& kernel, const W& walls, const std::vector<Real>& kappa, Real dt);
+  void pressurePass(const std::vector<Real>& kappa, Real dt);
   /// The Jacobi iterations of one solve; `density` true for the density solve.
   int solve(bool density, Real dt);
 
@@ -106,6 +107,15 @@ class DfsphSolver final : public SolverBase<D> {
   // m_j grad W_ij of every neighbour pair, per block of the neighbour list (found once a step in
   // densityAndFactors, read by every iteration of both solves)
   std::vector<std::vector<Vec<D>>> pairGradient_;
+  // The same for the ghosts (the wall images and periodic images within h): found once a step by
+  // densityAndFactors, in forEachGhost's order, read by the density-rate and pressure passes
+  struct GhostPair {
+    std::uint32_t source;  // the particle imaged
+    Vec<D> sign;           // BoundaryImage::sign: the ghost moves with sign * v_source
+    Vec<D> g;              // m_source grad W between i and the ghost, in i's frame
+  };
+  std::vector<std::uint32_t> ghostBegin_;  // per particle, n + 1 offsets into ghostPairs_
+  std::vector<GhostPair> ghostPairs_;
   Real fullCount_ = 0;              // 0.6 x the neighbours of a lattice site inside the fluid
   std::vector<Real>& invRho_;       // scratch: 1 / rho_i
   std::vector<Real>& rate_;         // scratch: D rho_i/Dt of the current velocities
