@@ -311,28 +311,40 @@ void DfsphSolver<D>::viscosityPass(const K& Wk, const W& walls) {
   // the WCSPH solver's Morris viscosity, without artificial viscosity (alpha = 0)
   const Real h = this->common_.supportRadius;
   const auto terms = PairForces<D>::make(h, params_.viscosity, 0, 0, Real(0.01), 0);
-  if (!(params_.viscosity > 0)) return;
+  const bool viscous = params_.viscosity > 0;
   parallelFor(P.size(), [&](std::size_t i) {
     const Vec<D> xi = x[i], vi = P.velocity[i];
     const Real rhoi = P.density[i], invRhoi = invRho_[i];
-    Vec<D> acc(0);
-    for (const std::uint32_t j : nbrs.of(i)) {
-      const Vec<D> r = xi - x[j];
-      const Real d2 = dot<D>(r, r);
-      if (d2 <= 0) continue;
-      const Real d = std::sqrt(d2), dW = Wk.derivative(d);
-      acc += terms.viscosity(vi, rhoi, invRhoi, P.mass[j], P.density[j], invRho_[j], r, d2, P.velocity[j], r * (dW / d),
-                             dW * d);
-    }
-    // the ghosts, moving with the wall model's image velocity (free-slip or no-slip)
+    Vec<D> acc(0), hydrostatic(0);
+    if (viscous)
+      for (const std::uint32_t j : nbrs.of(i)) {
+        const Vec<D> r = xi - x[j];
+        const Real d2 = dot<D>(r, r);
+        if (d2 <= 0) continue;
+        const Real d = std::sqrt(d2), dW = Wk.derivative(d);
+        acc += terms.viscosity(vi, rhoi, invRhoi, P.mass[j], P.density[j], invRho_[j], r, d2, P.velocity[j],
+                               r * (dW / d), dW * d);
+      }
     this->forEachGhost(walls, xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
       if (nb.distance <= 0) return;
       const Vec<D> r = m.linear(nb.radiusVector);
       const Real dW = Wk.derivative(nb.distance);
-      acc += terms.viscosity(vi, rhoi, invRhoi, P.mass[j], P.density[j], invRho_[j], r, nb.distanceSquared,
-                             m.ghostVelocity(P.velocity[j]), r * (dW / nb.distance), dW * nb.distance);
+      // the ghosts, moving with the wall model's image velocity (free-slip or no-slip)
+      if (viscous)
+        acc += terms.viscosity(vi, rhoi, invRhoi, P.mass[j], P.density[j], invRho_[j], r, nb.distanceSquared,
+                               m.ghostVelocity(P.velocity[j]), r * (dW / nb.distance), dW * nb.distance);
+      // The ghost pressure continued hydrostatically to the image point (Adami et al. 2012,
+      // eq. 27; the WCSPH solver's ghostFactor): kappa_g = kappa_j + g.(R x_j - x_j), where that
+      // step is positive (a floor; a ceiling's ghost keeps kappa_j, so no wall pulls). kappa
+      // enters the pressure force linearly, so the step's part is a fixed acceleration, applied
+      // once with the pressure-free forces; the solves work on kappa_j alone.
+      if (m.reflects) {
+        const Real hyd = std::max(dot<D>(this->gravity_, m.reflected(x[j]) - x[j]), Real(0));
+        hydrostatic -= (P.mass[j] * hyd * invRho_[j] * Wk.derivative(nb.distance) / nb.distance) * r;
+      }
     });
-    P.acceleration[i] += acc;
+    if (viscous) P.acceleration[i] += acc;
+    P.acceleration[i] += hydrostatic;
   });
 }
 
@@ -439,25 +451,6 @@ template <int D>
 requires SupportedDim<D>
 void DfsphSolver<D>::viscosity() {
   withKernelAndWalls([&](const auto& k, const auto& w) { viscosityPass(k, w); });
-  // The ghost pressure continued hydrostatically to the image point (Adami et al. 2012, eq. 27;
-  // the WCSPH solver's ghostFactor): kappa_g = kappa_j + g.(R x_j - x_j), where that step is
-  // positive (a floor; a ceiling's ghost keeps kappa_j, so no wall pulls). kappa enters the
-  // pressure force linearly, so the step's part is a fixed acceleration, applied once with the
-  // pressure-free forces; the solves work on kappa_j alone.
-  withKernelAndWalls([&](const auto& Wk, const auto& walls) {
-    auto& P = this->particles_;
-    const std::span<const Vec<D>> x = P.position;
-    parallelFor(P.size(), [&](std::size_t i) {
-      Vec<D> acc(0);
-      this->forEachGhost(walls, x[i], [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
-        if (!m.reflects || nb.distance <= 0) return;
-        const Real hyd = std::max(dot<D>(this->gravity_, m.reflected(x[j]) - x[j]), Real(0));
-        const Vec<D> r = m.linear(nb.radiusVector);
-        acc -= (P.mass[j] * hyd * invRho_[j] * Wk.derivative(nb.distance) / nb.distance) * r;
-      });
-      P.acceleration[i] += acc;
-    });
-  });
   this->checkFinite(kStageNames[kViscosity], "acceleration", nullptr, &this->particles_.acceleration);
 }
 

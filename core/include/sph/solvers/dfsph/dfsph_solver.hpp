@@ -71,7 +71,8 @@ class DfsphSolver final : public SolverBase<D> {
   void densityAndFactors();
   /// Makes D rho/Dt vanish with the current velocities; returns the iterations taken.
   int divergenceSolve(Real dt);
-  /// a_i += the viscous acceleration (the WCSPH solver's Morris term, PairForces).
+  /// a_i += the viscous acceleration (the WCSPH solver's Morris term, PairForces) and the walls' fixed
+  /// hydrostatic part of the ghost pressure, in one pass over neighbours and ghosts.
   void viscosity();
   /// The CFL step of the current velocities and accelerations, s.
   Real timeStep(Real dtCap) const;
