@@ -283,19 +283,20 @@ requires SupportedDim<D>
 void DfsphSolver<D>::pressurePass(const std::vector<Real>& kappa, Real dt) {
   auto& P = this->particles_;
   const auto& nbrs = this->neighbors_;
+  // kappa_j / rho_j once per particle: one load per neighbour in the pass below
+  kappaOverRho_.resize(P.size());
+  parallelFor(P.size(), [&](std::size_t i) { kappaOverRho_[i] = kappa[i] * invRho_[i]; });
+  const std::vector<Real>& kr = kappaOverRho_;
   parallelFor(P.size(), [&](std::size_t i) {
-    const Real ki = kappa[i] * invRho_[i];
+    const Real ki = kr[i];
     Vec<D> acc(0);
     const auto range = nbrs.rangeOf(i);
     const std::span<const std::uint32_t> js = nbrs.of(i);
     const Vec<D>* grad = pairGradient_[range.block].data() + range.begin;
-    for (std::size_t k = 0; k < js.size(); ++k) {
-      const std::uint32_t j = js[k];
-      acc -= (ki + kappa[j] * invRho_[j]) * grad[k];
-    }
+    for (std::size_t k = 0; k < js.size(); ++k) acc -= (ki + kr[js[k]]) * grad[k];
     for (std::uint32_t k = ghostBegin_[i]; k < ghostBegin_[i + 1]; ++k) {
       const GhostPair& G = ghostPairs_[k];
-      acc -= (ki + kappa[G.source] * invRho_[G.source]) * G.g;
+      acc -= (ki + kr[G.source]) * G.g;
     }
     P.velocity[i] += dt * acc;
   });

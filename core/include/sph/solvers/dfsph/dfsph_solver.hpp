@@ -117,6 +117,7 @@ class DfsphSolver final : public SolverBase<D> {
   };
   std::vector<std::uint32_t> ghostBegin_;  // per particle, n + 1 offsets into ghostPairs_
   std::vector<GhostPair> ghostPairs_;
+  std::vector<Real> kappaOverRho_;  // pressurePass's kappa_i / rho_i (not per-particle state)
   Real fullCount_ = 0;              // 0.6 x the neighbours of a lattice site inside the fluid
   std::vector<Real>& invRho_;       // scratch: 1 / rho_i
   std::vector<Real>& rate_;         // scratch: D rho_i/Dt of the current velocities
