@@ -214,8 +214,8 @@ void DfsphSolver<D>::densityPass(const K& Wk, const W& walls) {
   const Real h = this->common_.supportRadius;
   Real hPow = h;  // h^(D+1): |m grad W| ~ m / h^(D+1)
   for (int k = 0; k < D; ++k) hPow *= h;
-  pairGradient_.resize(std::max(pairGradient_.size(), nbrs.blockCount()));
-  for (std::size_t b = 0; b < nbrs.blockCount(); ++b) pairGradient_[b].resize(nbrs.blockSize(b));
+  pairFactor_.resize(std::max(pairFactor_.size(), nbrs.blockCount()));
+  for (std::size_t b = 0; b < nbrs.blockCount(); ++b) pairFactor_[b].resize(nbrs.blockSize(b));
   parallelFor(P.size(), [&](std::size_t i) {
     const Vec<D> xi = x[i];
     Real rho = P.mass[i] * Wk.selfValue();
@@ -223,15 +223,15 @@ void DfsphSolver<D>::densityPass(const K& Wk, const W& walls) {
     Real sumSq = 0;
     const auto range = nbrs.rangeOf(i);
     const std::span<const std::uint32_t> js = nbrs.of(i);
-    Vec<D>* grad = pairGradient_[range.block].data() + range.begin;
+    Real* factor = pairFactor_[range.block].data() + range.begin;
     std::size_t count = js.size();
     for (std::size_t k = 0; k < js.size(); ++k) {
       const std::uint32_t j = js[k];
       const Vec<D> r = xi - x[j];
       const Real d = glm::length(r);
       rho += P.mass[j] * Wk.value(d);
-      const Vec<D> g = d > 0 ? (P.mass[j] * Wk.derivative(d) / d) * r : Vec<D>(0);
-      grad[k] = g;
+      factor[k] = d > 0 ? P.mass[j] * Wk.derivative(d) / d : Real(0);
+      const Vec<D> g = factor[k] * r;
       sumF += g;
       sumSq += dot<D>(g, g);
     }
@@ -261,14 +261,18 @@ template <int D>
 requires SupportedDim<D>
 void DfsphSolver<D>::densityRatePass() {
   auto& P = this->particles_;
+  const std::span<const Vec<D>> x = P.position;
   const auto& nbrs = this->neighbors_;
   parallelFor(P.size(), [&](std::size_t i) {
-    const Vec<D> vi = P.velocity[i];
+    const Vec<D> xi = x[i], vi = P.velocity[i];
     Real rate = 0;
     const auto range = nbrs.rangeOf(i);
     const std::span<const std::uint32_t> js = nbrs.of(i);
-    const Vec<D>* grad = pairGradient_[range.block].data() + range.begin;
-    for (std::size_t k = 0; k < js.size(); ++k) rate += dot<D>(vi - P.velocity[js[k]], grad[k]);
+    const Real* factor = pairFactor_[range.block].data() + range.begin;
+    for (std::size_t k = 0; k < js.size(); ++k) {
+      const std::uint32_t j = js[k];
+      rate += dot<D>(vi - P.velocity[j], factor[k] * (xi - x[j]));
+    }
     // a wall's ghost moves with the free-slip image of its particle's velocity
     for (std::uint32_t k = ghostBegin_[i]; k < ghostBegin_[i + 1]; ++k) {
       const GhostPair& G = ghostPairs_[k];
@@ -287,13 +291,18 @@ void DfsphSolver<D>::pressurePass(const std::vector<Real>& kappa, Real dt) {
   kappaOverRho_.resize(P.size());
   parallelFor(P.size(), [&](std::size_t i) { kappaOverRho_[i] = kappa[i] * invRho_[i]; });
   const std::vector<Real>& kr = kappaOverRho_;
+  const std::span<const Vec<D>> x = P.position;
   parallelFor(P.size(), [&](std::size_t i) {
+    const Vec<D> xi = x[i];
     const Real ki = kr[i];
     Vec<D> acc(0);
     const auto range = nbrs.rangeOf(i);
     const std::span<const std::uint32_t> js = nbrs.of(i);
-    const Vec<D>* grad = pairGradient_[range.block].data() + range.begin;
-    for (std::size_t k = 0; k < js.size(); ++k) acc -= (ki + kr[js[k]]) * grad[k];
+    const Real* factor = pairFactor_[range.block].data() + range.begin;
+    for (std::size_t k = 0; k < js.size(); ++k) {
+      const std::uint32_t j = js[k];
+      acc -= (ki + kr[j]) * (factor[k] * (xi - x[j]));
+    }
     for (std::uint32_t k = ghostBegin_[i]; k < ghostBegin_[i + 1]; ++k) {
       const GhostPair& G = ghostPairs_[k];
       acc -= (ki + kr[G.source]) * G.g;

@@ -105,9 +105,11 @@ class DfsphSolver final : public SolverBase<D> {
   std::vector<Real>& kappaV_;  // state: the same for the divergence solve
   std::vector<Real>& factor_;  // scratch: alpha_i
   std::vector<Real>& count_;   // scratch: neighbours within h (fluid and ghosts)
-  // m_j grad W_ij of every neighbour pair, per block of the neighbour list (found once a step in
-  // densityAndFactors, read by every iteration of both solves)
-  std::vector<std::vector<Vec<D>>> pairGradient_;
+  // m_j W'(r_ij) / r_ij of every neighbour pair, per block of the neighbour list (found once a
+  // step in densityAndFactors, read by every iteration of both solves as m_j grad W_ij =
+  // f_ij (x_i - x_j): the positions do not move within the solves). A scalar instead of the
+  // gradient vector: 4 instead of 12 bytes a pair, 120 instead of 360 a particle in 3D
+  std::vector<std::vector<Real>> pairFactor_;
   // The same for the ghosts (the wall images and periodic images within h): found once a step by
   // densityAndFactors, in forEachGhost's order, read by the density-rate and pressure passes
   struct GhostPair {
