@@ -78,7 +78,9 @@ def metric_table(case, keys=None):
 def cost_table(case):
     s = "| run | particles | dx (m) | c0 (m/s) | steps | wall time (s) |\n|---|---|---|---|---|---|\n"
     for r in case["runs"]:
-        s += (f"| {r['label']} | {r['particles']} | {r['spacing']:.4g} | {r['sound_speed']:.3g} | {r['steps']} | "
+        # an incompressible solver (dfsph, pbf) has no sound speed: "-"
+        c0 = "-" if r.get("sound_speed") is None else f"{r['sound_speed']:.3g}"
+        s += (f"| {r['label']} | {r['particles']} | {r['spacing']:.4g} | {c0} | {r['steps']} | "
               f"{r['wall_time_s']:.1f} |\n")
     return s
 

@@ -539,9 +539,14 @@ requires SupportedDim<D> StepInfo DfsphSolver<D>::step(Real dtCap) {
     nominal =
         std::max(params_.step.minTimeStep, std::min(nominal / 2, this->common_.cflFactor * this->spacing_ / vmax));
   }
+  // The pressure written: both solves' (p = rho (kappa + psi / dt); the divergence solve's
+  // impulse psi acts over this step). The density solve's alone missed the impact pressure the
+  // divergence solve takes: Lobovsky's sensor 1 saw the wave arrive at T = 2.619 instead of
+  // 2.414 (measured 2.444; low resolution, H/dx = 20).
+  const Real invDt = Real(1) / dt;
   parallelFor(P.size(), [&](std::size_t i) {
     P.position[i] += dt * P.velocity[i];
-    P.pressure[i] = kappa_[i] * P.density[i];  // p = kappa rho, the pressure of this step's solve
+    P.pressure[i] = (kappa_[i] + kappaV_[i] * invDt) * P.density[i];
   });
   this->checkFinite(kStageNames[kMove], "position", nullptr, &P.position);
   clock.lap(stageIds_[kMove]);

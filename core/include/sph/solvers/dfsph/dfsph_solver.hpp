@@ -18,7 +18,8 @@
 // then v_i -= dt a_i(kappa), repeated until the mean error is below its tolerance (Jacobi,
 // projected so that kappa >= 0: no tension at the free surface); the sum of the kappas of a step,
 // halved, starts the next one (warm start, 2017 sec. 4.1) and is the pressure written to the
-// frames, p_i = kappa_i rho_i.
+// frames, p_i = rho_i (kappa_i + psi_i / dt) with psi_i the divergence solve's (its impulse over
+// the step).
 //
 // Walls: the mirror ghosts of the box walls (mirror_walls.hpp), as in the WCSPH solver. A
 // ghost is its particle j seen in the wall: it completes the density sums, moves with the
