@@ -62,11 +62,13 @@ bool isRunFile(const std::string& n) {
   auto ends = [&](const char* s) {
     return n.size() >= std::strlen(s) && n.compare(n.size() - std::strlen(s), std::string::npos, s) == 0;
   };
-  if (n == kMarker || n == "interrupted.sphc" || n == "probes.csv") return true;
+  const bool checkpoint = n.rfind("checkpoint_", 0) == 0 || n.rfind("interrupted.", 0) == 0;
+  if (n == kMarker || n == "probes.csv") return true;
   if (n.rfind("frame_", 0) == 0 && (ends(".vtu") || ends(".ply") || ends(".csv"))) return true;
-  if (n.rfind("checkpoint_", 0) == 0 && ends(".sphc")) return true;
+  // serial checkpoints; those of an MPI run: per rank .rankRRRR.sphc and the .json manifest
+  if (checkpoint && (ends(".sphc") || ends(".json"))) return true;
   if (ends(".pvd")) return true;
-  return n.find(".tmp.") != std::string::npos && (n.rfind("frame_", 0) == 0 || n.rfind("checkpoint_", 0) == 0);
+  return n.find(".tmp.") != std::string::npos && (n.rfind("frame_", 0) == 0 || checkpoint);
 }
 
 /// Makes `dir` ready for this run. Returns an exit code (0: ready).
@@ -181,8 +183,18 @@ class CliObserver final : public sph::RunObserver {
   }
   void checkpoint(std::uint64_t k) override {
     char b[40];
-    std::snprintf(b, sizeof b, "checkpoint_%06llu.sphc", static_cast<unsigned long long>(k));
-    sph::writeCheckpoint(outDir_ / b, sim_);
+    std::snprintf(b, sizeof b, "checkpoint_%06llu", static_cast<unsigned long long>(k));
+    writeCheckpoint(b);
+  }
+  /// Checkpoint `stem`: stem.sphc, or under MPI one file per rank and the manifest stem.json
+  /// (docs/mpi.md). Returns the file to resume from.
+  fs::path writeCheckpoint(const std::string& stem) {
+#ifdef SPH_HAVE_MPI
+    if (dist_) return static_cast<const mpi::Distributed*>(dist_)->checkpoint(outDir_, stem);
+#endif
+    const fs::path file = outDir_ / (stem + ".sphc");
+    sph::writeCheckpoint(file, sim_);
+    return file;
   }
   void stepped(const sph::StepInfo&) override {
     particleSteps_ += static_cast<double>(sim_.particleCount());
@@ -216,6 +228,15 @@ class CliObserver final : public sph::RunObserver {
   double particleSteps_ = 0;
 };
 
+/// How the run was started, before `sphkit`: "mpirun -n N " for an MPI run, else "".
+std::string launcher() {
+#ifdef SPH_HAVE_MPI
+  return "mpirun -n " + std::to_string(mpi::size()) + " ";
+#else
+  return "";
+#endif
+}
+
 double nowSeconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
@@ -241,6 +262,15 @@ int runLoop(sph::SimulationBase& sim, const RunOptions& o, const std::string& sc
     decltype(previous) p;
     ~Restore() { std::signal(SIGINT, p); }
   } restore{previous};
+#ifdef SPH_HAVE_MPI
+  // mpirun does not pass Ctrl-C (SIGINT) on, it ends the job; it passes SIGUSR1 to every rank:
+  // `kill -USR1 <mpirun's pid>` stops the run with a checkpoint, as Ctrl-C does a serial one
+  auto previousUsr1 = std::signal(SIGUSR1, onSigint);
+  struct RestoreUsr1 {
+    decltype(previousUsr1) p;
+    ~RestoreUsr1() { std::signal(SIGUSR1, p); }
+  } restoreUsr1{previousUsr1};
+#endif
 
   sim.setCheckpointInterval(o.checkpointEvery);
   sph::RunStatus status;
@@ -253,25 +283,18 @@ int runLoop(sph::SimulationBase& sim, const RunOptions& o, const std::string& sc
       error("the " + std::to_string(obs.frames()) + " frames written so far in " + outDir.string() + " are intact");
     return kDiverged;
   }
-  if (status == sph::RunStatus::Stopped && dist) {
-    bar.done();
-    error("interrupted at t = " + num(sim.time()) + " s, step " + std::to_string(sim.stepCount()) +
-          " (no checkpoint: not supported with MPI yet)");
-    return kInterrupted;
-  }
   if (status == sph::RunStatus::Stopped) {
     bar.done();
     std::error_code ec;
     fs::create_directories(outDir, ec);
-    const fs::path cp = outDir / "interrupted.sphc";
-    sph::writeCheckpoint(cp, sim);
+    const fs::path cp = obs.writeCheckpoint("interrupted");
     if (!scene.probes.empty()) sph::writeFileAtomic(outDir / "probes.csv", sim.probeCsv());
     error("interrupted at t = " + num(sim.time()) + " s, step " + std::to_string(sim.stepCount()) +
-          "; checkpoint written to " + cp.string() + "\n  continue with: sphkit run " +
+          "; checkpoint written to " + cp.string() + "\n  continue with: " + launcher() + "sphkit run " +
           (sceneArg.empty() ? std::string() : sceneArg + " ") + "--resume " + cp.string());
     return kInterrupted;
   }
-  if (o.checkpointEvery > 0) sph::writeCheckpoint(outDir / "checkpoint_final.sphc", sim);
+  if (o.checkpointEvery > 0) obs.writeCheckpoint("checkpoint_final");
   if (!scene.probes.empty()) sph::writeFileAtomic(outDir / "probes.csv", sim.probeCsv());  // docs/scene-format.md
   const double wall = nowSeconds() - start;
   bar.update(sim.time(), sim.stepCount() - steps0, sim.particleCount(), wall, true);
@@ -361,7 +384,7 @@ int runScene(const RunOptions& o) {
   }
 #ifdef SPH_HAVE_MPI
   // the MPI build always runs decomposed (also on one rank: the same canonical sums, docs/mpi.md)
-  if (auto problems = mpi::problems(*sim, o.checkpointEvery > 0, !o.resume.empty()); !problems.empty()) {
+  if (auto problems = mpi::problems(*sim); !problems.empty()) {
     std::string msg = scene->name + ": cannot run over MPI:";
     for (const auto& p : problems) msg += "\n  " + p;
     error(msg);
@@ -373,12 +396,20 @@ int runScene(const RunOptions& o) {
   const void* distributed = nullptr;
 #endif
   if (!o.resume.empty()) {
+#ifdef SPH_HAVE_MPI
+    // the manifest of an MPI checkpoint, on any number of ranks (docs/mpi.md)
+    if (const std::string why = dist.resume(o.resume); !why.empty()) {
+      error("cannot resume: " + why);
+      return kBadInput;
+    }
+#else
     try {
       sph::readCheckpoint(o.resume, *sim);
     } catch (const sph::CheckpointError& e) {
       error(std::string("cannot resume: ") + e.what());
       return kBadInput;
     }
+#endif
   }
   const bool isDefault = o.out.empty() && scene->outputFolder.empty();
   const fs::path outDir = !o.out.empty()                 ? fs::path(o.out)

@@ -3,6 +3,7 @@
 // simulation runs decomposed over the ranks (sph/mpi/zoltan_decomposition.hpp), rank 0 writes
 // the files (frames gathered from every rank, sorted by id) and prints; the other ranks are
 // silent (their stdout and stderr go to /dev/null, except a fatal error of their own).
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -21,9 +22,13 @@ void stop();
 /// A fatal error of this rank on its own stderr (also on ranks > 0), then MPI_Abort(code).
 [[noreturn]] void abort(const std::string& message, int code);
 
-/// What keeps a scene or the run's options from running decomposed, one "/json/path: ..." per
-/// problem (empty: it can).
-std::vector<std::string> problems(sph::SimulationBase& sim, bool checkpoints, bool resume);
+/// What keeps a scene from running decomposed, one "/json/path: ..." per problem (empty: it can).
+std::vector<std::string> problems(sph::SimulationBase& sim);
+
+/// The file names of checkpoint `stem` (e.g. "checkpoint_000003"): the manifest stem.json and
+/// rank r's particles stem.rankRRRR.sphc (docs/mpi.md, "Checkpoints").
+std::string manifestName(const std::string& stem);
+std::string rankFileName(const std::string& stem, int rank);
 
 /// The decomposition of one simulation (attached to its solver for the life of the object).
 class Distributed {
@@ -38,6 +43,21 @@ class Distributed {
   static bool any(bool local);
   /// rank 0's value on every rank. Collective.
   static int fromRoot(int value);
+  /// The message of the lowest rank whose `local` is not empty, on every rank ("" when none is).
+  /// Collective.
+  static std::string firstProblem(const std::string& local);
+
+  /// Writes checkpoint `stem` into `dir`: every rank its owned particles and the run's state as a
+  /// serial checkpoint (sph::writeCheckpoint) to rankFileName(stem, rank), then, once every file
+  /// is in place, rank 0 the manifest manifestName(stem) (rank count, time, step, particles, the
+  /// files), atomically: a checkpoint without its manifest is incomplete. A rank that cannot
+  /// write stops the job (abort, exit 1). Returns the manifest's path. Collective.
+  std::filesystem::path checkpoint(const std::filesystem::path& dir, const std::string& stem) const;
+  /// Restores the checkpoint of `manifest` (written by checkpoint()) into the simulation: every
+  /// rank reads its own file; with another rank count than the checkpoint's, the files are dealt
+  /// out over the ranks (rank r reads files r, r + size(), ...). The first exchange partitions
+  /// the particles again. Returns "" or the problem, the same on every rank. Collective.
+  std::string resume(const std::filesystem::path& manifest);
 
  private:
   struct Impl;

@@ -30,6 +30,14 @@ foreach(case dam_break_2d dam_break_3d two_particles_3d)
                                                            SKIP_RETURN_CODE 77 ENVIRONMENT "${SPH_MPI_ENV}")
   endforeach()
 endforeach()
+# checkpoints per rank with a manifest; --resume on the same, fewer and more ranks, bitwise
+foreach(n 2 3)
+  add_test(NAME mpi.resume.np${n}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/checkpoint_resume.sh "${SPH_SERIAL_SPHKIT}" $<TARGET_FILE:sphkit> ${n}
+                   ${CMAKE_CURRENT_BINARY_DIR}/out.resume.np${n} ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(mpi.resume.np${n} PROPERTIES LABELS mpi TIMEOUT 600 PROCESSORS ${n} SKIP_RETURN_CODE 77
+                                                    ENVIRONMENT "${SPH_MPI_ENV}")
+endforeach()
 # what cannot run over MPI yet is refused with exit 2 and the JSON path
 add_test(NAME mpi.run.refused COMMAND ${SPH_MPI_COMPARE} "${SPH_SERIAL_SPHKIT}" $<TARGET_FILE:sphkit> refused 2
                                       ${CMAKE_CURRENT_BINARY_DIR}/out.refused ${MPIEXEC_EXECUTABLE})

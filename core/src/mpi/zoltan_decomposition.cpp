@@ -189,6 +189,17 @@ void ZoltanDecomposition<D>::attach(ParticleSet<D>& P) {
 }
 
 template <int D>
+std::size_t ZoltanDecomposition<D>::adopt(ParticleSet<D>& P) {
+  unsigned long long local = P.size(), total = 0;
+  MPI_Allreduce(&local, &total, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm_);
+  global_ = static_cast<std::size_t>(total);
+  owned_ = P.size();
+  ghosts_ = 0;
+  repartition_ = true;
+  return global_;
+}
+
+template <int D>
 Box ZoltanDecomposition<D>::cutBox(int r) const {
   Box b;
   for (std::size_t k = 0; k < 3; ++k) {

@@ -84,6 +84,10 @@ class ZoltanDecomposition final : public Decomposition<D> {
   /// The box of part r of Zoltan's cut tree (Zoltan_RCB_Box; open sides +-DBL_MAX): where
   /// Point_Assign puts a position. Everything with one rank or before the first partition.
   Box cutBox(int r) const;
+  /// The set now holds this rank's share of the particles, whatever it is (a resumed
+  /// checkpoint): counts them over the ranks and partitions again at the next exchange. Returns
+  /// the count over all ranks. Collective.
+  std::size_t adopt(ParticleSet<D>& particles);
   /// Partition again (RCB, reusing the previous cuts as a start) at the next exchange.
   void requestRepartition() { repartition_ = true; }
   /// Owned particles and ghosts of the last exchange on this rank; particles this rank sent

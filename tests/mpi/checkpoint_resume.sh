@@ -1,0 +1,133 @@
+#!/usr/bin/env bash
+# checkpoint_resume.sh SERIAL_SPHKIT MPI_SPHKIT RANKS OUT_DIR MPIEXEC  (label mpi, docs/mpi.md)
+#
+# Checkpoints of an MPI run (one file per rank and a manifest) and --resume from them:
+#  1. an uninterrupted `mpirun -n RANKS` run of the (coarse) 2D dam break with --checkpoint-every writes
+#     checkpoint_NNNNNN.json plus checkpoint_NNNNNN.rankRRRR.sphc per rank, and nothing partial;
+#  2. a run stopped by --max-steps (its checkpoint_final), one stopped by SIGUSR1 (interrupted.json)
+#     and the periodic checkpoint 1 are resumed on RANKS ranks, on 1 rank and on RANKS + 1 ranks (the files dealt out over another
+#     rank count): every frame the resumed runs write is byte-identical to the uninterrupted
+#     run's, and to the serial build's (--set numerics.reorder_interval=0);
+#  3. a missing, a corrupt, a truncated and a mixed checkpoint are refused with exit 2.
+# Exit 77 (skipped) when the serial sphkit is missing.
+set -euo pipefail
+serial=$1 mpi=$2 ranks=$3 out=$4 mpiexec=$5
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+scene="$here/../../scenes/dam_break_2d.json"
+rm -rf "$out"
+mkdir -p "$out"
+if [[ -z $serial || ! -x $serial ]]; then
+  echo "SKIP: no serial sphkit (SPH_SERIAL_SPHKIT='$serial'; build the release preset first)"
+  exit 77
+fi
+mpirun() { local n=$1; shift; "$mpiexec" --oversubscribe -n "$n" "$@"; }
+fail() { echo "FAIL: $*"; exit 1; }
+# 200 particles (4 x the scene's spacing) and about 210 steps, to keep seven MPI runs short
+base=(run "$scene" --format csv --quiet --fps 50 --set particle_spacing=0.00571 --set kernel.support_radius=0.01143)
+args=("${base[@]}" --end-time 0.06)
+every=(--checkpoint-every 0.025)
+
+"$serial" "${args[@]}" --set numerics.reorder_interval=0 --out "$out/serial" >"$out/serial.txt"
+mpirun "$ranks" "$mpi" "${args[@]}" "${every[@]}" --out "$out/full" >"$out/full.txt"
+
+# 1. the files of a checkpoint: a manifest and one serial-format file per rank, nothing partial
+for stem in checkpoint_000001 checkpoint_000002 checkpoint_final; do
+  m="$out/full/$stem.json"
+  [[ -f $m ]] || fail "$stem.json missing: $(ls "$out/full" | grep -v frame_)"
+  python3 - "$m" "$ranks" "$stem" "$(awk '/^particles/ {print $2}' "$out/serial.txt")" <<'PY'
+import json, os, struct, sys
+m, ranks, stem, particles = sys.argv[1], int(sys.argv[2]), sys.argv[3], int(sys.argv[4])
+j = json.load(open(m))
+assert j["format"] == "sphkit MPI checkpoint" and j["version"] == 1, j
+assert j["ranks"] == ranks and len(j["files"]) == ranks, j
+assert j["particles"] == particles == sum(f["particles"] for f in j["files"]), (j, particles)
+for r, f in enumerate(j["files"]):
+    assert f["file"] == f"{stem}.rank{r:04d}.sphc", f
+    data = open(os.path.join(os.path.dirname(m), f["file"]), "rb").read()
+    assert data[:8] == b"SPHKCKPT", f  # the serial checkpoint format (core/include/sph/io/checkpoint.hpp)
+    assert struct.unpack_from("<Q", data, 24)[0] == len(data) - 40, f
+if stem != "checkpoint_final":
+    assert 0 < j["time"] and j["step"] > 0, j
+PY
+done
+if ls "$out/full" | grep -q '\.tmp\.'; then fail "temporary files left: $(ls "$out/full" | grep '\.tmp\.')"; fi
+(($(ls "$out/full"/checkpoint_000001.rank*.sphc | wc -l) == ranks)) || fail "not one file per rank"
+
+# every frame of `dir` that the uninterrupted run wrote too: byte-identical to it and to the serial build
+same_frames() {
+  local dir=$1 what=$2 n=0
+  for f in "$dir"/frame_*.csv; do
+    local b
+    b=$(basename "$f")
+    cmp -s "$f" "$out/full/$b" || { diff "$f" "$out/full/$b" | head -4; fail "$what: $b differs from the uninterrupted run"; }
+    cmp -s "$f" "$out/serial/$b" || fail "$what: $b differs from the serial build"
+    n=$((n + 1))
+  done
+  ((n >= 2)) || fail "$what: only $n frames compared"
+  [[ ! -f $dir/frame_000000.csv ]] || fail "$what: a resumed run rewrote frame 0"
+  echo "  $what: $n frames byte-identical to the uninterrupted run and the serial build"
+}
+
+# 2a. stopped by --max-steps (a real second process): its checkpoint_final, resumed on RANKS ranks
+mpirun "$ranks" "$mpi" "${args[@]}" "${every[@]}" --max-steps 40 --out "$out/stopped" >"$out/stopped.txt"
+grep -q '"step": 40' "$out/stopped/checkpoint_final.json" || fail "the stopped run's checkpoint is not at step 40"
+mpirun "$ranks" "$mpi" "${args[@]}" "${every[@]}" --resume "$out/stopped/checkpoint_final.json" --out "$out/resumed" \
+  >"$out/resumed.txt"
+same_frames "$out/resumed" "stopped at step 40, resumed on $ranks ranks"
+steps() { awk '/^steps/ {print $2}' "$1"; }
+(($(steps "$out/resumed.txt") == $(steps "$out/full.txt") - 40)) ||
+  fail "the resumed run took $(steps "$out/resumed.txt") steps, the uninterrupted one $(steps "$out/full.txt") from step 0"
+# 2c. SIGUSR1 to mpirun (which passes it to every rank; SIGINT would end the job): every rank stops
+# after the same step and the run writes interrupted.json and its rank files, as Ctrl-C does. The run's end time is 1 s (frames
+# and steps up to 0.06 s are the same as the others': 0.06 is on the frame grid); it is stopped
+# once frame 1 (0.02 s) is there, and resumed to 0.06 s.
+"$mpiexec" --oversubscribe -n "$ranks" "$mpi" "${base[@]}" --end-time 1 --out "$out/int" >"$out/int.txt" 2>"$out/int.err" &
+job=$!
+for _ in $(seq 1200); do [[ -f $out/int/frame_000001.csv ]] && break; sleep 0.05; done
+kill -USR1 "$job"
+rc=0
+wait "$job" || rc=$?
+((rc == 130)) && grep -q "continue with: mpirun -n $ranks sphkit run" "$out/int.err" ||
+  { cat "$out/int.err"; fail "SIGUSR1: exit $rc (want 130 and the command that resumes)"; }
+[[ -f $out/int/interrupted.json && -f $out/int/interrupted.rank0000.sphc ]] || fail "SIGUSR1 wrote no checkpoint"
+mpirun "$ranks" "$mpi" "${args[@]}" --resume "$out/int/interrupted.json" --out "$out/int2" >"$out/int2.txt"
+same_frames "$out/int2" "stopped by SIGUSR1 at $(grep -o 't = [0-9.]* s, step [0-9]*' "$out/int.err"), resumed"
+
+# 2b. the periodic checkpoint 1, on RANKS, 1 and RANKS + 1 ranks
+for n in "$ranks" 1 $((ranks + 1)); do
+  mpirun "$n" "$mpi" "${args[@]}" --resume "$out/full/checkpoint_000001.json" --out "$out/r$n" >"$out/r$n.txt"
+  [[ $(awk '/^ranks/ {print $2}' "$out/r$n.txt") == "$n" ]] || fail "the resume did not run on $n ranks"
+  same_frames "$out/r$n" "checkpoint 1 of $ranks ranks resumed on $n ranks"
+  k=$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["step"])' "$out/full/checkpoint_000001.json")
+  (($(steps "$out/r$n.txt") == $(steps "$out/full.txt") - k)) || fail "the resume on $n ranks did not start at step $k"
+done
+
+# 3. what cannot be resumed: exit 2 and a message naming the file
+refused() {
+  local what=$1 text=$2 rc=0
+  shift 2
+  mpirun "$ranks" "$mpi" "${args[@]}" --resume "$@" --out "$out/bad" --force >"$out/bad.txt" 2>"$out/bad.err" || rc=$?
+  ((rc == 2)) && grep -q "cannot resume" "$out/bad.err" && grep -qF -- "$text" "$out/bad.err" ||
+    { cat "$out/bad.err"; fail "$what: exit $rc (want 2 and \"$text\")"; }
+  echo "  refused ($what): $(grep -m1 'cannot resume' "$out/bad.err")"
+}
+refused "missing manifest" "checkpoint_000009.json" "$out/full/checkpoint_000009.json"
+refused "a serial checkpoint file" "not the manifest of an MPI checkpoint" "$out/full/checkpoint_000001.rank0000.sphc"
+mkdir -p "$out/broken"
+cp "$out/full"/checkpoint_000001.* "$out/broken/"
+head -c 100 "$out/full/checkpoint_000001.rank0000.sphc" >"$out/broken/checkpoint_000001.rank0000.sphc"
+refused "a truncated rank file" "checkpoint_000001.rank0000.sphc: truncated checkpoint" "$out/broken/checkpoint_000001.json"
+cp "$out/full/checkpoint_000002.rank0000.sphc" "$out/broken/checkpoint_000001.rank0000.sphc"
+refused "a rank file of another checkpoint" "the manifest says step" "$out/broken/checkpoint_000001.json"
+echo '{"format": "sphkit MPI checkpoint", "version": 1, "ranks": 2}' >"$out/broken/checkpoint_000001.json"
+refused "a corrupt manifest" "corrupt manifest (/time: missing)" "$out/broken/checkpoint_000001.json"
+
+# 4. a checkpoint that a rank fails to write has no manifest: the job stops (exit 1) before rank 0
+# writes it (here rank 1's file name is taken by a folder)
+mkdir -p "$out/nowrite/checkpoint_000001.rank0001.sphc"
+rc=0
+mpirun "$ranks" "$mpi" "${args[@]}" "${every[@]}" --out "$out/nowrite" --force >"$out/nowrite.txt" 2>"$out/nowrite.err" || rc=$?
+((rc == 1)) && grep -q "rank 1.*cannot write the checkpoint" "$out/nowrite.err" || { cat "$out/nowrite.err"; fail "a failed checkpoint: exit $rc"; }
+[[ ! -e $out/nowrite/checkpoint_000001.json ]] || fail "a checkpoint with a missing rank file has a manifest"
+echo "  a rank that cannot write its file: exit 1, no manifest ($(grep -m1 'cannot write' "$out/nowrite.err"))"
+echo "ok: checkpoints of $ranks ranks resume bitwise on $ranks, 1 and $((ranks + 1)) ranks; bad checkpoints exit 2"
