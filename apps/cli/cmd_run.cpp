@@ -310,7 +310,10 @@ int runLoop(sph::SimulationBase& sim, const RunOptions& o, const std::string& sc
 #ifdef SPH_HAVE_MPI
     auto j = nlohmann::json::parse(sph::summaryJson(sim, stats));
     j["ranks"] = mpi::size();
-    if (dist) j["particles_migrated"] = static_cast<const mpi::Distributed*>(dist)->migrated();
+    if (dist) {
+      j["particles_migrated"] = static_cast<const mpi::Distributed*>(dist)->migrated();
+      j["rebalances"] = static_cast<const mpi::Distributed*>(dist)->rebalances();
+    }
     std::cout << j.dump() << "\n";
     return kOk;
 #endif
@@ -338,9 +341,13 @@ int runLoop(sph::SimulationBase& sim, const RunOptions& o, const std::string& sc
   }
   std::printf("threads               %d\n", sph::numThreads());
 #ifdef SPH_HAVE_MPI
-  if (dist)
-    std::printf("ranks                 %d (MPI, Zoltan RCB; %llu particles migrated after the first partition)\n",
-                mpi::size(), static_cast<unsigned long long>(static_cast<const mpi::Distributed*>(dist)->migrated()));
+  if (dist) {
+    const auto& d = *static_cast<const mpi::Distributed*>(dist);
+    std::printf(
+        "ranks                 %d (MPI, Zoltan RCB; %llu particles migrated after the first partition, %llu "
+        "rebalances)\n",
+        mpi::size(), static_cast<unsigned long long>(d.migrated()), static_cast<unsigned long long>(d.rebalances()));
+  }
 #endif
   if (outputNeeded) {
     std::string fm;

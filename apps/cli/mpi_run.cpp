@@ -140,6 +140,7 @@ Distributed::Distributed(sph::SimulationBase& sim) : impl_(std::make_unique<Impl
   sph::withDimension(sim, [&](auto& s) {
     constexpr int D = std::decay_t<decltype(s)>::kDimension;
     auto d = std::make_unique<sph::mpi::ZoltanDecomposition<D>>(MPI_COMM_WORLD);
+    d->setRebalanceImbalance(static_cast<double>(s.solver().common().rebalanceImbalance));
     s.solver().setDecomposition(d.get());
     if constexpr (D == 2)
       impl_->d2 = std::move(d);
@@ -173,6 +174,10 @@ std::uint64_t Distributed::migrated() const {
   return total;
 }
 
+std::uint64_t Distributed::rebalances() const {
+  return impl_->d2 ? impl_->d2->rebalances() : impl_->d3->rebalances();
+}
+
 bool Distributed::any(bool local) {
   int in = local ? 1 : 0, out = 0;
   MPI_Allreduce(&in, &out, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
@@ -194,6 +199,14 @@ std::string Distributed::firstProblem(const std::string& local) {
 std::filesystem::path Distributed::checkpoint(const std::filesystem::path& dir, const std::string& stem) const {
   auto& sim = *impl_->sim;
   const std::string mine = rankFileName(stem, rank());
+  const std::filesystem::path manifest = dir / manifestName(stem);
+  // an older manifest of this name (a run resumed into its own folder) goes first, so that it
+  // never lists a mix of old and new rank files
+  if (rank() == 0) {
+    std::error_code ec;
+    std::filesystem::remove(manifest, ec);
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
   try {
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);  // a rank on another node than rank 0
@@ -205,7 +218,6 @@ std::filesystem::path Distributed::checkpoint(const std::filesystem::path& dir, 
   unsigned long long local = sph::withDimension(sim, [](auto& s) { return s.particles().size(); });
   std::vector<unsigned long long> counts(static_cast<std::size_t>(size()));
   MPI_Allgather(&local, 1, MPI_UNSIGNED_LONG_LONG, counts.data(), 1, MPI_UNSIGNED_LONG_LONG, MPI_COMM_WORLD);
-  const std::filesystem::path manifest = dir / manifestName(stem);
   if (rank() == 0) {
     nlohmann::json files = nlohmann::json::array();
     unsigned long long total = 0;

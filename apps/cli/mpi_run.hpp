@@ -39,6 +39,9 @@ class Distributed {
   sph::FrameData frame() const;
   /// Particles migrated between ranks so far (all ranks). Collective.
   std::uint64_t migrated() const;
+  /// Partitions made again for an imbalance (numerics.rebalance_imbalance) so far (the same on
+  /// every rank).
+  std::uint64_t rebalances() const;
   /// True on every rank when `local` is true on one of them. Collective.
   static bool any(bool local);
   /// rank 0's value on every rank. Collective.

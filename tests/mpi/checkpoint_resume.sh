@@ -94,10 +94,18 @@ mpirun "$ranks" "$mpi" "${args[@]}" --resume "$out/int/interrupted.json" --out "
 same_frames "$out/int2" "stopped by SIGUSR1 at $(grep -o 't = [0-9.]* s, step [0-9]*' "$out/int.err"), resumed"
 
 # 2b. the periodic checkpoint 1, on RANKS, 1 and RANKS + 1 ranks
+# (on RANKS + 1 ranks with numerics.rebalance_imbalance=1, which checkpoints do not compare: a new
+# partition whenever a rank holds more than its share, still bitwise)
 for n in "$ranks" 1 $((ranks + 1)); do
-  mpirun "$n" "$mpi" "${args[@]}" --resume "$out/full/checkpoint_000001.json" --out "$out/r$n" >"$out/r$n.txt"
+  extra=()
+  ((n == ranks + 1)) && extra=(--set numerics.rebalance_imbalance=1)
+  mpirun "$n" "$mpi" "${args[@]}" "${extra[@]}" --resume "$out/full/checkpoint_000001.json" --out "$out/r$n" \
+    >"$out/r$n.txt"
   [[ $(awk '/^ranks/ {print $2}' "$out/r$n.txt") == "$n" ]] || fail "the resume did not run on $n ranks"
-  same_frames "$out/r$n" "checkpoint 1 of $ranks ranks resumed on $n ranks"
+  same_frames "$out/r$n" "checkpoint 1 of $ranks ranks resumed on $n ranks${extra[*]:+ (${extra[*]})}"
+  if ((n == ranks + 1)) && grep -q '^ranks .*, 0 rebalances)' "$out/r$n.txt"; then
+    fail "numerics.rebalance_imbalance=1 made no rebalance after the resume"
+  fi
   k=$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["step"])' "$out/full/checkpoint_000001.json")
   (($(steps "$out/r$n.txt") == $(steps "$out/full.txt") - k)) || fail "the resume on $n ranks did not start at step $k"
 done

@@ -6,6 +6,9 @@
 # the MPI build, and compares every CSV frame byte for byte (9 significant digits read back to
 # the same float, so equal files are equal floats; both list the particles by id).
 # CASE `refused`: a scene the MPI build cannot run yet must fail with exit 2 naming the JSON path.
+# CASE_rebalance (dam_break_2d_rebalance, ...): with numerics.rebalance_imbalance=1, which
+# partitions again whenever a rank holds more than its share; the frames must still be the
+# serial build's.
 # Exit 77 (skipped) when the serial sphkit is missing.
 set -euo pipefail
 serial=$1 mpi=$2 case=$3 ranks=$4 out=$5 mpiexec=$6
@@ -35,6 +38,14 @@ if [[ -z $serial || ! -x $serial ]]; then
 fi
 
 args=(--format csv --quiet)
+# CASE_rebalance: the same with numerics.rebalance_imbalance=1 (both builds; the serial one ignores
+# it): the MPI run partitions again at every neighbour search where the ranks' counts differ
+rebalance=0
+if [[ $case == *_rebalance ]]; then
+  rebalance=1
+  case=${case%_rebalance}
+  args+=(--set numerics.rebalance_imbalance=1)
+fi
 case $case in
   dam_break_2d) scene="$scenes/dam_break_2d.json" args+=(--end-time 0.12 --fps 25) ;;
   dam_break_3d)
@@ -90,5 +101,16 @@ if [[ $case != two_particles_3d ]] && ((ranks > 1 && migrated == 0)); then
   echo "FAIL: no particle changed ranks: the run did not test migration"
   exit 1
 fi
-printf 'ok: %s on %s ranks: %d frames of %s particles (%s steps, %s migrations) byte-identical to the serial build (%.1f s)\n' \
-  "$case" "$ranks" "$frames" "$particles" "$steps" "$migrated" "$(awk -v s="$start" -v e="$end" 'BEGIN { print e - s }')"
+rebalances=$(sed -n 's/^ranks .* particles migrated after the first partition, \([0-9]*\) rebalances).*/\1/p' "$out/mpi.txt")
+[[ -n $rebalances ]] || { echo "FAIL: no rebalance count in the summary"; exit 1; }
+if ((rebalance && ranks > 1 && rebalances == 0)); then
+  echo "FAIL: numerics.rebalance_imbalance=1 made no rebalance"
+  exit 1
+fi
+if ((!rebalance || ranks == 1)) && ((rebalances != 0)); then
+  echo "FAIL: $rebalances rebalances without the option (or on one rank)"
+  exit 1
+fi
+printf 'ok: %s%s on %s ranks: %d frames of %s particles (%s steps, %s migrations, %s rebalances) byte-identical to the serial build (%.1f s)\n' \
+  "$case" "$( ((rebalance)) && echo ' (rebalance_imbalance 1)')" "$ranks" "$frames" "$particles" "$steps" "$migrated" \
+  "$rebalances" "$(awk -v s="$start" -v e="$end" 'BEGIN { print e - s }')"

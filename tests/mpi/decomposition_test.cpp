@@ -190,6 +190,42 @@ TEST(ZoltanDecomposition, MigrationKeepsParticlesAndGhostsMatchBruteForce3D) {
   migrationAndGhosts<3>(9);
 }
 
+// numerics.rebalance_imbalance: all particles crowd into one corner, which one rank owns under
+// the kept cuts; the exchange that migrates them there finds max/mean = ranks > 1.5 and
+// partitions again, in the same exchange: counts even again, every particle once, sound ghosts.
+TEST(ZoltanDecomposition, RebalancesWhenTheCountsDrift) {
+  std::vector<Real>* tag = nullptr;
+  sph::ParticleSet<2> P = lattice<2>(24, &tag);
+  const std::size_t total = P.size();
+  const Real h = Real(2.0) / 24;
+  sph::mpi::ZoltanDecomposition<2> dec;
+  dec.setRebalanceImbalance(1.5);
+  dec.attach(P);
+  auto most = [&](std::size_t owned) {
+    unsigned long long local = owned, out = 0;
+    MPI_Allreduce(&local, &out, 1, MPI_UNSIGNED_LONG_LONG, MPI_MAX, MPI_COMM_WORLD);
+    return static_cast<double>(out);
+  };
+  const double mean = static_cast<double>(total) / worldSize();
+  std::size_t owned = dec.exchange(P, h);
+  EXPECT_EQ(dec.rebalances(), 0u) << "the first partition is not a rebalance";
+  // RCB balances to Zoltan's IMBALANCE_TOL, 1.1 by default
+  EXPECT_LE(most(owned), 1.1 * mean);
+  P.resize(owned);
+  for (auto& x : P.position) x *= Real(0.2);  // into [0, 0.2]^2: one part of any cut tree
+  owned = dec.exchange(P, Real(0.2) * h);
+  const std::uint64_t want = worldSize() > 1 ? 1 : 0;
+  EXPECT_EQ(dec.rebalances(), want);
+  EXPECT_LE(most(owned), 1.1 * mean) << "RCB of the crowded particles should split them evenly";
+  expectAllParticlesOnce(P, owned, total, *tag);
+  expectGhostsMatchBruteForce(dec, P, Real(0.2) * h);
+  // balanced now: the next exchange keeps the cuts
+  P.resize(owned);
+  owned = dec.exchange(P, Real(0.2) * h);
+  EXPECT_EQ(dec.rebalances(), want);
+  expectAllParticlesOnce(P, owned, total, *tag);
+}
+
 TEST(ZoltanDecomposition, ParticleExactlyOnACut) {
   if (worldSize() < 2) GTEST_SKIP() << "no cut with one rank";
   std::vector<Real>* tag = nullptr;

@@ -29,13 +29,15 @@ void put(std::string& s, const T& v) {
 }
 
 /// The scene as far as the physics goes: the resolved JSON without the end time, the output
-/// settings, the name and the description, which a resumed run may change.
+/// settings, the name, the description and the MPI build's rebalancing threshold, which a
+/// resumed run may change.
 std::string physicsOf(const SceneDesc& scene) {
   auto j = nlohmann::json::parse(scene.resolvedJson);
   j.erase("output");
   j.erase("name");
   j.erase("description");
   if (j.contains("time")) j["time"].erase("end");
+  if (j.contains("numerics")) j["numerics"].erase("rebalance_imbalance");
   return j.dump();
 }
 

@@ -240,7 +240,7 @@ std::size_t ZoltanDecomposition<D>::exchange(ParticleSet<D>& P, Real h) {
 
   // 1. migration: a new partition, or the particles that left their box under the kept cuts
   const bool first = !I.cuts;  // the first partition distributes rank 0's particles: not counted
-  if (repartition_ || first) {
+  auto partition = [&] {
     int changes = 0, ngid = 0, nlid = 0, nImp = 0, nExp = 0;
     ZOLTAN_ID_PTR iGid = nullptr, iLid = nullptr, eGid = nullptr, eLid = nullptr;
     int *iProc = nullptr, *iPart = nullptr, *eProc = nullptr, *ePart = nullptr;
@@ -249,15 +249,15 @@ std::size_t ZoltanDecomposition<D>::exchange(ParticleSet<D>& P, Real h) {
           "LB_Partition");
     I.cuts = true;
     repartition_ = false;
-    exported_ = first ? 0 : static_cast<std::size_t>(nExp);
+    exported_ += first ? 0 : static_cast<std::size_t>(nExp);
     const int rc = Zoltan_Migrate(I.zz, -1, nullptr, nullptr, nullptr, nullptr, nExp, eGid, eLid, eProc, ePart);
     Zoltan_LB_Free_Part(&iGid, &iLid, &iProc, &iPart);
     Zoltan_LB_Free_Part(&eGid, &eLid, &eProc, &ePart);
     check(rc, "Migrate");
-  }
-  {
-    // ownership by position under the cuts (after a partition too: a particle exactly on a cut
-    // then belongs where Point_Assign puts it, which the halo relies on)
+  };
+  // ownership by position under the cuts (after a partition too: a particle exactly on a cut
+  // then belongs where Point_Assign puts it, which the halo relies on)
+  auto assignByPosition = [&] {
     std::vector<ZOLTAN_ID_TYPE> gids, lids;
     std::vector<int> procs;
     for (std::size_t i = 0; i < P.size(); ++i) {
@@ -277,14 +277,29 @@ std::size_t ZoltanDecomposition<D>::exchange(ParticleSet<D>& P, Real h) {
     check(Zoltan_Migrate(I.zz, -1, nullptr, nullptr, nullptr, nullptr, static_cast<int>(procs.size()), gids.data(),
                          lids.data(), procs.data(), parts.data()),
           "Migrate");
-  }
-  owned_ = P.size();
-  exportedTotal_ += exported_;
+  };
+  const bool partitioned = repartition_ || first;
+  if (partitioned) partition();
+  assignByPosition();
   {
-    unsigned long long local = owned_, total = 0;
+    unsigned long long local = P.size(), total = 0;
     MPI_Allreduce(&local, &total, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm_);
     global_ = static_cast<std::size_t>(total);
   }
+  if (rebalanceImbalance_ > 0 && !partitioned) {
+    // rebalancing: the ranks' owned particles after the migration against their mean; every
+    // rank takes the same decision
+    unsigned long long local = P.size(), most = 0;
+    MPI_Allreduce(&local, &most, 1, MPI_UNSIGNED_LONG_LONG, MPI_MAX, comm_);
+    const double mean = static_cast<double>(global_) / size_;
+    if (static_cast<double>(most) > rebalanceImbalance_ * mean) {
+      ++rebalances_;
+      partition();
+      assignByPosition();
+    }
+  }
+  owned_ = P.size();
+  exportedTotal_ += exported_;
 
   // 2. halo: every owned particle within the ghost radius of another rank's region, the bounding
   // box of that rank's owned particles: exactly what its neighbour sums need, and sound where

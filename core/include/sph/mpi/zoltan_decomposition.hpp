@@ -11,7 +11,8 @@
 // Ownership after the first partition: the cut tree is kept (KEEP_CUTS) and each step a
 // particle belongs to the box Zoltan_LB_Point_Assign gives for its position (a particle exactly
 // on a cut goes to the lower side, boxes being closed the other side sees it as a ghost).
-// requestRepartition() runs RCB again at the next exchange.
+// requestRepartition() runs RCB again at the next exchange; so does an exchange that finds the
+// ranks' particle counts out of balance (setRebalanceImbalance()).
 #include <mpi.h>
 
 #include <array>
@@ -90,6 +91,12 @@ class ZoltanDecomposition final : public Decomposition<D> {
   std::size_t adopt(ParticleSet<D>& particles);
   /// Partition again (RCB, reusing the previous cuts as a start) at the next exchange.
   void requestRepartition() { repartition_ = true; }
+  /// Rebalancing: an exchange partitions again (and migrates) when, after its migration under the
+  /// kept cuts, the largest rank's count of owned particles is more than `imbalance` times the
+  /// mean (0: never; 1: whenever the largest count is above the mean).
+  void setRebalanceImbalance(double imbalance) { rebalanceImbalance_ = imbalance; }
+  /// Partitions made for an imbalance so far (the same on every rank).
+  std::uint64_t rebalances() const { return rebalances_; }
   /// Owned particles and ghosts of the last exchange on this rank; particles this rank sent
   /// away in it (migration; the first partition, which hands out rank 0's particles, is not
   /// counted).
@@ -111,6 +118,8 @@ class ZoltanDecomposition final : public Decomposition<D> {
   int rank_ = 0, size_ = 1;
   std::size_t global_ = 0, owned_ = 0, ghosts_ = 0, exported_ = 0;
   std::uint64_t exportedTotal_ = 0;
+  std::uint64_t rebalances_ = 0;
+  double rebalanceImbalance_ = 0;
   bool repartition_ = true;
   std::unique_ptr<Impl> impl_;
 };

@@ -26,6 +26,10 @@ struct CommonParams {
   int gridSubdivision = 1;                  ///< grid cells per h along an axis (1: the seed's cells of size h)
   int reorderInterval = 1;                  ///< steps between sorts of the particles by cell (0: never)
   bool checkFinite = true;                  ///< blow-up guard: stop with DivergenceError on NaN/infinity
+  /// MPI build only (docs/mpi.md): repartition when max/mean of the ranks' particle counts
+  /// exceeds it at a neighbour search (0: never). Not physics: no solver reads it, and
+  /// checkpoints leave it out of the scene they compare.
+  Real rebalanceImbalance = 0;
 
   /// g = -9.81 m/s^2 along the last axis (y in 2D, z in 3D).
   static std::array<Real, 3> defaultGravity(int dimension) {
@@ -78,6 +82,11 @@ struct CommonParams {
               reorderInterval);
     v.boolean({"check_finite", "", "stop with DivergenceError (exit code 3) on NaN or infinity", {}, "numerics"},
               checkFinite);
+    v.real({"rebalance_imbalance", "",
+            "MPI build (docs/mpi.md): partition again (RCB) and migrate when the largest rank's particle count "
+            "exceeds this times the mean at a neighbour search; the serial build ignores it",
+            Range::atLeast(0), "numerics", false, "(0: never; 1: whenever the largest count is above the mean)"},
+           rebalanceImbalance);
   }
 
   /// Every problem, "key: must be ..., got ..." (a safety net for code that builds solvers
