@@ -247,11 +247,14 @@ std::filesystem::path Distributed::checkpoint(const std::filesystem::path& dir, 
 std::string Distributed::resume(const std::filesystem::path& manifest) {
   auto& sim = *impl_->sim;
   const std::string m = manifest.string();
-  // rank 0 reads and checks the manifest; every rank gets its text
+  // rank 0 reads and checks the manifest; every rank gets its text (or, for a serial
+  // checkpoint, which every rank reads itself, only its magic)
+  constexpr const char* kMagic = "SPHKCKPT";
   std::string text, problem;
   if (rank() == 0) {
     try {
       text = sph::readFile(manifest);
+      if (text.rfind(kMagic, 0) == 0) text = kMagic;
     } catch (const std::exception& e) {
       problem = e.what();
     }
@@ -263,49 +266,50 @@ std::string Distributed::resume(const std::filesystem::path& manifest) {
   std::vector<unsigned long long> counts;
   double time = 0;
   unsigned long long step = 0, total = 0;
-  const std::string notManifest = std::string("under MPI, --resume takes the manifest checkpoint_NNNNNN.json ") +
-                                  "that `mpirun ... sphkit run --checkpoint-every` writes";
-  if (text.rfind("SPHKCKPT", 0) == 0)
-    return m + ": a checkpoint file, not the manifest of an MPI checkpoint; " + notManifest;
-  try {
-    const auto j = nlohmann::json::parse(text);
-    // a member of an object, with the JSON path of what is wrong
-    auto at = [](const nlohmann::json& o, const std::string& path, const char* key) -> const nlohmann::json& {
-      if (!o.is_object() || !o.contains(key)) throw std::runtime_error(path + "/" + key + ": missing");
-      return o[key];
-    };
-    auto count = [&](const nlohmann::json& o, const std::string& path, const char* key) {
-      const auto& v = at(o, path, key);
-      if (!v.is_number_unsigned()) throw std::runtime_error(path + "/" + key + ": not a count, " + v.dump());
-      return v.get<unsigned long long>();
-    };
-    if (!j.is_object() || j.value("format", nlohmann::json()) != kManifestFormat)
-      throw std::runtime_error("/format: not \"" + std::string(kManifestFormat) + "\"; " + notManifest);
-    if (count(j, "", "version") != kManifestVersion)
-      throw std::runtime_error("/version: manifest version " + j["version"].dump() + " is not supported (this " +
-                               "sphkit reads version " + std::to_string(kManifestVersion) + ")");
-    const unsigned long long ranks = count(j, "", "ranks");
-    if (!at(j, "", "time").is_number()) throw std::runtime_error("/time: not a number");
-    time = j["time"].get<double>();
-    step = count(j, "", "step");
-    total = count(j, "", "particles");
-    const auto& list = at(j, "", "files");
-    if (!list.is_array() || list.size() != ranks)
-      throw std::runtime_error("/files: not a list of " + std::to_string(ranks) + " files (/ranks)");
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      const std::string path = "/files/" + std::to_string(i);
-      const auto& name = at(list[i], path, "file");
-      if (!name.is_string() || name.get<std::string>().empty() ||
-          name.get<std::string>().find('/') != std::string::npos)
-        throw std::runtime_error(path + "/file: " + name.dump() + " is not a file name in the manifest's folder");
-      if (std::find(files.begin(), files.end(), name.get<std::string>()) != files.end())
-        throw std::runtime_error(path + "/file: " + name.dump() + " is listed twice");
-      files.push_back(name.get<std::string>());
-      counts.push_back(count(list[i], path, "particles"));
+  const bool serial = text == kMagic;
+  if (serial) files.push_back(manifest.filename().string());
+  if (!serial) {
+    try {
+      const auto j = nlohmann::json::parse(text);
+      // a member of an object, with the JSON path of what is wrong
+      auto at = [](const nlohmann::json& o, const std::string& path, const char* key) -> const nlohmann::json& {
+        if (!o.is_object() || !o.contains(key)) throw std::runtime_error(path + "/" + key + ": missing");
+        return o[key];
+      };
+      auto count = [&](const nlohmann::json& o, const std::string& path, const char* key) {
+        const auto& v = at(o, path, key);
+        if (!v.is_number_unsigned()) throw std::runtime_error(path + "/" + key + ": not a count, " + v.dump());
+        return v.get<unsigned long long>();
+      };
+      if (!j.is_object() || j.value("format", nlohmann::json()) != kManifestFormat)
+        throw std::runtime_error("/format: not \"" + std::string(kManifestFormat) + "\"; under MPI, --resume takes " +
+                                 "the manifest checkpoint_NNNNNN.json of an MPI run or a serial checkpoint (.sphc)");
+      if (count(j, "", "version") != kManifestVersion)
+        throw std::runtime_error("/version: manifest version " + j["version"].dump() + " is not supported (this " +
+                                 "sphkit reads version " + std::to_string(kManifestVersion) + ")");
+      const unsigned long long ranks = count(j, "", "ranks");
+      if (!at(j, "", "time").is_number()) throw std::runtime_error("/time: not a number");
+      time = j["time"].get<double>();
+      step = count(j, "", "step");
+      total = count(j, "", "particles");
+      const auto& list = at(j, "", "files");
+      if (!list.is_array() || list.size() != ranks)
+        throw std::runtime_error("/files: not a list of " + std::to_string(ranks) + " files (/ranks)");
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::string path = "/files/" + std::to_string(i);
+        const auto& name = at(list[i], path, "file");
+        if (!name.is_string() || name.get<std::string>().empty() ||
+            name.get<std::string>().find('/') != std::string::npos)
+          throw std::runtime_error(path + "/file: " + name.dump() + " is not a file name in the manifest's folder");
+        if (std::find(files.begin(), files.end(), name.get<std::string>()) != files.end())
+          throw std::runtime_error(path + "/file: " + name.dump() + " is listed twice");
+        files.push_back(name.get<std::string>());
+        counts.push_back(count(list[i], path, "particles"));
+      }
+      if (ranks < 1) throw std::runtime_error("/ranks: 0");
+    } catch (const std::exception& e) {
+      return m + ": corrupt manifest (" + e.what() + ")";
     }
-    if (ranks < 1) throw std::runtime_error("/ranks: 0");
-  } catch (const std::exception& e) {
-    return m + ": corrupt manifest (" + e.what() + ")";
   }
   // rank r reads files r, r + size(), ...; a rank without a file reads the first one for the
   // run's state (clock, solver state, counters) and keeps none of its particles
@@ -321,6 +325,18 @@ std::string Distributed::resume(const std::filesystem::path& manifest) {
         const bool keep = f < files.size();
         const std::filesystem::path file = dir / files[keep ? f : 0];
         sph::readCheckpoint(file, sim);
+        if (serial) {
+          // a whole run's particles (no emitters or sinks under MPI: ids 0 .. n-1), not the
+          // rank file of an MPI checkpoint, which is in the same format
+          const auto& P = s.particles();
+          if (P.size() != P.nextId())
+            throw sph::CheckpointError(file.string() + ": holds " + std::to_string(P.size()) + " of the run's " +
+                                       std::to_string(P.nextId()) +
+                                       " particles: the file of one rank of an MPI checkpoint? resume its manifest, "
+                                       "checkpoint_NNNNNN.json");
+          time = s.time(), step = s.stepCount(), total = P.size();
+          counts.assign(1, total);
+        }
         if (s.time() != time || s.stepCount() != step)
           throw sph::CheckpointError(file.string() + ": written at step " + std::to_string(s.stepCount()) +
                                      ", the manifest says step " + std::to_string(step) +

@@ -58,8 +58,10 @@ class Distributed {
   std::filesystem::path checkpoint(const std::filesystem::path& dir, const std::string& stem) const;
   /// Restores the checkpoint of `manifest` (written by checkpoint()) into the simulation: every
   /// rank reads its own file; with another rank count than the checkpoint's, the files are dealt
-  /// out over the ranks (rank r reads files r, r + size(), ...). The first exchange partitions
-  /// the particles again. Returns "" or the problem, the same on every rank. Collective.
+  /// out over the ranks (rank r reads files r, r + size(), ...). `manifest` may also be a
+  /// checkpoint of the serial build (a whole run's particles, which rank 0 keeps). The first
+  /// exchange partitions the particles again. Returns "" or the problem, the same on every rank.
+  /// Collective.
   std::string resume(const std::filesystem::path& manifest);
 
  private:

@@ -8,7 +8,9 @@
 #     and the periodic checkpoint 1 are resumed on RANKS ranks, on 1 rank and on RANKS + 1 ranks (the files dealt out over another
 #     rank count): every frame the resumed runs write is byte-identical to the uninterrupted
 #     run's, and to the serial build's (--set numerics.reorder_interval=0);
-#  3. a missing, a corrupt, a truncated and a mixed checkpoint are refused with exit 2.
+#     A checkpoint of the serial build resumes on RANKS ranks, bitwise too.
+#  3. a missing, a corrupt, a truncated and a mixed checkpoint, one rank's file instead of the
+#     manifest, and other --set values are refused with exit 2.
 # Exit 77 (skipped) when the serial sphkit is missing.
 set -euo pipefail
 serial=$1 mpi=$2 ranks=$3 out=$4 mpiexec=$5
@@ -27,7 +29,7 @@ base=(run "$scene" --format csv --quiet --fps 50 --set particle_spacing=0.00571 
 args=("${base[@]}" --end-time 0.06)
 every=(--checkpoint-every 0.025)
 
-"$serial" "${args[@]}" --set numerics.reorder_interval=0 --out "$out/serial" >"$out/serial.txt"
+"$serial" "${args[@]}" "${every[@]}" --set numerics.reorder_interval=0 --out "$out/serial" >"$out/serial.txt"
 mpirun "$ranks" "$mpi" "${args[@]}" "${every[@]}" --out "$out/full" >"$out/full.txt"
 
 # 1. the files of a checkpoint: a manifest and one serial-format file per rank, nothing partial
@@ -110,6 +112,13 @@ for n in "$ranks" 1 $((ranks + 1)); do
   (($(steps "$out/r$n.txt") == $(steps "$out/full.txt") - k)) || fail "the resume on $n ranks did not start at step $k"
 done
 
+# 2d. a checkpoint of the serial build (with the same --set values: reorder_interval=0 is part of
+# the physics it compares), resumed on RANKS ranks: rank 0 keeps the particles, the first step
+# partitions them
+mpirun "$ranks" "$mpi" "${args[@]}" --set numerics.reorder_interval=0 --resume "$out/serial/checkpoint_000001.sphc" \
+  --out "$out/fromserial" >"$out/fromserial.txt"
+same_frames "$out/fromserial" "serial checkpoint 1 resumed on $ranks ranks"
+
 # 3. what cannot be resumed: exit 2 and a message naming the file
 refused() {
   local what=$1 text=$2 rc=0
@@ -120,7 +129,8 @@ refused() {
   echo "  refused ($what): $(grep -m1 'cannot resume' "$out/bad.err")"
 }
 refused "missing manifest" "checkpoint_000009.json" "$out/full/checkpoint_000009.json"
-refused "a serial checkpoint file" "not the manifest of an MPI checkpoint" "$out/full/checkpoint_000001.rank0000.sphc"
+refused "one rank's file instead of the manifest" "the file of one rank of an MPI checkpoint?" \
+  "$out/full/checkpoint_000001.rank0000.sphc"
 mkdir -p "$out/broken"
 cp "$out/full"/checkpoint_000001.* "$out/broken/"
 head -c 100 "$out/full/checkpoint_000001.rank0000.sphc" >"$out/broken/checkpoint_000001.rank0000.sphc"
@@ -128,6 +138,7 @@ refused "a truncated rank file" "checkpoint_000001.rank0000.sphc: truncated chec
 cp "$out/full/checkpoint_000002.rank0000.sphc" "$out/broken/checkpoint_000001.rank0000.sphc"
 refused "a rank file of another checkpoint" "the manifest says step" "$out/broken/checkpoint_000001.json"
 echo '{"format": "sphkit MPI checkpoint", "version": 1, "ranks": 2}' >"$out/broken/checkpoint_000001.json"
+refused "other --set values" "different scene" "$out/full/checkpoint_000001.json" --set wcsph.alpha=0.3
 refused "a corrupt manifest" "corrupt manifest (/time: missing)" "$out/broken/checkpoint_000001.json"
 
 # 4. a checkpoint that a rank fails to write has no manifest: the job stops (exit 1) before rank 0
@@ -138,4 +149,5 @@ mpirun "$ranks" "$mpi" "${args[@]}" "${every[@]}" --out "$out/nowrite" --force >
 ((rc == 1)) && grep -q "rank 1.*cannot write the checkpoint" "$out/nowrite.err" || { cat "$out/nowrite.err"; fail "a failed checkpoint: exit $rc"; }
 [[ ! -e $out/nowrite/checkpoint_000001.json ]] || fail "a checkpoint with a missing rank file has a manifest"
 echo "  a rank that cannot write its file: exit 1, no manifest ($(grep -m1 'cannot write' "$out/nowrite.err"))"
-echo "ok: checkpoints of $ranks ranks resume bitwise on $ranks, 1 and $((ranks + 1)) ranks; bad checkpoints exit 2"
+echo "ok: checkpoints of $ranks ranks resume bitwise on $ranks, 1 and $((ranks + 1)) ranks, a serial one on $ranks;" \
+  "bad checkpoints exit 2"
