@@ -6,6 +6,7 @@ add_executable(sphkit
   cmd_validate.cpp
   cmd_bench.cpp
   scene_input.cpp
+  checkpoint_manifest.cpp
 )
 find_package(nlohmann_json REQUIRED)
 target_link_libraries(sphkit PRIVATE sph::io sph::validation CLI11::CLI11 nlohmann_json::nlohmann_json sph_warnings)

@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "checkpoint_manifest.hpp"
 #include "commands.hpp"
 #ifdef SPH_HAVE_MPI
 #include "mpi_run.hpp"
@@ -411,7 +412,11 @@ int runScene(const RunOptions& o) {
     }
 #else
     try {
-      sph::readCheckpoint(o.resume, *sim);
+      // the manifest of an MPI checkpoint: every rank's file into one set (docs/mpi.md)
+      if (fs::path(o.resume).extension() == ".json")
+        readManifestCheckpoint(o.resume, *sim);
+      else
+        sph::readCheckpoint(o.resume, *sim);
     } catch (const sph::CheckpointError& e) {
       error(std::string("cannot resume: ") + e.what());
       return kBadInput;

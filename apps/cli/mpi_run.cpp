@@ -10,8 +10,7 @@
 #include <memory>
 #include <stdexcept>
 
-#include <nlohmann/json.hpp>
-
+#include "checkpoint_manifest.hpp"
 #include "sph/io/atomic_file.hpp"
 #include "sph/io/checkpoint.hpp"
 #include "sph/mpi/zoltan_decomposition.hpp"
@@ -88,16 +87,6 @@ std::vector<std::string> problems(sph::SimulationBase& sim) {
   return p;
 }
 
-std::string manifestName(const std::string& stem) {
-  return stem + ".json";
-}
-
-std::string rankFileName(const std::string& stem, int r) {
-  char b[32];
-  std::snprintf(b, sizeof b, ".rank%04d.sphc", r);
-  return stem + b;
-}
-
 struct Distributed::Impl {
   sph::SimulationBase* sim = nullptr;
   std::unique_ptr<sph::mpi::ZoltanDecomposition<2>> d2;
@@ -106,31 +95,12 @@ struct Distributed::Impl {
 
 namespace {
 
-constexpr const char* kManifestFormat = "sphkit MPI checkpoint";
-constexpr unsigned kManifestVersion = 1;
-
 std::string broadcast(std::string s, int root) {
   unsigned long long n = s.size();
   MPI_Bcast(&n, 1, MPI_UNSIGNED_LONG_LONG, root, MPI_COMM_WORLD);
   s.resize(static_cast<std::size_t>(n));
   if (n > 0) MPI_Bcast(s.data(), static_cast<int>(n), MPI_CHAR, root, MPI_COMM_WORLD);
   return s;
-}
-
-/// Appends the particles of `src` (every State array) to `dst`, which has the same arrays.
-template <int D>
-void append(sph::ParticleSet<D>& dst, const sph::ParticleSet<D>& src) {
-  std::vector<std::pair<const char*, std::size_t>> from;
-  src.forEachField(
-      [&](const char*, const auto& v) { from.emplace_back(reinterpret_cast<const char*>(v.data()), sizeof(v[0])); });
-  const std::size_t base = dst.size(), n = src.size();
-  dst.resize(base + n);
-  std::size_t f = 0;
-  dst.forEachField([&](const char*, auto& v) {
-    std::memcpy(reinterpret_cast<char*>(v.data() + base), from[f].first, n * from[f].second);
-    ++f;
-  });
-  dst.setNextId(std::max(dst.nextId(), src.nextId()));
 }
 
 }  // namespace
@@ -219,23 +189,8 @@ std::filesystem::path Distributed::checkpoint(const std::filesystem::path& dir, 
   std::vector<unsigned long long> counts(static_cast<std::size_t>(size()));
   MPI_Allgather(&local, 1, MPI_UNSIGNED_LONG_LONG, counts.data(), 1, MPI_UNSIGNED_LONG_LONG, MPI_COMM_WORLD);
   if (rank() == 0) {
-    nlohmann::json files = nlohmann::json::array();
-    unsigned long long total = 0;
-    for (int r = 0; r < size(); ++r) {
-      files.push_back({{"file", rankFileName(stem, r)}, {"particles", counts[static_cast<std::size_t>(r)]}});
-      total += counts[static_cast<std::size_t>(r)];
-    }
-    const nlohmann::json j = {{"format", kManifestFormat},
-                              {"version", kManifestVersion},
-                              {"scene", sim.scene().name},
-                              {"dimension", sim.dimension()},
-                              {"ranks", size()},
-                              {"time", sim.time()},
-                              {"step", sim.stepCount()},
-                              {"particles", total},
-                              {"files", files}};
     try {
-      sph::writeFileAtomic(manifest, j.dump(2) + "\n");
+      sph::writeFileAtomic(manifest, manifestText(sim, stem, counts));
     } catch (const std::exception& e) {
       abort(std::string("cannot write the checkpoint: ") + e.what(), 1);
     }
@@ -247,8 +202,8 @@ std::filesystem::path Distributed::checkpoint(const std::filesystem::path& dir, 
 std::string Distributed::resume(const std::filesystem::path& manifest) {
   auto& sim = *impl_->sim;
   const std::string m = manifest.string();
-  // rank 0 reads and checks the manifest; every rank gets its text (or, for a serial
-  // checkpoint, which every rank reads itself, only its magic)
+  // rank 0 reads the manifest; every rank gets its text (or, for a checkpoint of the serial
+  // build, which every rank reads itself, only its magic)
   constexpr const char* kMagic = "SPHKCKPT";
   std::string text, problem;
   if (rank() == 0) {
@@ -262,101 +217,42 @@ std::string Distributed::resume(const std::filesystem::path& manifest) {
   problem = firstProblem(problem);
   if (!problem.empty()) return problem;
   text = broadcast(text, 0);
-  std::vector<std::string> files;
-  std::vector<unsigned long long> counts;
-  double time = 0;
-  unsigned long long step = 0, total = 0;
-  const bool serial = text == kMagic;
-  if (serial) files.push_back(manifest.filename().string());
-  if (!serial) {
-    try {
-      const auto j = nlohmann::json::parse(text);
-      // a member of an object, with the JSON path of what is wrong
-      auto at = [](const nlohmann::json& o, const std::string& path, const char* key) -> const nlohmann::json& {
-        if (!o.is_object() || !o.contains(key)) throw std::runtime_error(path + "/" + key + ": missing");
-        return o[key];
-      };
-      auto count = [&](const nlohmann::json& o, const std::string& path, const char* key) {
-        const auto& v = at(o, path, key);
-        if (!v.is_number_unsigned()) throw std::runtime_error(path + "/" + key + ": not a count, " + v.dump());
-        return v.get<unsigned long long>();
-      };
-      if (!j.is_object() || j.value("format", nlohmann::json()) != kManifestFormat)
-        throw std::runtime_error("/format: not \"" + std::string(kManifestFormat) + "\"; under MPI, --resume takes " +
-                                 "the manifest checkpoint_NNNNNN.json of an MPI run or a serial checkpoint (.sphc)");
-      if (count(j, "", "version") != kManifestVersion)
-        throw std::runtime_error("/version: manifest version " + j["version"].dump() + " is not supported (this " +
-                                 "sphkit reads version " + std::to_string(kManifestVersion) + ")");
-      const unsigned long long ranks = count(j, "", "ranks");
-      if (!at(j, "", "time").is_number()) throw std::runtime_error("/time: not a number");
-      time = j["time"].get<double>();
-      step = count(j, "", "step");
-      total = count(j, "", "particles");
-      const auto& list = at(j, "", "files");
-      if (!list.is_array() || list.size() != ranks)
-        throw std::runtime_error("/files: not a list of " + std::to_string(ranks) + " files (/ranks)");
-      for (std::size_t i = 0; i < list.size(); ++i) {
-        const std::string path = "/files/" + std::to_string(i);
-        const auto& name = at(list[i], path, "file");
-        if (!name.is_string() || name.get<std::string>().empty() ||
-            name.get<std::string>().find('/') != std::string::npos)
-          throw std::runtime_error(path + "/file: " + name.dump() + " is not a file name in the manifest's folder");
-        if (std::find(files.begin(), files.end(), name.get<std::string>()) != files.end())
-          throw std::runtime_error(path + "/file: " + name.dump() + " is listed twice");
-        files.push_back(name.get<std::string>());
-        counts.push_back(count(list[i], path, "particles"));
+  std::string local;
+  unsigned long long total = 0;
+  if (text == kMagic) {
+    // a whole run's particles: rank 0 keeps them; the first exchange distributes them
+    sph::withDimension(sim, [&](auto& s) {
+      try {
+        sph::readCheckpoint(manifest, sim);
+        // (no emitters or sinks under MPI: a whole run holds ids 0 .. n-1) the rank file of an
+        // MPI checkpoint is in the same format, with fewer
+        const auto& P = s.particles();
+        if (P.size() != P.nextId())
+          throw sph::CheckpointError(m + ": holds " + std::to_string(P.size()) + " of the run's " +
+                                     std::to_string(P.nextId()) +
+                                     " particles: the file of one rank of an MPI checkpoint? resume its manifest, "
+                                     "checkpoint_NNNNNN.json");
+        total = P.size();
+        if (rank() != 0) s.particles().resize(0);
+      } catch (const sph::CheckpointError& e) {
+        local = e.what();
       }
-      if (ranks < 1) throw std::runtime_error("/ranks: 0");
+    });
+  } else {
+    CheckpointManifest c;
+    try {
+      c = parseManifest(text);
     } catch (const std::exception& e) {
       return m + ": corrupt manifest (" + e.what() + ")";
     }
-  }
-  // rank r reads files r, r + size(), ...; a rank without a file reads the first one for the
-  // run's state (clock, solver state, counters) and keeps none of its particles
-  const std::filesystem::path dir = manifest.parent_path();
-  std::string local;
-  sph::withDimension(sim, [&](auto& s) {
-    constexpr int D = std::decay_t<decltype(s)>::kDimension;
+    total = c.particles;
+    // rank r reads files r, r + size(), ...
     try {
-      sph::ParticleSet<D> mine;
-      bool first = true;
-      for (std::size_t f = static_cast<std::size_t>(rank()); f < files.size() || first;
-           f += static_cast<std::size_t>(size())) {
-        const bool keep = f < files.size();
-        const std::filesystem::path file = dir / files[keep ? f : 0];
-        sph::readCheckpoint(file, sim);
-        if (serial) {
-          // a whole run's particles (no emitters or sinks under MPI: ids 0 .. n-1), not the
-          // rank file of an MPI checkpoint, which is in the same format
-          const auto& P = s.particles();
-          if (P.size() != P.nextId())
-            throw sph::CheckpointError(file.string() + ": holds " + std::to_string(P.size()) + " of the run's " +
-                                       std::to_string(P.nextId()) +
-                                       " particles: the file of one rank of an MPI checkpoint? resume its manifest, "
-                                       "checkpoint_NNNNNN.json");
-          time = s.time(), step = s.stepCount(), total = P.size();
-          counts.assign(1, total);
-        }
-        if (s.time() != time || s.stepCount() != step)
-          throw sph::CheckpointError(file.string() + ": written at step " + std::to_string(s.stepCount()) +
-                                     ", the manifest says step " + std::to_string(step) +
-                                     " (a file of another checkpoint?)");
-        if (keep && s.particles().size() != counts[f])
-          throw sph::CheckpointError(file.string() + ": " + std::to_string(s.particles().size()) +
-                                     " particles, the manifest says " + std::to_string(counts[f]));
-        if (first) {
-          mine = s.particles();
-          if (!keep) mine.resize(0);
-        } else {
-          append(mine, s.particles());
-        }
-        first = false;
-      }
-      s.particles() = std::move(mine);
+      readShare(sim, manifest.parent_path(), c, static_cast<std::size_t>(rank()), static_cast<std::size_t>(size()));
     } catch (const sph::CheckpointError& e) {
       local = e.what();
     }
-  });
+  }
   if (std::string p = firstProblem(local); !p.empty()) return p;
   // the decomposition takes this rank's share; the first exchange partitions again
   const std::size_t global = impl_->d2 ? impl_->d2->adopt(static_cast<sph::Simulation<2>&>(sim).particles())

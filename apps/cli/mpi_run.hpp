@@ -25,11 +25,6 @@ void stop();
 /// What keeps a scene from running decomposed, one "/json/path: ..." per problem (empty: it can).
 std::vector<std::string> problems(sph::SimulationBase& sim);
 
-/// The file names of checkpoint `stem` (e.g. "checkpoint_000003"): the manifest stem.json and
-/// rank r's particles stem.rankRRRR.sphc (docs/mpi.md, "Checkpoints").
-std::string manifestName(const std::string& stem);
-std::string rankFileName(const std::string& stem, int rank);
-
 /// The decomposition of one simulation (attached to its solver for the life of the object).
 class Distributed {
  public:

@@ -330,6 +330,35 @@ def test_resume_bitwise(tmp):
     check(rc == 2 and "2D, the scene 3D" in err, f"resume into another dimension: {rc} {err}")
 
 
+def test_resume_manifest(tmp):
+    """The manifest of an MPI checkpoint (docs/mpi.md): the serial build reads every rank's file
+    into one set. A serial checkpoint is such a file, so a one-rank manifest of it resumes exactly
+    as the file does (the MPI tests resume real 2- and 3-rank checkpoints in this build)."""
+    a, b = tmp / "a", tmp / "b"
+    common = ["--end-time", 0.02, "--fps", 100, "--format", "csv", "--quiet", "--set", "numerics.reorder_interval=0"]
+    run_ok("run", *common, "--checkpoint-every", 0.01, "--out", a)
+    mid = read_checkpoint(a / "checkpoint_000001.sphc")
+    good = {"format": "sphkit MPI checkpoint", "version": 1, "scene": "dam_break_2d", "dimension": 2, "ranks": 1,
+            "time": mid["time"], "step": mid["steps"], "particles": int(mid["n"]),
+            "files": [{"file": "checkpoint_000001.sphc", "particles": int(mid["n"])}]}
+    (a / "manifest.json").write_text(json.dumps(good))
+    run_ok("run", *common, "--resume", a / "manifest.json", "--out", b)
+    check((a / "frame_000002.csv").read_bytes() == (b / "frame_000002.csv").read_bytes(),
+          "frame 2, resumed from the manifest, differs from the uninterrupted run's")
+    check(not (b / "frame_000001.csv").exists(), "a resumed run does not rewrite the frames before its checkpoint")
+    # what is wrong is named with its JSON path or the file, exit 2
+    for what, change, text in [("no time", {"time": None}, "corrupt manifest (/time: missing)"),
+                               ("another step", {"step": mid["steps"] + 1}, "the manifest says step"),
+                               ("another count", {"particles": int(mid["n"]) + 1}, "the manifest says"),
+                               ("two ranks, one file", {"ranks": 2}, "/files: not a list of 2 files"),
+                               ("a path", {"files": [{"file": "../x.sphc", "particles": 1}]}, "/files/0/file"),
+                               ("not a manifest", {"format": "x"}, "/format")]:
+        bad = {k: v for k, v in {**good, **change}.items() if v is not None}
+        (a / "bad.json").write_text(json.dumps(bad))
+        rc, _, err = sphkit("run", *common, "--resume", a / "bad.json", "--out", tmp / "x", "--force")
+        check(rc == 2 and "cannot resume" in err and text in err, f"manifest with {what}: {rc} {err}")
+
+
 def test_fountain_count(tmp):
     out_dir = tmp / "f"
     out, _ = run_ok("run", SCENES / "fountain_3d.json", "--set", "emitters.0.stop=0.25", "--end-time", 0.7, "--fps", 20,
@@ -409,6 +438,7 @@ TESTS = {
     "RoundTrip": test_round_trip,
     "Splashsurf": test_splashsurf,
     "ResumeBitwise": test_resume_bitwise,
+    "ResumeManifest": test_resume_manifest,
     "FountainCount": test_fountain_count,
     "Divergence": test_divergence,
     "InterruptAndOutputFolder": test_interrupt_and_output_folder,

@@ -8,7 +8,8 @@
 #     and the periodic checkpoint 1 are resumed on RANKS ranks, on 1 rank and on RANKS + 1 ranks (the files dealt out over another
 #     rank count): every frame the resumed runs write is byte-identical to the uninterrupted
 #     run's, and to the serial build's (--set numerics.reorder_interval=0);
-#     A checkpoint of the serial build resumes on RANKS ranks, bitwise too.
+#     A checkpoint of the serial build resumes on RANKS ranks, and the serial build resumes an
+#     MPI checkpoint, bitwise too.
 #  3. a missing, a corrupt, a truncated and a mixed checkpoint, one rank's file instead of the
 #     manifest, and other --set values are refused with exit 2.
 # Exit 77 (skipped) when the serial sphkit is missing.
@@ -25,11 +26,15 @@ fi
 mpirun() { local n=$1; shift; "$mpiexec" --oversubscribe -n "$n" "$@"; }
 fail() { echo "FAIL: $*"; exit 1; }
 # 200 particles (4 x the scene's spacing) and about 210 steps, to keep seven MPI runs short
-base=(run "$scene" --format csv --quiet --fps 50 --set particle_spacing=0.00571 --set kernel.support_radius=0.01143)
+# reorder_interval=0 on every run: the serial build's canonical order (docs/mpi.md); the MPI build
+# ignores it, but checkpoints compare it (it is physics to the serial build), so that checkpoints
+# of either build resume in the other
+base=(run "$scene" --format csv --quiet --fps 50 --set particle_spacing=0.00571 --set kernel.support_radius=0.01143
+  --set numerics.reorder_interval=0)
 args=("${base[@]}" --end-time 0.06)
 every=(--checkpoint-every 0.025)
 
-"$serial" "${args[@]}" "${every[@]}" --set numerics.reorder_interval=0 --out "$out/serial" >"$out/serial.txt"
+"$serial" "${args[@]}" "${every[@]}" --out "$out/serial" >"$out/serial.txt"
 mpirun "$ranks" "$mpi" "${args[@]}" "${every[@]}" --out "$out/full" >"$out/full.txt"
 
 # 1. the files of a checkpoint: a manifest and one serial-format file per rank, nothing partial
@@ -57,7 +62,7 @@ if ls "$out/full" | grep -q '\.tmp\.'; then fail "temporary files left: $(ls "$o
 
 # every frame of `dir` that the uninterrupted run wrote too: byte-identical to it and to the serial build
 same_frames() {
-  local dir=$1 what=$2 n=0
+  local dir=$1 what=$2 least=${3:-2} n=0
   for f in "$dir"/frame_*.csv; do
     local b
     b=$(basename "$f")
@@ -65,7 +70,7 @@ same_frames() {
     cmp -s "$f" "$out/serial/$b" || fail "$what: $b differs from the serial build"
     n=$((n + 1))
   done
-  ((n >= 2)) || fail "$what: only $n frames compared"
+  ((n >= least)) || fail "$what: only $n frames compared"
   [[ ! -f $dir/frame_000000.csv ]] || fail "$what: a resumed run rewrote frame 0"
   echo "  $what: $n frames byte-identical to the uninterrupted run and the serial build"
 }
@@ -82,10 +87,11 @@ steps() { awk '/^steps/ {print $2}' "$1"; }
 # 2c. SIGUSR1 to mpirun (which passes it to every rank; SIGINT would end the job): every rank stops
 # after the same step and the run writes interrupted.json and its rank files, as Ctrl-C does. The run's end time is 1 s (frames
 # and steps up to 0.06 s are the same as the others': 0.06 is on the frame grid); it is stopped
-# once frame 1 (0.02 s) is there, and resumed to 0.06 s.
+# once frame 0 is there (where it stops depends on the machine's speed: at least one of the
+# frames at 0.02, 0.04 and 0.06 s must come after), and resumed to 0.06 s.
 "$mpiexec" --oversubscribe -n "$ranks" "$mpi" "${base[@]}" --end-time 1 --out "$out/int" >"$out/int.txt" 2>"$out/int.err" &
 job=$!
-for _ in $(seq 1200); do [[ -f $out/int/frame_000001.csv ]] && break; sleep 0.05; done
+for _ in $(seq 6000); do [[ -f $out/int/frame_000000.csv ]] && break; sleep 0.01; done
 kill -USR1 "$job"
 rc=0
 wait "$job" || rc=$?
@@ -93,7 +99,7 @@ wait "$job" || rc=$?
   { cat "$out/int.err"; fail "SIGUSR1: exit $rc (want 130 and the command that resumes)"; }
 [[ -f $out/int/interrupted.json && -f $out/int/interrupted.rank0000.sphc ]] || fail "SIGUSR1 wrote no checkpoint"
 mpirun "$ranks" "$mpi" "${args[@]}" --resume "$out/int/interrupted.json" --out "$out/int2" >"$out/int2.txt"
-same_frames "$out/int2" "stopped by SIGUSR1 at $(grep -o 't = [0-9.]* s, step [0-9]*' "$out/int.err"), resumed"
+same_frames "$out/int2" "stopped by SIGUSR1 at $(grep -o 't = [0-9.]* s, step [0-9]*' "$out/int.err"), resumed" 1
 
 # 2b. the periodic checkpoint 1, on RANKS, 1 and RANKS + 1 ranks
 # (on RANKS + 1 ranks with numerics.rebalance_imbalance=1, which checkpoints do not compare: a new
@@ -112,12 +118,17 @@ for n in "$ranks" 1 $((ranks + 1)); do
   (($(steps "$out/r$n.txt") == $(steps "$out/full.txt") - k)) || fail "the resume on $n ranks did not start at step $k"
 done
 
-# 2d. a checkpoint of the serial build (with the same --set values: reorder_interval=0 is part of
-# the physics it compares), resumed on RANKS ranks: rank 0 keeps the particles, the first step
-# partitions them
-mpirun "$ranks" "$mpi" "${args[@]}" --set numerics.reorder_interval=0 --resume "$out/serial/checkpoint_000001.sphc" \
+# 2d. a checkpoint of the serial build, resumed on RANKS ranks: rank 0 keeps the particles, the
+# first step partitions them
+mpirun "$ranks" "$mpi" "${args[@]}" --resume "$out/serial/checkpoint_000001.sphc" \
   --out "$out/fromserial" >"$out/fromserial.txt"
 same_frames "$out/fromserial" "serial checkpoint 1 resumed on $ranks ranks"
+
+# 2e. and the other way: the serial build resumes checkpoint 1 of RANKS ranks (every rank's file
+# into one set, sorted by id: its order with reorder_interval=0)
+"$serial" "${args[@]}" --resume "$out/full/checkpoint_000001.json" \
+  --out "$out/toserial" >"$out/toserial.txt"
+same_frames "$out/toserial" "checkpoint 1 of $ranks ranks resumed by the serial build"
 
 # 3. what cannot be resumed: exit 2 and a message naming the file
 refused() {
@@ -140,6 +151,12 @@ refused "a rank file of another checkpoint" "the manifest says step" "$out/broke
 echo '{"format": "sphkit MPI checkpoint", "version": 1, "ranks": 2}' >"$out/broken/checkpoint_000001.json"
 refused "other --set values" "different scene" "$out/full/checkpoint_000001.json" --set wcsph.alpha=0.3
 refused "a corrupt manifest" "corrupt manifest (/time: missing)" "$out/broken/checkpoint_000001.json"
+rc=0
+"$serial" "${args[@]}" --resume "$out/broken/checkpoint_000001.json" --out "$out/bad" --force >"$out/bad.txt" \
+  2>"$out/bad.err" || rc=$?
+((rc == 2)) && grep -qF "corrupt manifest (/time: missing)" "$out/bad.err" ||
+  { cat "$out/bad.err"; fail "the serial build resuming a corrupt manifest: exit $rc"; }
+echo "  refused by the serial build (a corrupt manifest): $(grep -m1 'cannot resume' "$out/bad.err")"
 
 # 4. a checkpoint that a rank fails to write has no manifest: the job stops (exit 1) before rank 0
 # writes it (here rank 1's file name is taken by a folder)
@@ -149,5 +166,5 @@ mpirun "$ranks" "$mpi" "${args[@]}" "${every[@]}" --out "$out/nowrite" --force >
 ((rc == 1)) && grep -q "rank 1.*cannot write the checkpoint" "$out/nowrite.err" || { cat "$out/nowrite.err"; fail "a failed checkpoint: exit $rc"; }
 [[ ! -e $out/nowrite/checkpoint_000001.json ]] || fail "a checkpoint with a missing rank file has a manifest"
 echo "  a rank that cannot write its file: exit 1, no manifest ($(grep -m1 'cannot write' "$out/nowrite.err"))"
-echo "ok: checkpoints of $ranks ranks resume bitwise on $ranks, 1 and $((ranks + 1)) ranks, a serial one on $ranks;" \
-  "bad checkpoints exit 2"
+echo "ok: checkpoints of $ranks ranks resume bitwise on $ranks, 1 and $((ranks + 1)) ranks and in the serial build," \
+  "a serial one on $ranks ranks; bad checkpoints exit 2"
