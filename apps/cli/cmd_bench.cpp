@@ -128,6 +128,16 @@ nlohmann::ordered_json benchOne(int dim, std::size_t requested, int steps, int w
   return r;
 }
 
+/// "    label: key value key value ..." of a JSON object of numbers, each value in `format`.
+void printEntries(const char* label, const nlohmann::ordered_json& entries, const char* format) {
+  std::printf("    %s:", label);
+  for (auto it = entries.begin(); it != entries.end(); ++it) {
+    std::printf(" %s ", it.key().c_str());
+    std::printf(format, it.value().get<double>());
+  }
+  std::printf("\n");
+}
+
 int bench(const BenchOptions& o) {
   if (o.threads > 0) sph::setNumThreads(o.threads);
   std::vector<int> dims = o.dims.empty() ? std::vector<int>{2, 3} : o.dims;
@@ -162,20 +172,14 @@ int bench(const BenchOptions& o) {
             d, r["particles"].get<std::size_t>(), r["mean_neighbors"].get<double>(), r["ms_per_step"].get<double>(),
             r["particle_steps_per_s"].get<double>(), r["resident_bytes_per_particle"].get<double>(),
             r["threads"].get<int>());
-        std::printf("    stages (ms/step):");
-        for (auto it = r["stage_ms_per_step"].begin(); it != r["stage_ms_per_step"].end(); ++it)
-          std::printf(" %s %.3f", it.key().c_str(), it.value().get<double>());
-        std::printf("\n");
+        printEntries("stages (ms/step)", r["stage_ms_per_step"], "%.3f");
         if (o.simTime > 0)
           std::printf(
               "    %s: %.3g s simulated in %.2f s wall, %d steps, density error mean %.3f %% p99 %.2f %% max %.1f %%\n",
               r["solver"].get<std::string>().c_str(), o.simTime, r["wall_time_s"].get<double>(), r["steps"].get<int>(),
               r["mean_density_error_pct"].get<double>(), r["p99_density_error_pct"].get<double>(),
               r["max_density_error_pct"].get<double>());
-        std::printf("    solver:");
-        for (auto it = r["solver_diagnostics"].begin(); it != r["solver_diagnostics"].end(); ++it)
-          std::printf(" %s %.4g", it.key().c_str(), it.value().get<double>());
-        std::printf("\n");
+        printEntries("solver", r["solver_diagnostics"], "%.4g");
         std::fflush(stdout);
       }
       all.push_back(std::move(r));

@@ -21,24 +21,23 @@ endforeach()
 # which `make test` builds first); without it the tests are skipped (exit 77).
 set(SPH_SERIAL_SPHKIT "" CACHE FILEPATH "The default build's sphkit, the reference of the mpi tests")
 set(SPH_MPI_COMPARE ${CMAKE_CURRENT_SOURCE_DIR}/compare_serial.sh)
+function(sph_mpi_compare_test case n)
+  add_test(NAME mpi.run.${case}.np${n}
+           COMMAND ${SPH_MPI_COMPARE} "${SPH_SERIAL_SPHKIT}" $<TARGET_FILE:sphkit> ${case} ${n}
+                   ${CMAKE_CURRENT_BINARY_DIR}/out.${case}.np${n} ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(mpi.run.${case}.np${n} PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS ${n} SKIP_RETURN_CODE 77
+                                                         ENVIRONMENT "${SPH_MPI_ENV}")
+endfunction()
 foreach(case dam_break_2d dam_break_3d two_particles_3d)
   foreach(n 1 2 3)
-    add_test(NAME mpi.run.${case}.np${n}
-             COMMAND ${SPH_MPI_COMPARE} "${SPH_SERIAL_SPHKIT}" $<TARGET_FILE:sphkit> ${case} ${n}
-                     ${CMAKE_CURRENT_BINARY_DIR}/out.${case}.np${n} ${MPIEXEC_EXECUTABLE})
-    set_tests_properties(mpi.run.${case}.np${n} PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS ${n}
-                                                           SKIP_RETURN_CODE 77 ENVIRONMENT "${SPH_MPI_ENV}")
+    sph_mpi_compare_test(${case} ${n})
   endforeach()
 endforeach()
 # rebalancing (numerics.rebalance_imbalance=1: a new partition whenever a rank holds more than its
 # share), still bitwise
 foreach(case dam_break_2d_rebalance dam_break_3d_rebalance)
   foreach(n 2 3)
-    add_test(NAME mpi.run.${case}.np${n}
-             COMMAND ${SPH_MPI_COMPARE} "${SPH_SERIAL_SPHKIT}" $<TARGET_FILE:sphkit> ${case} ${n}
-                     ${CMAKE_CURRENT_BINARY_DIR}/out.${case}.np${n} ${MPIEXEC_EXECUTABLE})
-    set_tests_properties(mpi.run.${case}.np${n} PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS ${n}
-                                                           SKIP_RETURN_CODE 77 ENVIRONMENT "${SPH_MPI_ENV}")
+    sph_mpi_compare_test(${case} ${n})
   endforeach()
 endforeach()
 # checkpoints per rank with a manifest; --resume on the same, fewer and more ranks, bitwise
