@@ -67,7 +67,7 @@ std::pair<double, double> pressureProfile(const ParticleSet<D>& P, double H, dou
 
 // A column at rest for 0.5 s at DFSPH's own step (the criteria): the mean compression,
 // averaged over the steps, is under max_density_error (0.05 %), and no step's mean exceeds it by
-// more than the step-to-step scatter measured at rest (0.049-0.054 %: the solve stops on its
+// more than the step-to-step scatter measured at rest (0.047-0.052 %: the solve stops on its
 // first-order prediction, the measure counts the scatter's compressed side; 10 % allowed), the
 // step is at least 10 x the WCSPH
 // solver's on the same scene, the fluid stays at rest (the box column's bound of

@@ -14,6 +14,12 @@ namespace sph {
 namespace {
 /// The share of the previous step's pressure a solve starts from.
 constexpr Real kWarmStartShare = 0.5;
+/// The density solve aims below its tolerance by this times the last step's prediction gap (the
+/// measured mean compression less the predicted one): the gap scatters from step to step (on the
+/// 2D resting column of tests/solvers/dfsph, 0.0106 % on average, up to 0.021 %), and aiming by
+/// the last gap alone let the worst step's mean reach 0.0554 % for a 0.05 % tolerance; 1.25 x
+/// keeps it at 0.052 % for 4 % more iterations (1.5 x: 0.052 %, 10 % more).
+constexpr Real kGapMargin = 1.25f;
 /// A step whose solve leaves a particle faster than kMaxReach x cfl_factor spacings per step is
 /// taken again (at most kMaxRetries times) with a shorter step.
 constexpr Real kMaxReach = 1.5;
@@ -173,12 +179,77 @@ const {
 
 // --- the passes ------------------------------------------------------------------------------
 
+// The Jacobi factor alpha_i = rho_i / (|sum_j m_j grad W_ij|^2 + sum_j |m_j grad W_ij|^2) is
+// rho_i over the diagonal A_ii of the solves' operator (A = D G in q = kappa / rho, the density
+// rate of the pressure acceleration) when every neighbour carries its own kappa. A wall ghost
+// carries its particle's kappa and moves with its particle's mirrored velocity, so next to a
+// wall the true diagonal has the terms of i's own images (in i's sums and in its neighbours')
+// and of the ghosts of i's neighbours: with them the sum above underestimates A_ii by 14-42 %
+// (measured against a probe, q = 1 at i alone, through the passes: they agree to 6 digits), i.e.
+// the one-sided Jacobi over-relaxes there by up to 1.7 x, overshoots at an impact and cannot take
+// it back within the step: particles were flung from the walls at 15-22 m/s in the 3D benchmark
+// dam break (physical speeds there are below 9 m/s), and the CFL step shrank with them (894
+// steps for 1 s at spacing 4 cm; 512 with the exact diagonal). So for the particles that see
+// ghosts alpha_i = rho_i / A_ii, with
+//   A_ii = S_i.c_i - sum_j c_j.(m_j grad W_ij) - sum_ghosts k (sign_k c_src(k)).g_ik,
+//   S_i = sum over neighbours and ghosts of m grad W,  c_i = S_i + (i's own images' g),
+//   c_s = d(G q)_s / d q_i = [s neighbour of i] m_i grad W_si + (the g of s's ghosts that image i).
+// (Tried before with the resting column alone, where the over-relaxation speeds convergence:
+// 27.6 -> 37.8 iterations a step in 3D; the impacts were not measured then.)
+template <int D>
+requires SupportedDim<D>
+template <class K>
+void DfsphSolver<D>::wallFactors(const K& Wk) {
+  auto& P = this->particles_;
+  const std::span<const Vec<D>> x = P.position;
+  const auto& nbrs = this->neighbors_;
+  const Real h = this->common_.supportRadius;
+  Real hPow = h;
+  for (int k = 0; k < D; ++k) hPow *= h;
+  // T_si: the sum of g over particle s's ghosts that are images of particle i
+  auto imagesOf = [&](std::size_t s, std::size_t i) {
+    Vec<D> t(0);
+    for (std::uint32_t k = ghostBegin_[s]; k < ghostBegin_[s + 1]; ++k)
+      if (ghostPairs_[k].source == i) t += ghostPairs_[k].g;
+    return t;
+  };
+  // c_s = d(G q)_s / d q_i for s != i: i's direct term if i is a neighbour of s, and i's images
+  auto coefficient = [&](std::size_t s, std::size_t i) {
+    Vec<D> c = imagesOf(s, i);
+    const Vec<D> r = x[s] - x[i];
+    const Real d = glm::length(r);
+    if (d > 0 && d < h) c += (P.mass[i] * Wk.derivative(d) / d) * r;
+    return c;
+  };
+  parallelFor(P.size(), [&](std::size_t i) {
+    if (ghostBegin_[i + 1] == ghostBegin_[i]) return;
+    const Vec<D> xi = x[i];
+    const auto range = nbrs.rangeOf(i);
+    const std::span<const std::uint32_t> js = nbrs.of(i);
+    const Real* factor = pairFactor_[range.block].data() + range.begin;
+    Vec<D> S(0);
+    for (std::size_t k = 0; k < js.size(); ++k) S += factor[k] * (xi - x[js[k]]);
+    for (std::uint32_t k = ghostBegin_[i]; k < ghostBegin_[i + 1]; ++k) S += ghostPairs_[k].g;
+    const Vec<D> ci = S + imagesOf(i, i);
+    double a = dot<D>(S, ci);
+    for (std::size_t k = 0; k < js.size(); ++k) a -= dot<D>(coefficient(js[k], i), factor[k] * (xi - x[js[k]]));
+    for (std::uint32_t k = ghostBegin_[i]; k < ghostBegin_[i + 1]; ++k) {
+      const GhostPair& G = ghostPairs_[k];
+      const Vec<D> cs = G.source == i ? ci : coefficient(G.source, i);
+      a -= dot<D>(G.sign * cs, G.g);
+    }
+    const Real eps = Real(1e-6) * (P.mass[i] / hPow) * (P.mass[i] / hPow);
+    factor_[i] = a > eps ? static_cast<Real>(P.density[i] / a) : Real(0);
+  });
+}
+
 template <int D>
 requires SupportedDim<D>
 void DfsphSolver<D>::densityAndFactors() {
   withKernelAndWalls([&](const auto& k, const auto& w) {
     countGhosts(w);
     densityPass(k, w);
+    wallFactors(k);
   });
   auto& P = this->particles_;
   lastError_ = densityError(P.density, this->common_.restDensity, selectBuffer_);
@@ -374,10 +445,11 @@ int DfsphSolver<D>::solve(bool density, Real dt) {
   // The density solve's prediction is first order in dt, and the measure counts only
   // compression (max(rho/rho0 - 1, 0) of a density that scatters about the prediction): the
   // mean measured at the next step exceeds the predicted one, so the solve aims below its
-  // tolerance by the last step's gap (at most by half the tolerance). Measured on the resting
-  // column: the per-step mean then stays within 0.049-0.054 % for max_density_error 0.05 %.
+  // tolerance by kGapMargin x the last step's gap (at most by half the tolerance). Measured on
+  // the 2D resting column: the per-step mean then stays within 0.049-0.052 % for
+  // max_density_error 0.05 %.
   const Real tolerance = (density ? params_.maxDensityError : params_.maxDivergenceError) / 100;
-  const Real eta = density ? tolerance - std::clamp(predictionGap_, Real(0), tolerance / 2) : tolerance;
+  const Real eta = density ? tolerance - std::clamp(kGapMargin * predictionGap_, Real(0), tolerance / 2) : tolerance;
   const int minIt = density ? params_.minIterations : params_.minDivergenceIterations;
   const int maxIt = density ? params_.maxIterations : params_.maxDivergenceIterations;
   // The density solve works on kappa = p / rho (m^2/s^2), applied as dv = -dt a(kappa); the

@@ -90,6 +90,10 @@ class DfsphSolver final : public SolverBase<D> {
   void countGhosts(const W& walls);
   template <class K, class W>
   void densityPass(const K& kernel, const W& walls);
+  /// alpha_i = rho_i / A_ii with the exact diagonal of the solves' operator for the particles
+  /// that see wall ghosts (a ghost's kappa and velocity follow its particle's).
+  template <class K>
+  void wallFactors(const K& kernel);
   template <class K>
   void viscosityPass(const K& kernel);
   /// rate_i = sum_j m_j (v_i - v_j).grad W_ij over neighbours and ghosts (a wall's ghost moving
