@@ -206,37 +206,52 @@ void DfsphSolver<D>::wallFactors(const K& Wk) {
   const Real h = this->common_.supportRadius;
   Real hPow = h;
   for (int k = 0; k < D; ++k) hPow *= h;
-  // T_si: the sum of g over particle s's ghosts that are images of particle i
-  auto imagesOf = [&](std::size_t s, std::size_t i) {
-    Vec<D> t(0);
-    for (std::uint32_t k = ghostBegin_[s]; k < ghostBegin_[s + 1]; ++k)
-      if (ghostPairs_[k].source == i) t += ghostPairs_[k].g;
-    return t;
-  };
-  // c_s = d(G q)_s / d q_i for s != i: i's direct term if i is a neighbour of s, and i's images
-  auto coefficient = [&](std::size_t s, std::size_t i) {
-    Vec<D> c = imagesOf(s, i);
+  // direct_s = m_i grad W(x_s - x_i): the coefficient of q_i in (G q)_s where i is s's neighbour
+  auto direct = [&](std::size_t s, std::size_t i) {
     const Vec<D> r = x[s] - x[i];
     const Real d = glm::length(r);
-    if (d > 0 && d < h) c += (P.mass[i] * Wk.derivative(d) / d) * r;
-    return c;
+    return d > 0 && d < h ? (P.mass[i] * Wk.derivative(d) / d) * r : Vec<D>(0);
   };
   parallelFor(P.size(), [&](std::size_t i) {
-    if (ghostBegin_[i + 1] == ghostBegin_[i]) return;
+    const std::uint32_t g0 = ghostBegin_[i], g1 = ghostBegin_[i + 1];
+    if (g1 == g0) return;
     const Vec<D> xi = x[i];
     const auto range = nbrs.rangeOf(i);
     const std::span<const std::uint32_t> js = nbrs.of(i);
     const Real* factor = pairFactor_[range.block].data() + range.begin;
-    Vec<D> S(0);
-    for (std::size_t k = 0; k < js.size(); ++k) S += factor[k] * (xi - x[js[k]]);
-    for (std::uint32_t k = ghostBegin_[i]; k < ghostBegin_[i + 1]; ++k) S += ghostPairs_[k].g;
-    const Vec<D> ci = S + imagesOf(i, i);
-    double a = dot<D>(S, ci);
-    for (std::size_t k = 0; k < js.size(); ++k) a -= dot<D>(coefficient(js[k], i), factor[k] * (xi - x[js[k]]));
-    for (std::uint32_t k = ghostBegin_[i]; k < ghostBegin_[i + 1]; ++k) {
+    Vec<D> S(0), own(0);
+    double a = 0;
+    for (std::size_t k = 0; k < js.size(); ++k) {
+      const Vec<D> g = factor[k] * (xi - x[js[k]]);
+      S += g;
+      a += static_cast<double>(P.mass[i] / P.mass[js[k]]) * dot<D>(g, g);  // -(m_i grad W_ji).(m_j grad W_ij)
+    }
+    for (std::uint32_t k = g0; k < g1; ++k) {
+      S += ghostPairs_[k].g;
+      if (ghostPairs_[k].source == i) own += ghostPairs_[k].g;
+    }
+    const Vec<D> ci = S + own;
+    a += dot<D>(S, ci);
+    // T_si, the g of s's ghosts that image i, from i's own list: the ghost of i that s sees is the
+    // mirror of the ghost of s that i sees, g_s = -(m_i / m_s) sign * g_i
+    auto imagesOfIAt = [&](std::uint32_t s) {
+      Vec<D> t(0);
+      for (std::uint32_t k = g0; k < g1; ++k)
+        if (ghostPairs_[k].source == s) t += ghostPairs_[k].sign * ghostPairs_[k].g;
+      return -(P.mass[i] / P.mass[s]) * t;
+    };
+    for (std::uint32_t k = g0; k < g1; ++k) {
       const GhostPair& G = ghostPairs_[k];
-      const Vec<D> cs = G.source == i ? ci : coefficient(G.source, i);
-      a -= dot<D>(G.sign * cs, G.g);
+      if (G.source == i) {
+        a -= dot<D>(G.sign * ci, G.g);
+        continue;
+      }
+      const Vec<D> T = imagesOfIAt(G.source), d = direct(G.source, i);
+      // the neighbour term of s, once per source: -(T_si).(m_s grad W_is)
+      bool first = true;
+      for (std::uint32_t l = g0; l < k && first; ++l) first = ghostPairs_[l].source != G.source;
+      if (first && lengthSquared<D>(d) > 0) a -= dot<D>(T, -(P.mass[G.source] / P.mass[i]) * d);
+      a -= dot<D>(G.sign * (d + T), G.g);
     }
     const Real eps = Real(1e-6) * (P.mass[i] / hPow) * (P.mass[i] / hPow);
     factor_[i] = a > eps ? static_cast<Real>(P.density[i] / a) : Real(0);
