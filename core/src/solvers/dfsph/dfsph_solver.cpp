@@ -288,7 +288,6 @@ void DfsphSolver<D>::countGhosts(const W& walls) {
   });
   for (std::size_t i = 0; i < n; ++i) ghostBegin_[i + 1] += ghostBegin_[i];
   ghostPairs_.resize(ghostBegin_[n]);
-  ghostGeometry_.resize(ghostBegin_[n]);
 }
 
 template <int D>
@@ -325,7 +324,6 @@ void DfsphSolver<D>::densityPass(const K& Wk, const W& walls) {
     // the ghosts: mirror images beyond the walls, periodic images across the seams; a ghost
     // carries the kappa of the particle it images (the pressure mirrored, as the WCSPH solver's)
     GhostPair* ghost = ghostPairs_.data() + ghostBegin_[i];
-    GhostGeometry* geometry = ghostGeometry_.data() + ghostBegin_[i];
     this->forEachGhost(walls, xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
       ++count;
       rho += P.mass[j] * Wk.value(nb.distance);
@@ -333,9 +331,6 @@ void DfsphSolver<D>::densityPass(const K& Wk, const W& walls) {
       const Vec<D> r = m.linear(nb.radiusVector);
       const Vec<D> g = (P.mass[j] * Wk.derivative(nb.distance) / nb.distance) * r;
       *ghost++ = {static_cast<std::uint32_t>(j), m.sign, g};
-      // the ghost pressure's hydrostatic step to the image point (viscosityPass)
-      const Real hyd = m.reflects ? std::max(dot<D>(this->gravity_, m.reflected(x[j]) - x[j]), Real(0)) : Real(-1);
-      *geometry++ = {r, nb.distance, nb.distanceSquared, m.velocitySign, hyd};
       sumF += g;
       sumSq += dot<D>(g, g);
     });
@@ -404,8 +399,8 @@ void DfsphSolver<D>::pressurePass(const std::vector<Real>& kappa, Real dt) {
 
 template <int D>
 requires SupportedDim<D>
-template <class K>
-void DfsphSolver<D>::viscosityPass(const K& Wk) {
+template <class K, class W>
+void DfsphSolver<D>::viscosityPass(const K& Wk, const W& walls) {
   auto& P = this->particles_;
   const std::span<const Vec<D>> x = P.position;
   const auto& nbrs = this->neighbors_;
@@ -426,24 +421,24 @@ void DfsphSolver<D>::viscosityPass(const K& Wk) {
         acc += terms.viscosity(vi, rhoi, invRhoi, P.mass[j], P.density[j], invRho_[j], r, d2, P.velocity[j],
                                r * (dW / d), dW * d);
       }
-    // the ghosts found by densityAndFactors (positions have not moved since)
-    for (std::uint32_t k = ghostBegin_[i]; k < ghostBegin_[i + 1]; ++k) {
-      const std::size_t j = ghostPairs_[k].source;
-      const GhostGeometry& G = ghostGeometry_[k];
-      const Vec<D>& r = G.r;
-      const Real dW = Wk.derivative(G.distance);
+    this->forEachGhost(walls, xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
+      if (nb.distance <= 0) return;
+      const Vec<D> r = m.linear(nb.radiusVector);
+      const Real dW = Wk.derivative(nb.distance);
       // the ghosts, moving with the wall model's image velocity (free-slip or no-slip)
       if (viscous)
-        acc += terms.viscosity(vi, rhoi, invRhoi, P.mass[j], P.density[j], invRho_[j], r, G.distanceSquared,
-                               G.velocitySign * P.velocity[j], r * (dW / G.distance), dW * G.distance);
+        acc += terms.viscosity(vi, rhoi, invRhoi, P.mass[j], P.density[j], invRho_[j], r, nb.distanceSquared,
+                               m.ghostVelocity(P.velocity[j]), r * (dW / nb.distance), dW * nb.distance);
       // The ghost pressure continued hydrostatically to the image point (Adami et al. 2012,
       // eq. 27; the WCSPH solver's ghostFactor): kappa_g = kappa_j + g.(R x_j - x_j), where that
       // step is positive (a floor; a ceiling's ghost keeps kappa_j, so no wall pulls). kappa
       // enters the pressure force linearly, so the step's part is a fixed acceleration, applied
       // once with the pressure-free forces; the solves work on kappa_j alone.
-      if (G.hydrostatic >= 0)
-        hydrostatic -= (P.mass[j] * G.hydrostatic * invRho_[j] * Wk.derivative(G.distance) / G.distance) * r;
-    }
+      if (m.reflects) {
+        const Real hyd = std::max(dot<D>(this->gravity_, m.reflected(x[j]) - x[j]), Real(0));
+        hydrostatic -= (P.mass[j] * hyd * invRho_[j] * Wk.derivative(nb.distance) / nb.distance) * r;
+      }
+    });
     if (viscous) P.acceleration[i] += acc;
     P.acceleration[i] += hydrostatic;
   });
@@ -552,7 +547,7 @@ int DfsphSolver<D>::densitySolve(Real dt) {
 template <int D>
 requires SupportedDim<D>
 void DfsphSolver<D>::viscosity() {
-  this->withSolverKernel([&](const auto& k) { viscosityPass(k); });
+  withKernelAndWalls([&](const auto& k, const auto& w) { viscosityPass(k, w); });
   this->checkFinite(kStageNames[kViscosity], "acceleration", nullptr, &this->particles_.acceleration);
 }
 

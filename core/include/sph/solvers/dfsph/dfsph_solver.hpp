@@ -94,8 +94,8 @@ class DfsphSolver final : public SolverBase<D> {
   /// that see wall ghosts (a ghost's kappa and velocity follow its particle's).
   template <class K>
   void wallFactors(const K& kernel);
-  template <class K>
-  void viscosityPass(const K& kernel);
+  template <class K, class W>
+  void viscosityPass(const K& kernel, const W& walls);
   /// rate_i = sum_j m_j (v_i - v_j).grad W_ij over neighbours and ghosts (a wall's ghost moving
   /// with the mirrored velocity): D rho_i/Dt, kg/m^3/s.
   void densityRatePass();
@@ -124,15 +124,6 @@ class DfsphSolver final : public SolverBase<D> {
   };
   std::vector<std::uint32_t> ghostBegin_;  // per particle, n + 1 offsets into ghostPairs_
   std::vector<GhostPair> ghostPairs_;
-  // What the viscosity pass needs of the same ghosts besides (read once a step, so kept apart
-  // from the pairs the solves' iterations stream through)
-  struct GhostGeometry {
-    Vec<D> r;  // x_i - ghost, in i's frame
-    Real distance, distanceSquared;
-    Vec<D> velocitySign;  // BoundaryImage::velocitySign: the ghost's velocity in the viscosity
-    Real hydrostatic;     // g.(R x_j - x_j) where positive (a floor), 0 (a ceiling), -1: no reflection
-  };
-  std::vector<GhostGeometry> ghostGeometry_;
   std::vector<Real> kappaOverRho_;  // pressurePass's kappa_i / rho_i (not per-particle state)
   Real fullCount_ = 0;              // 0.6 x the neighbours of a lattice site inside the fluid
   std::vector<Real>& invRho_;       // scratch: 1 / rho_i
