@@ -6,6 +6,7 @@ find_package(OpenMP)
 add_library(sph_core
   src/boundary/boundary_particles.cpp
   src/boundary/domain.cpp
+  src/boundary/solid_walls.cpp
   src/geometry/placement.cpp
   src/geometry/polygon.cpp
   src/geometry/shapes.cpp
@@ -55,7 +56,7 @@ add_library(sph_io
 )
 add_library(sph::io ALIAS sph_io)
 target_include_directories(sph_io PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(sph_io PUBLIC sph::core PRIVATE nlohmann_json::nlohmann_json sph_warnings)
+target_link_libraries(sph_io PUBLIC sph::core sph::geometry PRIVATE nlohmann_json::nlohmann_json sph_warnings)
 set_target_properties(sph_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # sph::geometry: solids bounded by triangle meshes from files (include/sph/geometry/mesh_solid.hpp),

@@ -23,6 +23,7 @@ sph_add_gtest(unit_tests unit
   unit/geometry_test.cpp
   unit/mesh_solid_test.cpp
   unit/test_meshes.cpp
+  unit/solid_scene_test.cpp
   solvers/wcsph/wcsph_params_test.cpp
   solvers/pbf/pbf_params_test.cpp
 )
@@ -37,6 +38,7 @@ sph_add_gtest(physics_tests physics
   solvers/pbf/pbf_test.cpp
   physics/hydrostatic_test.cpp
   physics/dam_break_test.cpp
+  physics/solid_wall_test.cpp
 )
 target_link_libraries(physics_tests PRIVATE sph::io)
 target_compile_definitions(physics_tests PRIVATE SPH_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")

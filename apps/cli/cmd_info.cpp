@@ -64,7 +64,18 @@ int info(const InfoOptions& o) {
     std::printf("fluid %-3zu             %zu particles (%s, spacing %g m, particle mass %.6g kg%s)\n", i, counts[i],
                 b.shape == sph::FluidBlockDesc::Shape::Box ? "box" : (D == 2 ? "disc" : "sphere"), b.spacing, mass,
                 D == 2 ? " per m of depth" : "");
-    total += static_cast<double>(counts[i]);
+    if (!s.solids.empty() && s.blockParticlesInSolids[i] > 0)
+      std::printf("  in solids           %zu particles start inside solids and are dropped\n",
+                  s.blockParticlesInSolids[i]);
+    total += static_cast<double>(counts[i]) - static_cast<double>(s.solids.empty() ? 0 : s.blockParticlesInSolids[i]);
+  }
+  for (std::size_t i = 0; i < s.solids.size(); ++i) {
+    const auto& d = s.solids[i];
+    const bool container = (D == 2 ? d.solid2->interior() : d.solid3->interior()) == sph::Interior::Fluid;
+    const double enclosed = D == 2 ? d.solid2->enclosedVolume() : d.solid3->enclosedVolume();
+    std::printf("solid %-3zu             %s%s%s, %s, enclosed %s %.6g m%s\n", i, d.shape.c_str(),
+                d.file.empty() ? "" : " ", d.file.c_str(), container ? "container (fluid inside)" : "obstacle (fluid outside)",
+                D == 2 ? "area" : "volume", enclosed, D == 2 ? "²" : "³");
   }
   double emitted = 0;
   for (std::size_t i = 0; i < s.emitters.size(); ++i) {

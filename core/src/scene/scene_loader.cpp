@@ -7,6 +7,8 @@
 #include <system_error>
 
 #include "json_reader.hpp"
+#include "sph/geometry/mesh_solid.hpp"
+#include "sph/geometry/shapes.hpp"
 #include "sph/scene/fluid_block.hpp"
 
 namespace sph {
@@ -163,6 +165,131 @@ void readFluids(Obj& root, SceneDesc& s, Problems& p, ReadState& st) {
     b.velocity = o.vec("velocity", dim, {}, Range::any());
     s.fluids.push_back(b);
     st.fluidOk.push_back(p.size() == before);
+  });
+}
+
+/// What one entry of `solids` says, dimension-free (vectors as three numbers).
+struct SolidInput {
+  std::string shape;
+  Interior interior = Interior::Solid;
+  Vec3d min{}, max{}, center{}, point{}, normal{}, axis{0, 0, 1};
+  double radius = 0, height = 0, voxelSize = 0;
+  std::vector<Vec3d> points;
+  Vec3d translation{};
+  double angle = 0, scale = 1;
+  Vec3d rotationAxis{0, 0, 1};
+  std::filesystem::path file;
+};
+
+template <int D>
+Vec<D> vecOf(const Vec3d& v) {
+  Vec<D> out;
+  for (int k = 0; k < D; ++k) out[k] = static_cast<Real>(v[static_cast<std::size_t>(k)]);
+  return out;
+}
+
+/// The Solid<D> of an entry; throws GeometryError (key relative to the entry).
+template <int D>
+std::shared_ptr<const Solid<D>> buildSolid(const SolidInput& in, double dx, double h) {
+  Placement<D> pl;
+  pl.translation = vecOf<D>(in.translation);
+  pl.angle = static_cast<Real>(in.angle);
+  pl.axis = glm::vec<3, Real>(vecOf<3>(in.rotationAxis));
+  pl.scale = static_cast<Real>(in.scale);
+  std::shared_ptr<const Shape<D>> shape;
+  if (in.shape == "box") {
+    shape = std::make_shared<Box<D>>(vecOf<D>(in.min), vecOf<D>(in.max));
+  } else if (in.shape == "sphere") {
+    shape = std::make_shared<Sphere<D>>(vecOf<D>(in.center), static_cast<Real>(in.radius));
+  } else if (in.shape == "plane") {
+    shape = std::make_shared<HalfSpace<D>>(vecOf<D>(in.point), vecOf<D>(in.normal));
+  } else if constexpr (D == 2) {
+    std::vector<Vec<2>> pts;
+    for (const auto& q : in.points) pts.push_back(vecOf<2>(q));
+    shape = std::make_shared<Polygon>(std::move(pts));
+  } else {
+    if (in.shape == "cylinder") {
+      shape = std::make_shared<Cylinder>(vecOf<3>(in.center), static_cast<Real>(in.radius),
+                                         static_cast<Real>(in.height), vecOf<3>(in.axis));
+    } else {
+      // the band: the shell (h) and one spacing beyond it (docs/geometry.md, Band and voxel)
+      const MeshSdfOptions opt{static_cast<Real>(in.voxelSize > 0 ? in.voxelSize : dx), static_cast<Real>(h + dx)};
+      return std::make_shared<const Solid<3>>(loadMeshSolid(in.file.string(), opt, pl, in.interior));
+    }
+  }
+  return std::make_shared<const Solid<D>>(shape, pl, in.interior);
+}
+
+/// `solids`: each entry read, then built into its Solid (the geometry's errors at the entry's
+/// path). Needs the spacing and the support radius (mesh bands), so it runs after readCommon.
+void readSolids(Obj& root, SceneDesc& s, Problems& p, const std::filesystem::path& baseDir) {
+  const int dim = s.dimension;
+  const double dx = s.particleSpacing, h = s.common.supportRadius;
+  const std::vector<std::string> shapes = dim == 2 ? std::vector<std::string>{"box", "sphere", "plane", "polygon"}
+                                                   : std::vector<std::string>{"box", "sphere", "cylinder", "plane", "mesh"};
+  root.array("solids", [&](const json& f, const std::string& fp) {
+    const std::size_t before = p.size();
+    Obj o(p, &f, fp);
+    SolidInput in;
+    SolidDesc d;
+    if (o.present() && !o.has("shape")) {
+      std::string list;
+      for (const auto& a : shapes) list += (list.empty() ? "\"" : ", \"") + a + "\"";
+      p.add(fp + "/shape", "is required (one of " + list + ")");
+    }
+    in.shape = d.shape = o.string("shape", "", shapes);
+    in.interior = o.string("inside", "solid", {"solid", "fluid"}) == "fluid" ? Interior::Fluid : Interior::Solid;
+    in.translation = o.vec("translation", dim, {}, Range::any());
+    {
+      Obj rot(p, o.get("rotation"), fp + "/rotation");
+      in.angle = rot.number("angle", 0, Range::any());
+      if (dim == 3) in.rotationAxis = rot.vec("axis", 3, {0, 0, 1}, Range::any());
+    }
+    in.scale = o.number("scale", 1, Range::any());
+    if (in.shape == "box") {
+      in.min = o.vec("min", dim, {}, Range::any(), true);
+      in.max = o.vec("max", dim, {}, Range::any(), true);
+    } else if (in.shape == "sphere" || in.shape == "cylinder") {
+      in.center = o.vec("center", dim, {}, Range::any(), true);
+      in.radius = o.number("radius", 0, Range::any(), true);
+      if (in.shape == "cylinder") {
+        in.height = o.number("height", 0, Range::any(), true);
+        in.axis = o.vec("axis", 3, {0, 0, 1}, Range::any());
+      }
+    } else if (in.shape == "plane") {
+      in.point = o.vec("point", dim, {}, Range::any(), true);
+      in.normal = o.vec("normal", dim, {}, Range::any(), true);
+    } else if (in.shape == "polygon") {
+      if (!o.has("points")) p.add(fp + "/points", "is required (an array of [x, y] corners)");
+      o.array("points", [&](const json& q, const std::string& qp) {
+        if (!q.is_array() || q.size() != 2) {
+          p.add(qp, "must be an array of 2 numbers (a corner), got " +
+                        (q.is_array() ? std::to_string(q.size()) + " elements" : describe(q)));
+          return;
+        }
+        Vec3d c{};
+        for (std::size_t k = 0; k < 2; ++k) c[k] = o.numberValue(q[k], qp + "/" + std::to_string(k), 0, Range::any());
+        in.points.push_back(c);
+      });
+    } else if (in.shape == "mesh") {
+      d.file = o.string("file", "");
+      if (!o.has("file")) p.add(fp + "/file", "is required (a mesh file: OBJ, STL, PLY; relative to the scene file)");
+      in.file = std::filesystem::path(d.file).is_absolute() ? std::filesystem::path(d.file) : baseDir / d.file;
+      d.resolvedFile = in.file.string();
+      in.voxelSize = o.number("voxel_size", 0, Range::atLeast(0), false, "(0: the particle spacing)");
+    }
+    o.finish();
+    if (p.size() == before && dx > 0 && h > 0 && std::isfinite(h)) {
+      try {
+        if (dim == 2)
+          d.solid2 = buildSolid<2>(in, dx, h);
+        else
+          d.solid3 = buildSolid<3>(in, dx, h);
+      } catch (const GeometryError& e) {
+        p.add(fp + (e.key.empty() ? "" : "/" + e.key), e.message);
+      }
+    }
+    s.solids.push_back(std::move(d));
   });
 }
 
@@ -376,6 +503,69 @@ void checkEmittersSinksProbes(SceneDesc& s, Problems& p, const ReadState& st, do
   }
 }
 
+/// Solids against the domain, and the fluid they leave: a solid whose surface reaches beyond the
+/// domain by more than one support radius (or a plane that does not cut it) is refused, as is a
+/// fluid block all of whose particles start inside solids.
+template <int D>
+void checkSolidsIn(SceneDesc& s, Problems& p) {
+  const Vec<D> lo = vecOf<D>(s.domainMin), hi = vecOf<D>(s.domainMax);
+  const double h = s.common.supportRadius;
+  std::vector<Solid<D>> solids;
+  for (std::size_t i = 0; i < s.solids.size(); ++i) {
+    const Solid<D>& solid = s.solids[i].template solid<D>();
+    solids.push_back(solid);
+    const std::string fp = "/solids/" + std::to_string(i);
+    const Aabb<D> b = solid.surfaceBounds();
+    if (b.bounded()) {
+      bool within = true;
+      for (int k = 0; k < D; ++k) within = within && b.min[k] >= lo[k] - h && b.max[k] <= hi[k] + h;
+      if (!within) {
+        Vec3d bl{}, bh{};
+        for (int k = 0; k < D; ++k) bl[static_cast<std::size_t>(k)] = b.min[k], bh[static_cast<std::size_t>(k)] = b.max[k];
+        p.add(fp, "solid outside the domain: its surface spans " + vecText(bl, D) + " .. " + vecText(bh, D) +
+                      ", beyond the domain " + vecText(s.domainMin, D) + " .. " + vecText(s.domainMax, D) +
+                      " by more than the support radius " + fmt(h));
+      }
+    } else {
+      // a plane: its material must meet the domain (a corner inside it) and leave room for fluid
+      int behind = 0;
+      for (int c = 0; c < (1 << D); ++c) {
+        Vec<D> x;
+        for (int k = 0; k < D; ++k) x[k] = (c >> k) & 1 ? hi[k] : lo[k];
+        if (solid.distance(x) < 0) ++behind;
+      }
+      if (behind == 0)
+        p.add(fp, "solid outside the domain: the plane's material (behind it) does not reach into the domain " +
+                      vecText(s.domainMin, D) + " .. " + vecText(s.domainMax, D));
+    }
+  }
+  s.blockParticlesInSolids.assign(s.fluids.size(), 0);
+  for (std::size_t i = 0; i < s.fluids.size(); ++i) {
+    const auto& b = s.fluids[i];
+    std::size_t n = 0, in = 0;
+    auto count = [&](const Vec<D>& x) {
+      ++n;
+      if (!fluidPointFree<D>(solids, x)) ++in;
+    };
+    if (b.shape == FluidBlockDesc::Shape::Box)
+      forEachBoxPoint<D>(vecOf<D>(b.min), vecOf<D>(b.max), static_cast<Real>(b.spacing), count);
+    else
+      forEachSpherePoint<D>(vecOf<D>(b.center), static_cast<Real>(b.radius), static_cast<Real>(b.spacing), count);
+    s.blockParticlesInSolids[i] = in;
+    if (n > 0 && in == n)
+      p.add("/fluids/" + std::to_string(i), "fluid entirely inside solids: all " + std::to_string(n) +
+                                                " particles of the block start inside /solids");
+  }
+}
+
+void checkSolids(SceneDesc& s, Problems& p) {
+  if (s.solids.empty()) return;
+  if (s.dimension == 2)
+    checkSolidsIn<2>(s, p);
+  else
+    checkSolidsIn<3>(s, p);
+}
+
 /// Checks that need every value to be valid first: particle counts, periodic lengths.
 void checkCounts(const SceneDesc& s, Problems& p, const ReadState& st) {
   const auto counts = countBlockParticles(s);
@@ -438,6 +628,21 @@ std::string resolvedScene(SceneDesc& s, const json& doc) {
   }
   r["sinks"] = json::array();
   for (const auto& k : s.sinks) r["sinks"].push_back({{"min", vecJson(k.min, dim)}, {"max", vecJson(k.max, dim)}});
+  if (!s.solids.empty()) {
+    // as written, with the placement and `inside` defaults filled in (only in scenes that have
+    // solids, so the resolved text of the others is unchanged)
+    r["solids"] = json::array();
+    for (const auto& src : doc.at("solids")) {
+      json f = src;
+      if (!f.contains("inside")) f["inside"] = "solid";
+      if (!f.contains("translation")) f["translation"] = vecJson({}, dim);
+      if (!f.contains("rotation")) f["rotation"] = json::object();
+      if (!f["rotation"].contains("angle")) f["rotation"]["angle"] = 0;
+      if (dim == 3 && !f["rotation"].contains("axis")) f["rotation"]["axis"] = {0, 0, 1};
+      if (!f.contains("scale")) f["scale"] = 1;
+      r["solids"].push_back(f);
+    }
+  }
   r["initial_pressure"] = s.hydrostaticStart ? "hydrostatic" : "none";
   r["solver"] = s.solver;
   {
@@ -479,7 +684,7 @@ std::string_view defaultSceneText() {
 }
 
 SceneDesc parseScene(std::string_view text, const std::string& source, const std::vector<std::string>& overrides,
-                     const std::string& defaultName) {
+                     const std::string& defaultName, const std::filesystem::path& baseDir) {
   json doc = parseJson(text, source);
   Problems p;
   for (const auto& ov : overrides) applyOverride(doc, ov, p);
@@ -500,6 +705,7 @@ SceneDesc parseScene(std::string_view text, const std::string& source, const std
     readProbes(root, s, p);
     s.hydrostaticStart = root.string("initial_pressure", "none", {"none", "hydrostatic"}) == "hydrostatic";
     readCommon(sec, s, p);
+    readSolids(root, s, p, baseDir);
     readSolver(root, sec, s, p);
     readBoundary(root, s, p);
     readTime(sec, s, p);
@@ -509,6 +715,7 @@ SceneDesc parseScene(std::string_view text, const std::string& source, const std
   const double tol = 1e-9 * (1 + std::abs(s.domainMax[0] - s.domainMin[0]));
   checkFluids(s, p, st, tol);
   checkEmittersSinksProbes(s, p, st, tol);
+  if (p.list.empty()) checkSolids(s, p);
   if (p.list.empty()) checkCounts(s, p, st);
   if (!p.list.empty())
     throw SceneError(source + ": invalid scene (" + std::to_string(p.list.size()) + " problem" +
@@ -528,7 +735,7 @@ SceneDesc loadSceneFile(const std::filesystem::path& file, const std::vector<std
   std::ostringstream ss;
   ss << in.rdbuf();
   if (in.bad()) throw SceneError(file.string() + ": cannot read the scene file");
-  return parseScene(ss.str(), file.string(), overrides, file.stem().string());
+  return parseScene(ss.str(), file.string(), overrides, file.stem().string(), file.parent_path());
 }
 
 }  // namespace sph

@@ -137,12 +137,17 @@ Simulation<D>::Simulation(SceneDesc sc) : SimulationBase(std::move(sc)) {
   std::size_t total = 0;
   for (auto c : countBlockParticles(scene_)) total += c;
   P.reserve(total);
+  std::vector<Solid<D>> solids;
+  for (const auto& sd : scene_.solids) solids.push_back(sd.template solid<D>());
   for (const auto& b : scene_.fluids) {
     const std::size_t first = P.size();
     if (b.shape == FluidBlockDesc::Shape::Box)
       addFluidBox<D>(P, toVec<D>(b.min), toVec<D>(b.max), r(b.spacing), common.restDensity, toVec<D>(b.velocity));
     else
       addFluidSphere<D>(P, toVec<D>(b.center), r(b.radius), r(b.spacing), common.restDensity, toVec<D>(b.velocity));
+    // particles that would start inside a solid (the count is the loader's, SceneDesc)
+    if (!solids.empty())
+      P.removeIf([&](std::size_t i) { return i >= first && !fluidPointFree<D>(solids, P.position[i]); });
     // a particle inside the block sums to exactly rho0
     solver_->normalizeLatticeMass(r(b.spacing), first);
   }
@@ -335,6 +340,12 @@ std::string summaryJson(const SimulationBase& sim, const RunStats& st) {
   j["threads"] = numThreads();
   j["particles_emitted"] = sim.counters().particlesEmitted;
   j["particles_removed"] = sim.counters().particlesRemoved;
+  if (!scene.solids.empty()) {
+    std::size_t dropped = 0;
+    for (auto n : scene.blockParticlesInSolids) dropped += n;
+    j["solids"] = scene.solids.size();
+    j["particles_dropped_in_solids"] = dropped;
+  }
   nlohmann::json d = nlohmann::json::object();
   for (const auto& x : sim.diagnostics()) d[x.key] = x.value;
   j["solver_diagnostics"] = d;

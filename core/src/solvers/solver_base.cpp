@@ -10,7 +10,9 @@ requires SupportedDim<D> SolverBase<D>::SolverBase(const SolverSetup<D>& setup)
       wallParams_(setup.walls),
       walls_(makeWallModel<D>(setup.domain, setup.walls)),
       gravity_(setup.common.template gravityVec<D>()),
-      spacing_(setup.particleSpacing > 0 ? setup.particleSpacing : setup.common.supportRadius / 2) {}
+      spacing_(setup.particleSpacing > 0 ? setup.particleSpacing : setup.common.supportRadius / 2) {
+  if (!setup.solids.empty()) solidWalls_ = SolidWalls<D>(setup.solids, spacing_, setup.common.supportRadius, setup.domain);
+}
 
 template <int D>
 requires SupportedDim<D>
@@ -76,6 +78,16 @@ void SolverBase<D>::checkBoundary() {
   withWalls<D>(walls_, [&](const auto& w) {
     parallelFor(ownedCount(), [&](std::size_t i) { w.enforce(P.position[i], P.velocity[i]); });
   });
+  if (solidWalls_.empty()) return;
+  // the safety net (solid_walls.hpp); each iteration writes only particle i, the count is a
+  // fixed-order sum, then the box again in case a push left it
+  const Real e = wallParams_.restitution;
+  const auto pushed = parallelSum<std::uint64_t>(ownedCount(), [&](std::size_t i) -> std::uint64_t {
+    if (!solidWalls_.enforce(P.position[i], P.velocity[i], e)) return 0;
+    withWalls<D>(walls_, [&](const auto& w) { w.enforce(P.position[i], P.velocity[i]); });
+    return 1;
+  });
+  solidPushbacks_ += pushed;
 }
 
 template <int D>
@@ -135,6 +147,9 @@ requires SupportedDim<D>
 void SolverBase<D>::commonChanged() {
   gravity_ = common_.template gravityVec<D>();
   walls_ = makeWallModel<D>(domainOf(walls_), wallParams_);
+  // the shells are one support radius thick: sampled again for a changed kernel
+  if (!solidWalls_.empty())
+    solidWalls_ = SolidWalls<D>(solidWalls_.solids(), solidWalls_.spacing(), common_.supportRadius, domainOf(walls_));
 }
 
 template <int D>

@@ -12,9 +12,9 @@ namespace sph {
 /// Fills the box [lo, hi] with particles at lo + (k + 1/2) spacing along each axis, so each
 /// particle stands for one spacing^D cell of the box and the block's faces lie half a spacing
 /// outside the outermost particles. Mass = rho0 spacing^D. Returns the number added.
-template <int D>
-std::size_t addFluidBox(ParticleSet<D>& set, const Vec<D>& lo, const Vec<D>& hi, Real spacing, Real restDensity,
-                        const Vec<D>& velocity = Vec<D>(0)) {
+/// Calls f(x) for the lattice points of addFluidBox, in its order; returns their number.
+template <int D, class F>
+std::size_t forEachBoxPoint(const Vec<D>& lo, const Vec<D>& hi, Real spacing, F&& f) {
   IVec<D> count;
   std::size_t total = 1;
   for (int k = 0; k < D; ++k) {
@@ -23,8 +23,6 @@ std::size_t addFluidBox(ParticleSet<D>& set, const Vec<D>& lo, const Vec<D>& hi,
     if (count[k] <= 0) return 0;
     total *= static_cast<std::size_t>(count[k]);
   }
-  set.reserve(set.size() + total);
-  const Real mass = restDensity * cellVolume<D>(spacing);
   IVec<D> idx(0);
   for (std::size_t n = 0; n < total; ++n) {
     std::size_t rest = n;
@@ -32,14 +30,32 @@ std::size_t addFluidBox(ParticleSet<D>& set, const Vec<D>& lo, const Vec<D>& hi,
       idx[k] = static_cast<int>(rest % static_cast<std::size_t>(count[k]));
       rest /= static_cast<std::size_t>(count[k]);
     }
+    Vec<D> x;
+    for (int k = 0; k < D; ++k) x[k] = lo[k] + (static_cast<Real>(idx[k]) + Real(0.5)) * spacing;
+    f(x);
+  }
+  return total;
+}
+
+template <int D>
+std::size_t addFluidBox(ParticleSet<D>& set, const Vec<D>& lo, const Vec<D>& hi, Real spacing, Real restDensity,
+                        const Vec<D>& velocity = Vec<D>(0)) {
+  std::size_t total = 1;
+  for (int k = 0; k < D; ++k) {
+    const int c = static_cast<int>(std::floor((hi[k] - lo[k]) / spacing + Real(1e-4)));
+    if (c <= 0) return 0;
+    total *= static_cast<std::size_t>(c);
+  }
+  set.reserve(set.size() + total);
+  const Real mass = restDensity * cellVolume<D>(spacing);
+  return forEachBoxPoint<D>(lo, hi, spacing, [&](const Vec<D>& x) {
     ParticleInit<D> p;
-    for (int k = 0; k < D; ++k) p.position[k] = lo[k] + (static_cast<Real>(idx[k]) + Real(0.5)) * spacing;
+    p.position = x;
     p.velocity = velocity;
     p.mass = mass;
     p.density = restDensity;
     set.add(p);
-  }
-  return total;
+  });
 }
 
 /// Calls f(x) for the lattice points x = center + k spacing (k integer per axis) with

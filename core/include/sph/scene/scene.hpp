@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "sph/boundary/mirror_walls.hpp"
+#include "sph/geometry/solid.hpp"
 #include "sph/solvers/common_params.hpp"
 #include "sph/solvers/registry.hpp"
 
@@ -64,6 +65,23 @@ struct ProbeDesc {
   Vec3d position{};  ///< m
 };
 
+/// A static solid (the scene's `solids` list, docs/scene-format.md): its description as read and
+/// the Solid<D> (signed distance field) built from it by the loader, for the scene's dimension.
+struct SolidDesc {
+  std::string shape;                ///< "box", "sphere", "cylinder", "plane", "polygon", "mesh"
+  std::string file;                 ///< mesh: the path as written in the scene
+  std::string resolvedFile;         ///< mesh: the path relative to the scene file's folder
+  std::shared_ptr<const Solid<2>> solid2;  ///< built when dimension == 2
+  std::shared_ptr<const Solid<3>> solid3;  ///< built when dimension == 3
+  template <int D>
+  const Solid<D>& solid() const {
+    if constexpr (D == 2)
+      return *solid2;
+    else
+      return *solid3;
+  }
+};
+
 struct SceneDesc {
   std::string name;  ///< identifies the run (output folder, marker file)
   std::string description;
@@ -75,6 +93,9 @@ struct SceneDesc {
   std::vector<EmitterDesc> emitters;
   std::vector<SinkDesc> sinks;
   std::vector<ProbeDesc> probes;
+  std::vector<SolidDesc> solids;
+  /// Fluid-block particles that start inside solids (fluidPointFree) and are not created, per block.
+  std::vector<std::size_t> blockParticlesInSolids;
   double probeInterval = 0;       ///< s between probe samples (0: after every step)
   bool hydrostaticStart = false;  ///< start at hydrostatic pressure (Solver::applyHydrostaticInitialState)
 
@@ -106,6 +127,7 @@ struct SceneDesc {
       s.domain.max[k] = static_cast<Real>(domainMax[u]);
       s.domain.periodic[u] = periodic[u];
     }
+    for (const auto& d : solids) s.solids.push_back(d.template solid<D>());
     return s;
   }
   /// The registry entry of `solver` (the loader has checked it exists).
@@ -115,6 +137,17 @@ struct SceneDesc {
   /// scene's values (validation's analytic solutions).
   double number(const std::string& jsonPointer) const;
 };
+
+/// Whether a fluid particle may start at x: outside the material of every solid (distance >= 0).
+/// The boundary particles are the lattice points of the same spacing in the material
+/// (SolidWalls), so a fluid block on that lattice and the walls together fill the lattice without
+/// a gap or an overlap (only points exactly on a surface belong to the fluid).
+template <int D>
+bool fluidPointFree(const std::vector<Solid<D>>& solids, const Vec<D>& x) {
+  for (const auto& s : solids)
+    if (s.distance(x) < 0) return false;
+  return true;
+}
 
 /// Particles the fluid blocks of a scene produce (exact, without building them), per block.
 std::vector<std::size_t> countBlockParticles(const SceneDesc& scene);

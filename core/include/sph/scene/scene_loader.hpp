@@ -19,9 +19,10 @@ namespace sph {
 SceneDesc loadSceneFile(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
 
 /// Same from text; `source` names it in messages, `defaultName` is the scene name when the
-/// text has no "name".
+/// text has no "name"; relative mesh files of `solids` are looked for in `baseDir` (loadSceneFile:
+/// the scene file's folder; empty: the working directory).
 SceneDesc parseScene(std::string_view text, const std::string& source, const std::vector<std::string>& overrides = {},
-                     const std::string& defaultName = "scene");
+                     const std::string& defaultName = "scene", const std::filesystem::path& baseDir = {});
 
 /// The built-in default scene: the text of scenes/dam_break_2d.json, compiled in.
 std::string_view defaultSceneText();

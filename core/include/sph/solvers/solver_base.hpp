@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "sph/boundary/solid_walls.hpp"
 #include "sph/boundary/wall_model.hpp"
 #include "sph/kernels/kernel.hpp"
 #include "sph/neighbors/compact_neighbor_list.hpp"
@@ -26,6 +27,9 @@ struct SolverSetup {
   Domain<D> domain{};
   WallParams walls{};
   Real particleSpacing = 0;  ///< m, the scene's lattice spacing (0: half the support radius)
+  /// Static solids (boundary/solid_walls.hpp), sampled into boundary particles of the
+  /// particle spacing.
+  std::vector<Solid<D>> solids{};
 };
 
 template <int D>
@@ -57,6 +61,11 @@ class SolverBase : public Solver<D> {
   Decomposition<D>* decomposition() const { return decomposition_; }
 
   const WallModel<D>& walls() const { return walls_; }
+  /// The static solids and their boundary particles (empty without solids).
+  const SolidWalls<D>& solidWalls() const { return solidWalls_; }
+  /// Times checkBoundary() found a particle inside a solid and pushed it back to its surface,
+  /// over the run (0 in a good run: the boundary particles keep the fluid out).
+  std::uint64_t solidPushbacks() const { return solidPushbacks_; }
   const WallParams& wallParams() const { return wallParams_; }
   const UniformGrid<D>& grid() const { return grid_; }
   /// Neighbours of every particle, rebuilt by gridSearch().
@@ -73,7 +82,8 @@ class SolverBase : public Solver<D> {
   /// Counting-sorts the particles into the grid, every reorder_interval steps reorders them by
   /// cell, and lists every particle's neighbours once for the stages that follow.
   void gridSearch();
-  /// Keeps every particle inside the domain (the wall model's enforce()).
+  /// Keeps every particle inside the domain (the wall model's enforce()) and out of the solids
+  /// (SolidWalls::enforce, counted in solidPushbacks()).
   void checkBoundary();
 
  protected:
@@ -148,6 +158,8 @@ class SolverBase : public Solver<D> {
   CommonParams common_;
   WallParams wallParams_;
   WallModel<D> walls_;
+  SolidWalls<D> solidWalls_;
+  std::uint64_t solidPushbacks_ = 0;
   Vec<D> gravity_{0};
   Real spacing_ = 0;
   ParticleSet<D> particles_;

@@ -178,6 +178,11 @@ const {
   // the resolved stiffness: an automatic choice depends on the state it was made in
   std::string s(sizeof(Real), '\0');
   std::memcpy(s.data(), &stiffness_, sizeof(Real));
+  // with solids, the safety net's counter too (without, the state is as before)
+  if (!this->solidWalls_.empty()) {
+    const std::uint64_t n = this->solidPushbacks_;
+    s.append(reinterpret_cast<const char*>(&n), sizeof n);
+  }
   return s;
 }
 
@@ -185,9 +190,14 @@ template <int D>
 requires SupportedDim<D>
 void WcsphSolver<D>::restoreState(std::string_view data) {
   Real k = 0;
-  if (data.size() != sizeof(Real))
-    throw std::invalid_argument("wcsph state: expected " + std::to_string(sizeof(Real)) + " bytes");
+  const std::size_t want = sizeof(Real) + (this->solidWalls_.empty() ? 0 : sizeof(std::uint64_t));
+  if (data.size() != want) throw std::invalid_argument("wcsph state: expected " + std::to_string(want) + " bytes");
   std::memcpy(&k, data.data(), sizeof(Real));
+  if (!this->solidWalls_.empty()) {
+    std::uint64_t n = 0;
+    std::memcpy(&n, data.data() + sizeof(Real), sizeof n);
+    this->solidPushbacks_ = n;
+  }
   if (!(std::isfinite(k) && k >= 0)) throw std::invalid_argument("wcsph state: stiffness not finite");
   stiffness_ = k;
   initialized_ = false;
@@ -196,14 +206,23 @@ void WcsphSolver<D>::restoreState(std::string_view data) {
 template <int D>
 requires SupportedDim<D> std::vector<Diagnostic> WcsphSolver<D>::diagnostics()
 const {
-  return {{"sound_speed", soundSpeed_, "m/s", "c0 = sqrt(k), the numerical speed of sound"},
-          {"stiffness", stiffness_, "m²/s²", std::string("k in use") + (params_.stiffness > 0 ? "" : " (automatic)")}};
+  std::vector<Diagnostic> d = {
+      {"sound_speed", soundSpeed_, "m/s", "c0 = sqrt(k), the numerical speed of sound"},
+      {"stiffness", stiffness_, "m²/s²", std::string("k in use") + (params_.stiffness > 0 ? "" : " (automatic)")}};
+  if (!this->solidWalls_.empty()) {
+    d.push_back({"boundary_particles", static_cast<double>(this->solidWalls_.size()), "",
+                 "boundary particles of the solids (their shells, one support radius thick)"});
+    d.push_back({"solid_pushbacks", static_cast<double>(this->solidPushbacks_), "",
+                 "times a particle was found inside a solid and pushed back to its surface (0 in a good run)"});
+  }
+  return d;
 }
 
 template <int D>
 requires SupportedDim<D>
 void WcsphSolver<D>::densityAndPressure() {
   withKernelAndWalls([&](const auto& k, const auto& w) { densityPass(k, w); });
+  if (!this->solidWalls_.empty()) this->withSolverKernel([&](const auto& k) { solidWallPass(k); });
   auto& P = this->particles_;
   const Real rho0 = this->common_.restDensity;
   if (auto* d = this->decomposition_) {
@@ -263,6 +282,7 @@ void WcsphSolver<D>::densityPass(const K& Wk, const W& walls) {
   const std::size_t n = this->ownedCount();
   const std::span<const Vec<D>> x = P.position;
   const auto& nbrs = this->neighbors_;
+  const bool solids = !this->solidWalls_.empty();
   if (params_.density == DensityMethod::Summation) {
     parallelFor(n, [&](std::size_t i) {
       // seed eq. 3, the particle itself included
@@ -273,6 +293,11 @@ void WcsphSolver<D>::densityPass(const K& Wk, const W& walls) {
       this->forEachGhost(walls, xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
         rho += P.mass[j] * ghostFactor(m, x[j]) * Wk.value(nb.distance);
       });
+      // boundary particles of solids, counted with particle i's own mass: Adami et al.'s
+      // (2012, eq. 21) number density rho_i = m_i sum_j W_ij over fluid and wall particles
+      if (solids) this->solidWalls_.forEachNeighbor(xi, [&](const NeighborInfo<D>& nb) {
+          rho += P.mass[i] * Wk.value(nb.distance);
+        });
       P.density[i] = rho;
       setPressure(i, rho);
     });
@@ -280,6 +305,57 @@ void WcsphSolver<D>::densityPass(const K& Wk, const W& walls) {
   }
   // Continuity density: the density is state, integrated by moveStep; here only the pressure.
   parallelFor(n, [&](std::size_t i) { setPressure(i, P.density[i]); });
+}
+
+template <int D>
+requires SupportedDim<D>
+template <class K>
+void WcsphSolver<D>::solidWallPass(const K& Wk) {
+  // Adami, Hu & Adams 2012 (J. Comput. Phys. 231, 7057-7075), for each boundary particle w over
+  // the fluid particles f within h of it, r_wf = x_w - x_f:
+  //   p_w = (sum_f p_f W_wf + (g - a_w) . sum_f rho_f r_wf W_wf) / sum_f W_wf        (eq. 27)
+  //   v~_w = sum_f v_f W_wf / sum_f W_wf                                               (eq. 22)
+  // static walls: a_w = 0, v_w = 0. The viscous terms see 2 v_w - v~_w = -v~_w for no slip
+  // (eq. 23); for free slip v~_w with its normal component reversed (the mirror walls' free-slip
+  // image, mirror_walls.hpp: no shear, and an approaching particle still meets the wall). The
+  // density follows from p_w through the equation of state (eq. 28), the mass is rho_w V_w with
+  // V_w the volume of a lattice particle, dx^D / (dx^D sum_lattice W), as the fluid's.
+  auto& Wl = this->solidWalls_;
+  const auto& P = this->particles_;
+  const std::span<const Vec<D>> x = P.position;
+  const Real rho0 = this->common_.restDensity, dx = Wl.spacing();
+  wallVolume_ =
+      cellVolume<D>(dx) / latticeDensitySum<D>(this->common_.kernel, this->common_.supportRadius, dx);
+  const bool noSlip = this->wallParams_.slip == WallSlip::NoSlip, clamp = params_.clampNegativePressure;
+  const Real pb = params_.backgroundPressure;
+  // the lowest gauge pressure the inverse equation of state takes (Tait: 1 + p/B > 0)
+  const Real pMin = -Real(0.5) * rho0 * stiffness_ /
+                    (params_.equationOfState == EquationOfState::Tait ? params_.taitExponent : Real(1));
+  const Vec<D> g = this->gravity_;
+  parallelFor(Wl.size(), [&](std::size_t w) {
+    const Vec<D> xw = Wl.position[w];
+    Real sumW = 0, sumPW = 0;
+    Vec<D> sumRhoRW(0), sumVW(0);
+    this->grid_.forEachNeighbor(xw, x, [&](const NeighborInfo<D>& nb) {
+      const auto f = static_cast<std::size_t>(nb.particleIndex);
+      const Real W = Wk.value(nb.distance);
+      sumW += W;
+      sumPW += P.pressure[f] * W;
+      sumRhoRW += (P.density[f] * W) * nb.radiusVector;  // radiusVector = x_w - x_f
+      sumVW += W * P.velocity[f];
+    });
+    Real p = pb;
+    Vec<D> vt(0);
+    if (sumW > 0) {
+      p = (sumPW + dot<D>(g, sumRhoRW)) / sumW;
+      vt = sumVW / sumW;
+    }
+    if (clamp) p = std::max(p, Real(0));
+    Wl.pressure[w] = p;
+    Wl.density[w] = densityForPressure(std::max(p - pb, pMin));
+    const Vec<D> n = Wl.normal[w];
+    Wl.velocity[w] = noSlip ? -vt : vt - (2 * dot<D>(vt, n)) * n;
+  });
 }
 
 template <int D>
@@ -305,6 +381,7 @@ void WcsphSolver<D>::densityRatePass(const K& Wk, const W& walls) {
   Vec<D> gH = this->gravity_ * (rho0 / stiffness_);
   for (int k = 0; k < D; ++k)
     if (this->domain().periodic[k]) gH[k] = 0;
+  const bool solids = !this->solidWalls_.empty();
   parallelFor(n, [&](std::size_t i) {
     const Vec<D> xi = x[i], vi = P.velocity[i];
     const Real rhoi = P.density[i];
@@ -327,6 +404,13 @@ void WcsphSolver<D>::densityRatePass(const K& Wk, const W& walls) {
       pair(r, nb.distanceSquared, P.mass[j] * f, P.density[j] * f, m.linear(P.velocity[j]),
            Wk.gradient(r, nb.distance));
     });
+    // boundary particles of solids: m_w (v_i - v_w).grad W with the wall's own velocity, 0
+    // (Adami et al. 2012, eq. 9); they take no part in the diffusion term
+    if (solids) this->solidWalls_.forEachNeighbor(xi, [&](const NeighborInfo<D>& nb) {
+        if (nb.distance <= 0) return;
+        rate += this->solidWalls_.density[static_cast<std::size_t>(nb.particleIndex)] * wallVolume_ *
+                dot<D>(vi, Wk.gradient(nb.radiusVector, nb.distance));
+      });
     densityRate_[i] = rate + diffusion * diff;
   });
 }
@@ -363,6 +447,7 @@ void WcsphSolver<D>::forcePass(const K& Wk, const W& walls) {
   const auto terms =
       PairForces<D>::make(h, params_.viscosity, params_.alpha, params_.beta, params_.epsilon, soundSpeed_);
   const bool clamp = params_.clampNegativePressure;
+  const bool solids = !this->solidWalls_.empty();
   parallelFor(this->ownedCount(), [&](std::size_t i) {
     Vec<D> accV(0), accP(0);
     const Vec<D> xi = x[i], vi = P.velocity[i];
@@ -399,6 +484,20 @@ void WcsphSolver<D>::forcePass(const K& Wk, const W& walls) {
         accP += terms.pressure(pi, P.mass[j] * f, pg / (rhog * rhog), gradW);
       }
     });
+    // boundary particles of solids (Adami et al. 2012): mass rho_w V_w, the extrapolated
+    // pressure and the wall velocity of solidWallPass
+    if (solids) this->solidWalls_.forEachNeighbor(xi, [&](const NeighborInfo<D>& nb) {
+        if (nb.distance <= 0) return;
+        const auto& Wl = this->solidWalls_;
+        const auto w = static_cast<std::size_t>(nb.particleIndex);
+        const Real rhow = Wl.density[w], mw = rhow * wallVolume_;
+        const Real dW = Wk.derivative(nb.distance);
+        const Vec<D> gradW = nb.radiusVector * (dW / nb.distance);
+        if constexpr (viscous)
+          accV += terms.viscosity(vi, rhoi, invRhoi, mw, rhow, Real(1) / rhow, nb.radiusVector, nb.distanceSquared,
+                                  Wl.velocity[w], gradW, dW * nb.distance);
+        if constexpr (pressure) accP += terms.pressure(pi, mw, Wl.pressure[w] / (rhow * rhow), gradW);
+      });
     // same order as the separate stages: viscosity first, then pressure
     if constexpr (viscous) P.acceleration[i] += accV;
     if constexpr (pressure) P.acceleration[i] += accP;

@@ -73,6 +73,10 @@ class WcsphSolver final : public SolverBase<D> {
   void densityPass(const K& kernel, const W& walls);
   template <class K, class W>
   void densityRatePass(const K& kernel, const W& walls);
+  /// The boundary particles' pressure, density and velocity from the fluid around them
+  /// (Adami, Hu & Adams 2012), after the fluid's pressure is known.
+  template <class K>
+  void solidWallPass(const K& kernel);
   template <bool viscous, bool pressure, class K, class W>
   void forcePass(const K& kernel, const W& walls);
   template <bool viscous, bool pressure>
@@ -108,6 +112,7 @@ class WcsphSolver final : public SolverBase<D> {
   Real stiffness_ = 0, soundSpeed_ = 0;
   Real stiffnessParam_ = 0;         // params_.stiffness when stiffness_ was resolved
   DensityError lastError_;          // of the last densityAndPressure
+  Real wallVolume_ = 0;             // V_w of a boundary particle, m^D (solidWallPass)
   std::vector<Real> selectBuffer_;  // the percentile's selection buffer (not per-particle data)
 };
 

@@ -1,0 +1,85 @@
+#pragma once
+// Static solids of any shape as walls (issue 12, first slice): boundary particles sampled in each
+// solid's shell from its signed distance field (geometry/solid.hpp), plus the safety net that
+// pushes a fluid particle found inside a solid back to its surface.
+//
+// The boundary particles lie on the cell-centred lattice of the particle spacing dx anchored at
+// the domain's lower corner (the fluid blocks' lattice when they start at a multiple of dx), in
+// the material within one support radius h of the surface, -h <= d < 0 (Solid::sampleShell),
+// clipped to the domain. Each carries the solid's normal at its position. They never move; their
+// pressure, density and velocity are extrapolated from the fluid every step by the solver
+// (what they are depends on its equation of state; for WCSPH: Adami, Hu & Adams 2012,
+// wcsph_solver.cpp), so this class only holds the geometry, a neighbour grid over the boundary
+// particles and the per-step arrays the solver fills.
+//
+// The domain's box walls keep their own model (wall_model.hpp: mirror ghosts or reflection);
+// solids come on top of it. With no solids everything here is empty and no stage looks at it.
+#include <cstdint>
+#include <vector>
+
+#include "sph/boundary/domain.hpp"
+#include "sph/geometry/solid.hpp"
+#include "sph/neighbors/uniform_grid.hpp"
+
+namespace sph {
+
+template <int D>
+class SolidWalls {
+ public:
+  SolidWalls() = default;
+  /// Samples the shells of `solids` (thickness h, lattice spacing dx from domain.min, within the
+  /// domain) and builds the neighbour grid of cell size h over them.
+  SolidWalls(std::vector<Solid<D>> solids, Real dx, Real h, const Domain<D>& domain);
+
+  /// No solids at all (the stages skip every solid term).
+  bool empty() const { return solids_.empty(); }
+  const std::vector<Solid<D>>& solids() const { return solids_; }
+  /// Number of boundary particles.
+  std::size_t size() const { return position.size(); }
+  /// Boundary particles per solid.
+  const std::vector<std::size_t>& countPerSolid() const { return perSolid_; }
+  Real spacing() const { return dx_; }
+
+  /// Calls f(NeighborInfo) for every boundary particle w with |x - x_w| < h (radiusVector = x - x_w).
+  template <class F>
+  void forEachNeighbor(const Vec<D>& x, F&& f) const {
+    if (!position.empty()) grid_.forEachNeighbor(x, position, std::forward<F>(f));
+  }
+
+  /// The safety net: if x is inside a solid's material (distance < 0), moves it to the surface
+  /// along the normal, x - d n, and reverses its inward normal velocity scaled by `restitution`.
+  /// Returns true if it pushed x back.
+  bool enforce(Vec<D>& x, Vec<D>& v, Real restitution) const {
+    bool hit = false;
+    for (const auto& s : solids_) {
+      const Real d = s.distance(x);
+      if (!(d < 0)) continue;
+      const Vec<D> n = s.normal(x);
+      x -= d * n;
+      const Real vn = dot<D>(v, n);
+      if (vn < 0) v -= (1 + restitution) * vn * n;
+      hit = true;
+    }
+    return hit;
+  }
+
+  // The boundary particles: fixed geometry ...
+  std::vector<Vec<D>> position;  ///< m
+  std::vector<Vec<D>> normal;    ///< unit, out of the material (the SDF's gradient)
+  std::vector<std::uint32_t> owner;  ///< index of its solid
+  // ... and what the solver extrapolates from the fluid every step (scratch).
+  std::vector<Real> pressure;   ///< Pa
+  std::vector<Real> density;    ///< kg/m^3
+  std::vector<Vec<D>> velocity;  ///< m/s, the velocity the viscous terms see
+
+ private:
+  std::vector<Solid<D>> solids_;
+  std::vector<std::size_t> perSolid_;
+  Real dx_ = 0;
+  UniformGrid<D> grid_;
+};
+
+extern template class SolidWalls<2>;
+extern template class SolidWalls<3>;
+
+}  // namespace sph
