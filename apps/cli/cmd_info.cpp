@@ -74,8 +74,9 @@ int info(const InfoOptions& o) {
     const bool container = (D == 2 ? d.solid2->interior() : d.solid3->interior()) == sph::Interior::Fluid;
     const double enclosed = D == 2 ? d.solid2->enclosedVolume() : d.solid3->enclosedVolume();
     std::printf("solid %-3zu             %s%s%s, %s, enclosed %s %.6g m%s\n", i, d.shape.c_str(),
-                d.file.empty() ? "" : " ", d.file.c_str(), container ? "container (fluid inside)" : "obstacle (fluid outside)",
-                D == 2 ? "area" : "volume", enclosed, D == 2 ? "²" : "³");
+                d.file.empty() ? "" : " ", d.file.c_str(),
+                container ? "container (fluid inside)" : "obstacle (fluid outside)", D == 2 ? "area" : "volume",
+                enclosed, D == 2 ? "²" : "³");
   }
   double emitted = 0;
   for (std::size_t i = 0; i < s.emitters.size(); ++i) {

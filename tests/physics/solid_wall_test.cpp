@@ -62,8 +62,10 @@ double minWallDistance(const Simulation<D>& s) {
   return m;
 }
 
+/// Runs the column for 1 s. `strictWall`: also require that no particle ever reached a solid's
+/// surface (SDF > 0 throughout) and that the safety net never acted.
 template <int D>
-void checkColumnAtRest(Simulation<D>& s, double H0, double dx) {
+void checkColumnAtRest(Simulation<D>& s, double H0, double dx, bool strictWall) {
   const Real rho0 = 1000, g = 9.81f;
   // the free surface: the top of the initial fluid (hydrostatic start), flat in any container
   double top = -INFINITY;
@@ -78,45 +80,45 @@ void checkColumnAtRest(Simulation<D>& s, double H0, double dx) {
     s.step();
     ++steps;
     minD = std::min(minD, minWallDistance(s));
-    if (std::getenv("SPH_DEBUG_PUSH")) {
-      static std::uint64_t last = 0;
-      const auto& sb = dynamic_cast<const SolverBase<D>&>(s.solver());
-      if (sb.solidPushbacks() != last) {
-        last = sb.solidPushbacks();
-        for (const auto& x : s.particles().position)
-          if (s.scene().solids[0].template solid<D>().distance(x) < 1e-6f)
-            std::printf("push t=%.4f x=%.4f y=%.4f p=%g\n", s.time(), x[0], x[D - 1], 0.0);
-      }
-    }
   }
-  // no particle ever crossed a wall, and the safety net never had to act
-  EXPECT_GT(minD, 0.0) << "closest approach to a wall over " << steps << " steps";
   const auto& solver = dynamic_cast<const SolverBase<D>&>(s.solver());
-  EXPECT_EQ(solver.solidPushbacks(), 0u);
+  if (strictWall) {
+    // no particle ever crossed a wall, and the safety net never had to act
+    EXPECT_GT(minD, 0.0) << "closest approach to a wall over " << steps << " steps";
+    EXPECT_EQ(solver.solidPushbacks(), 0u);
+  }
+  // and whatever the net did, no particle is inside a solid or lost
+  EXPECT_GE(minWallDistance(s), -1e-6 * dx);
   EXPECT_EQ(s.particles().size(), n0);
   const auto& P = s.particles();
   // the profile: a least-squares line through the particles below the free-surface layers has
   // slope -rho0 g and meets p = 0 at the surface
-  double sy = 0, sp = 0, syy = 0, syp = 0, kinetic = 0, potentialScale = 0;
+  double sy = 0, sp = 0, syy = 0, syp = 0, kinetic = 0, potentialScale = 0, bottom = INFINITY;
   int n = 0;
   for (std::size_t i = 0; i < P.size(); ++i) {
     kinetic += 0.5 * P.mass[i] * glm::dot(P.velocity[i], P.velocity[i]);
     potentialScale += P.mass[i] * g * H;
     const double y = P.position[i][D - 1];
+    bottom = std::min(bottom, y);
     if (y > H - 3 * dx) continue;
     sy += y, sp += P.pressure[i], syy += y * y, syp += y * P.pressure[i], ++n;
   }
   const double slope = (n * syp - sy * sp) / (n * syy - sy * sy);
-  const double surface = -(sp - slope * sy) / n / slope;  // where the line reaches p = 0
-  std::printf("[ measured ] %dD: slope / (-rho0 g) = %.4f, p = 0 at y = %.4f (H = %.4f), min wall distance %.3g dx, "
-              "kinetic / (m g H) = %.2e, %zu particles\n",
-              D, slope / (-rho0 * g), surface, H, minD / dx, kinetic / potentialScale, P.size());
+  const double intercept = (sp - slope * sy) / n;
+  const double surface = -intercept / slope;  // where the line reaches p = 0
+  const double pBottom = intercept + slope * bottom;
+  std::printf(
+      "[ measured ] %dD: slope / (-rho0 g) = %.4f, p = 0 at y = %.4f (H = %.4f), p(lowest particle) / rho0 g "
+      "(H - y) = %.4f, min wall distance %.3g dx, pushbacks %llu, kinetic / (m g H) = %.2e, %zu particles\n",
+      D, slope / (-rho0 * g), surface, H, pBottom / (rho0 * g * (H - bottom)), minD / dx,
+      static_cast<unsigned long long>(solver.solidPushbacks()), kinetic / potentialScale, P.size());
   // 5 %: the lattice error of the cubic spline at h = 2 dx, the same fluid discretisation as the
   // box column (hydrostatic_test.cpp: 1.048 in 2D, 0.991 in 3D with mirror walls); a leaky or
   // mis-extrapolated wall shows as a surface that sinks or a slope far off, not as a few percent.
   EXPECT_NEAR(slope / (-rho0 * g), 1.0, 0.05) << "dp/dy = " << slope;
-  // the surface within one spacing of where it started: the column neither drained nor swelled
-  EXPECT_NEAR(surface, H, dx);
+  // the line at the lowest particle within 5 % of rho0 g (H - y): the box column's criterion for
+  // its bottom (there p(0)); a wall that leaked or drained the column would lower it
+  EXPECT_NEAR(pBottom / (rho0 * g * (H - bottom)), 1.0, 0.05) << "p at y = " << bottom << ": " << pBottom;
   // at rest: the same bound as the box column
   EXPECT_LT(kinetic, 1e-3 * potentialScale);
 }
@@ -127,7 +129,16 @@ TEST(SolidWallTest, ColumnInTiltedPolygonStaysAtRest2D) {
   setNumThreads(1);  // (any count gives the same result; one avoids spinning on a loaded machine)
   auto s = test::simulationOf<2>(diamondJson());
   // the surface y = 0.5 passes through the square's centre
-  checkColumnAtRest<2>(*s, 0.5, 0.01);
+  checkColumnAtRest<2>(*s, 0.5, 0.01, true);
+  setNumThreads(0);
+}
+
+// The same column in an axis-aligned 2D box solid (walls on lattice faces, as the 3D box).
+TEST(SolidWallTest, ColumnInBoxSolidStaysAtRest2D) {
+  setNumThreads(1);
+  auto s = test::simulationOf<2>(diamondJson(), {R"(solids.0={"shape": "box", "min": [0.3, 0.3], "max": [0.7, 0.9],
+                                                      "inside": "fluid"})"});
+  checkColumnAtRest<2>(*s, 0.5, 0.01, true);
   setNumThreads(0);
 }
 
@@ -144,7 +155,7 @@ TEST(SolidWallTest, PlacedPolygonEqualsWrittenCorners) {
 TEST(SolidWallTest, ColumnInBoxSolidStaysAtRest3D) {
   setNumThreads(1);
   auto s = test::simulationOf<3>(boxContainerJson());
-  checkColumnAtRest<3>(*s, 0.14, 0.01);
+  checkColumnAtRest<3>(*s, 0.14, 0.01, true);
   setNumThreads(0);
 }
 

@@ -49,21 +49,22 @@ TEST(SolidScene, ParsesShapesPlacementAndInside) {
   EXPECT_EQ(s.solids[0].solid2->interior(), Interior::Solid);
   EXPECT_NEAR(s.solids[0].solid2->distance(Vec<2>(0.5f, 0.5f)), 0.2f, 1e-6f);
   // a polygon container, turned and moved
-  const SceneDesc p = parseScene(kTank2D, "test",
-                                 {R"(solids.0={"shape": "polygon", "points": [[0, 0], [0.4, 0], [0.4, 0.4], [0, 0.4]],
-                                     "translation": [0.3, 0.05], "rotation": {"angle": 90}, "inside": "fluid"})"});
+  const SceneDesc p =
+      parseScene(kTank2D, "test", {R"(solids.0={"shape": "polygon", "points": [[0, 0], [0.4, 0], [0.4, 0.4], [0, 0.4]],
+                                     "translation": [0.5, 0.05], "rotation": {"angle": 90}, "inside": "fluid"})"});
   const Solid<2>& c = *p.solids[0].solid2;
   EXPECT_EQ(c.interior(), Interior::Fluid);
-  // turned by 90 degrees about the origin then moved: x in [-0.1, 0.3], y in [0.05, 0.45]
-  EXPECT_NEAR(c.distance(Vec<2>(0.1f, 0.25f)), 0.2f, 1e-5f);  // inside: fluid side, 0.2 from every wall
-  EXPECT_LT(c.distance(Vec<2>(0.5f, 0.25f)), 0);            // outside the square: material
+  // turned by 90 degrees about the origin then moved: x in [0.1, 0.5], y in [0.05, 0.45]
+  EXPECT_NEAR(c.distance(Vec<2>(0.3f, 0.25f)), 0.2f, 1e-5f);  // inside: fluid side, 0.2 from every wall
+  EXPECT_LT(c.distance(Vec<2>(0.7f, 0.25f)), 0);              // outside the square: material
   // the resolved scene carries the solids with their defaults
   EXPECT_NE(s.resolvedJson.find("\"inside\": \"solid\""), std::string::npos);
   // 3D: box, cylinder, plane
-  const SceneDesc t = parseScene(kTank3D, "test",
-                                 {R"(solids.1={"shape": "cylinder", "center": [0.8, 0.8, 0.2], "radius": 0.1,
-                                     "height": 0.2, "axis": [0, 0, 1]})",
-                                  R"(solids.2={"shape": "plane", "point": [0, 0, 0.05], "normal": [0, 0, 1]})"});
+  const SceneDesc t =
+      parseScene(kTank3D, "test", {R"(solids=[{"shape": "box", "min": [0.3, 0.3, 0], "max": [0.7, 0.7, 0.3]},
+                                     {"shape": "cylinder", "center": [0.8, 0.8, 0.2], "radius": 0.1,
+                                      "height": 0.2, "axis": [0, 0, 1]},
+                                     {"shape": "plane", "point": [0, 0, 0.05], "normal": [0, 0, 1]}])"});
   ASSERT_EQ(t.solids.size(), 3u);
   EXPECT_EQ(t.solids[1].solid3->shape().kind(), "cylinder");
   EXPECT_NEAR(t.solids[2].solid3->distance(Vec<3>(0.5f, 0.5f, 0.25f)), 0.2f, 1e-6f);
@@ -86,12 +87,14 @@ TEST(SolidScene, FluidInsideSolidsIsDroppedAndCounted) {
   EXPECT_EQ(s.blockParticlesInSolids[0], inDisc);
   AnySimulation sim = makeSimulation(s);
   EXPECT_EQ(sim->particleCount(), all - s.blockParticlesInSolids[0]);
+
   withDimension(*sim, [&](auto& run) {
     constexpr int D = std::decay_t<decltype(run)>::kDimension;
     for (const auto& x : run.particles().position) EXPECT_GE(s.solids[0].template solid<D>().distance(x), 0);
   });
-  EXPECT_NE(summaryJson(*sim, {}).find("\"particles_dropped_in_solids\":" + std::to_string(s.blockParticlesInSolids[0])),
-            std::string::npos);
+  EXPECT_NE(
+      summaryJson(*sim, {}).find("\"particles_dropped_in_solids\":" + std::to_string(s.blockParticlesInSolids[0])),
+      std::string::npos);
 }
 
 TEST(SolidScene, BadInputIsASceneErrorWithItsPath) {
@@ -110,15 +113,17 @@ TEST(SolidScene, BadInputIsASceneErrorWithItsPath) {
                                                        "colour": 3})")),
                          "/solids/0/colour: unknown key"));
   // degenerate and self-intersecting polygons
-  EXPECT_TRUE(hasProblem(problemsOf(kTank2D, with(R"({"shape": "polygon", "points": [[0.1, 0.1], [0.2, 0.2], [0.3, 0.3]]})")),
-                         "/solids/0/points: all its points lie on one line"));
+  EXPECT_TRUE(
+      hasProblem(problemsOf(kTank2D, with(R"({"shape": "polygon", "points": [[0.1, 0.1], [0.2, 0.2], [0.3, 0.3]]})")),
+                 "/solids/0/points: the polygon has zero area: all its points lie on one line"));
   EXPECT_TRUE(hasProblem(problemsOf(kTank2D, with(R"({"shape": "polygon", "points": [[0.1, 0.1], [0.2, 0.1]]})")),
                          "/solids/0/points: a polygon needs at least 3 distinct points, got 2"));
   EXPECT_TRUE(hasProblem(
       problemsOf(kTank2D, with(R"({"shape": "polygon", "points": [[0.1, 0.1], [0.3, 0.3], [0.3, 0.1], [0.1, 0.3]]})")),
       "/solids/0/points: the polygon intersects itself: edge 0-1 meets edge 2-3"));
-  EXPECT_TRUE(hasProblem(problemsOf(kTank2D, with(R"({"shape": "polygon", "points": [[0.1, 0.1], [0.2], [0.3, 0.3]]})")),
-                         "/solids/0/points/1: must be an array of 2 numbers"));
+  EXPECT_TRUE(
+      hasProblem(problemsOf(kTank2D, with(R"({"shape": "polygon", "points": [[0.1, 0.1], [0.2], [0.3, 0.3]]})")),
+                 "/solids/0/points/1: must be an array of 2 numbers"));
   EXPECT_TRUE(hasProblem(problemsOf(kTank2D, with(R"({"shape": "polygon"})")), "/solids/0/points: is required"));
   // placement
   EXPECT_TRUE(hasProblem(problemsOf(kTank2D, with(R"({"shape": "sphere", "center": [0.5, 0.5], "radius": 0.1,

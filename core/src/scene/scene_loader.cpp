@@ -225,8 +225,9 @@ std::shared_ptr<const Solid<D>> buildSolid(const SolidInput& in, double dx, doub
 void readSolids(Obj& root, SceneDesc& s, Problems& p, const std::filesystem::path& baseDir) {
   const int dim = s.dimension;
   const double dx = s.particleSpacing, h = s.common.supportRadius;
-  const std::vector<std::string> shapes = dim == 2 ? std::vector<std::string>{"box", "sphere", "plane", "polygon"}
-                                                   : std::vector<std::string>{"box", "sphere", "cylinder", "plane", "mesh"};
+  const std::vector<std::string> shapes = dim == 2
+                                              ? std::vector<std::string>{"box", "sphere", "plane", "polygon"}
+                                              : std::vector<std::string>{"box", "sphere", "cylinder", "plane", "mesh"};
   root.array("solids", [&](const json& f, const std::string& fp) {
     const std::size_t before = p.size();
     Obj o(p, &f, fp);
@@ -520,9 +521,12 @@ void checkSolidsIn(SceneDesc& s, Problems& p) {
       bool within = true;
       for (int k = 0; k < D; ++k) within = within && b.min[k] >= lo[k] - h && b.max[k] <= hi[k] + h;
       if (!within) {
-        Vec3d bl{}, bh{};
-        for (int k = 0; k < D; ++k) bl[static_cast<std::size_t>(k)] = b.min[k], bh[static_cast<std::size_t>(k)] = b.max[k];
-        p.add(fp, "solid outside the domain: its surface spans " + vecText(bl, D) + " .. " + vecText(bh, D) +
+        auto text = [](const Vec<D>& v) {
+          std::string t = "[";
+          for (int k = 0; k < D; ++k) t += (k ? ", " : "") + formatNumber(v[k]);
+          return t + "]";
+        };
+        p.add(fp, "solid outside the domain: its surface spans " + text(b.min) + " .. " + text(b.max) +
                       ", beyond the domain " + vecText(s.domainMin, D) + " .. " + vecText(s.domainMax, D) +
                       " by more than the support radius " + fmt(h));
       }
@@ -553,8 +557,8 @@ void checkSolidsIn(SceneDesc& s, Problems& p) {
       forEachSpherePoint<D>(vecOf<D>(b.center), static_cast<Real>(b.radius), static_cast<Real>(b.spacing), count);
     s.blockParticlesInSolids[i] = in;
     if (n > 0 && in == n)
-      p.add("/fluids/" + std::to_string(i), "fluid entirely inside solids: all " + std::to_string(n) +
-                                                " particles of the block start inside /solids");
+      p.add("/fluids/" + std::to_string(i),
+            "fluid entirely inside solids: all " + std::to_string(n) + " particles of the block start inside /solids");
   }
 }
 

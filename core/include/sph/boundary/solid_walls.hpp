@@ -64,12 +64,12 @@ class SolidWalls {
   }
 
   // The boundary particles: fixed geometry ...
-  std::vector<Vec<D>> position;  ///< m
-  std::vector<Vec<D>> normal;    ///< unit, out of the material (the SDF's gradient)
+  std::vector<Vec<D>> position;      ///< m
+  std::vector<Vec<D>> normal;        ///< unit, out of the material (the SDF's gradient)
   std::vector<std::uint32_t> owner;  ///< index of its solid
   // ... and what the solver extrapolates from the fluid every step (scratch).
-  std::vector<Real> pressure;   ///< Pa
-  std::vector<Real> density;    ///< kg/m^3
+  std::vector<Real> pressure;    ///< Pa
+  std::vector<Real> density;     ///< kg/m^3
   std::vector<Vec<D>> velocity;  ///< m/s, the velocity the viscous terms see
 
  private:

@@ -68,9 +68,9 @@ struct ProbeDesc {
 /// A static solid (the scene's `solids` list, docs/scene-format.md): its description as read and
 /// the Solid<D> (signed distance field) built from it by the loader, for the scene's dimension.
 struct SolidDesc {
-  std::string shape;                ///< "box", "sphere", "cylinder", "plane", "polygon", "mesh"
-  std::string file;                 ///< mesh: the path as written in the scene
-  std::string resolvedFile;         ///< mesh: the path relative to the scene file's folder
+  std::string shape;                       ///< "box", "sphere", "cylinder", "plane", "polygon", "mesh"
+  std::string file;                        ///< mesh: the path as written in the scene
+  std::string resolvedFile;                ///< mesh: the path relative to the scene file's folder
   std::shared_ptr<const Solid<2>> solid2;  ///< built when dimension == 2
   std::shared_ptr<const Solid<3>> solid3;  ///< built when dimension == 3
   template <int D>

@@ -295,9 +295,9 @@ void WcsphSolver<D>::densityPass(const K& Wk, const W& walls) {
       });
       // boundary particles of solids, counted with particle i's own mass: Adami et al.'s
       // (2012, eq. 21) number density rho_i = m_i sum_j W_ij over fluid and wall particles
-      if (solids) this->solidWalls_.forEachNeighbor(xi, [&](const NeighborInfo<D>& nb) {
-          rho += P.mass[i] * Wk.value(nb.distance);
-        });
+      if (solids)
+        this->solidWalls_.forEachNeighbor(xi,
+                                          [&](const NeighborInfo<D>& nb) { rho += P.mass[i] * Wk.value(nb.distance); });
       P.density[i] = rho;
       setPressure(i, rho);
     });
@@ -324,8 +324,7 @@ void WcsphSolver<D>::solidWallPass(const K& Wk) {
   const auto& P = this->particles_;
   const std::span<const Vec<D>> x = P.position;
   const Real rho0 = this->common_.restDensity, dx = Wl.spacing();
-  wallVolume_ =
-      cellVolume<D>(dx) / latticeDensitySum<D>(this->common_.kernel, this->common_.supportRadius, dx);
+  wallVolume_ = cellVolume<D>(dx) / latticeDensitySum<D>(this->common_.kernel, this->common_.supportRadius, dx);
   const bool noSlip = this->wallParams_.slip == WallSlip::NoSlip, clamp = params_.clampNegativePressure;
   const Real pb = params_.backgroundPressure;
   // the lowest gauge pressure the inverse equation of state takes (Tait: 1 + p/B > 0)
@@ -406,7 +405,8 @@ void WcsphSolver<D>::densityRatePass(const K& Wk, const W& walls) {
     });
     // boundary particles of solids: m_w (v_i - v_w).grad W with the wall's own velocity, 0
     // (Adami et al. 2012, eq. 9); they take no part in the diffusion term
-    if (solids) this->solidWalls_.forEachNeighbor(xi, [&](const NeighborInfo<D>& nb) {
+    if (solids)
+      this->solidWalls_.forEachNeighbor(xi, [&](const NeighborInfo<D>& nb) {
         if (nb.distance <= 0) return;
         rate += this->solidWalls_.density[static_cast<std::size_t>(nb.particleIndex)] * wallVolume_ *
                 dot<D>(vi, Wk.gradient(nb.radiusVector, nb.distance));
@@ -486,7 +486,8 @@ void WcsphSolver<D>::forcePass(const K& Wk, const W& walls) {
     });
     // boundary particles of solids (Adami et al. 2012): mass rho_w V_w, the extrapolated
     // pressure and the wall velocity of solidWallPass
-    if (solids) this->solidWalls_.forEachNeighbor(xi, [&](const NeighborInfo<D>& nb) {
+    if (solids)
+      this->solidWalls_.forEachNeighbor(xi, [&](const NeighborInfo<D>& nb) {
         if (nb.distance <= 0) return;
         const auto& Wl = this->solidWalls_;
         const auto w = static_cast<std::size_t>(nb.particleIndex);
