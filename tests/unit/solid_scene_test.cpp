@@ -138,7 +138,7 @@ TEST(SolidScene, BadInputIsASceneErrorWithItsPath) {
   EXPECT_TRUE(hasProblem(problemsOf(kTank2D, with(R"({"shape": "plane", "point": [0, -1], "normal": [0, 1]})")),
                          "/solids/0: solid outside the domain: the plane's material"));
   // the fluid entirely inside solids
-  EXPECT_TRUE(hasProblem(problemsOf(kTank2D, with(R"({"shape": "box", "min": [-0.1, -0.1], "max": [1.1, 0.6]})")),
+  EXPECT_TRUE(hasProblem(problemsOf(kTank2D, with(R"({"shape": "box", "min": [-0.02, -0.02], "max": [1.02, 0.52]})")),
                          "/fluids/0: fluid entirely inside solids: all 1250 particles"));
   EXPECT_TRUE(hasProblem(problemsOf(kTank2D, with(R"({"shape": "box", "min": [0.2, 0.6], "max": [0.8, 0.9],
                                                        "inside": "fluid"})")),
