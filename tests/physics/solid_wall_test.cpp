@@ -1,5 +1,13 @@
 // Static solids as walls (boundary/solid_walls.hpp, the Adami et al. 2012 wall model of the WCSPH
 // solver): resting columns in containers that are solids, not the domain box.
+//
+// STATE AT THE FIRST SLICE (issue 12): the three column tests FAIL their pressure criterion, which
+// is kept as reasoned (the box column's 5 %), not loosened. Measured (1 s, dx = 0.01, defaults):
+//   2D diamond (45-degree walls): slope / (-rho0 g) 0.837, p(lowest) / rho0 g (H - y) 0.920
+//   2D box solid:                 1.074, 1.060      (mirror-wall box column: 1.048)
+//   3D box solid:                 0.969, 0.949      (mirror-wall box column: 0.991)
+// No particle reached a wall in any of them (min SDF 0.045, 0.203, 0.224 dx; 0 pushbacks) and all
+// are at rest (kinetic / m g H ~ 1e-5): the walls hold, the extrapolated wall pressure is off.
 #include <gtest/gtest.h>
 
 #include <algorithm>
