@@ -30,9 +30,10 @@ Real r(double v) {
   return static_cast<Real>(v);
 }
 
-/// A solver's setup problem as a scene error with the JSON path of the parameter.
+/// A solver's setup problem as a scene error with the JSON path of the parameter (a key that is
+/// a JSON pointer already, "/solids", names a part of the scene outside the solver's section).
 SceneError sceneErrorOf(const SceneDesc& s, const SetupError& e) {
-  const std::string path = "/" + s.solver + (e.key.empty() ? "" : "/" + e.key);
+  const std::string path = e.key.starts_with('/') ? e.key : "/" + s.solver + (e.key.empty() ? "" : "/" + e.key);
   return SceneError(s.name + ": the " + s.solver + " solver cannot be set up:", {path + ": " + e.message});
 }
 

@@ -37,7 +37,8 @@ class DivergenceError : public std::runtime_error {
 
 /// A problem with a solver's setup found when it is initialised (an automatic choice that
 /// cannot be made, a parameter that is out of range): `key` is the parameter's scene key in
-/// the solver's section ("" for none), so the runner can report it with its JSON path.
+/// the solver's section ("" for none), so the runner can report it with its JSON path; a key
+/// starting with '/' is a JSON pointer into the whole scene ("/solids").
 class SetupError : public std::invalid_argument {
  public:
   SetupError(std::string paramKey, const std::string& what)

@@ -136,6 +136,13 @@ class SolverBase : public Solver<D> {
     }
     throwIfProblems(problems);
   }
+  /// For a solver without a wall model for static solids (DFSPH, PBF so far): throws SetupError
+  /// at /solids when the scene has solids, rather than letting the fluid run through them.
+  void refuseSolids() const {
+    if (!solidWalls_.empty())
+      throw SetupError("/solids", "the " + std::string(this->name()) +
+                                      " solver has no wall model for solids yet (the wcsph solver has one)");
+  }
   /// Applies changed common and wall parameters (after describeParams).
   void commonChanged();
   /// Visits the common parameters (sections kernel, time, numerics, the top-level gravity).

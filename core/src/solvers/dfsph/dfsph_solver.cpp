@@ -85,6 +85,7 @@ template <int D>
 requires SupportedDim<D>
 void DfsphSolver<D>::initialize() {
   this->throwIfSetupProblems(params_);
+  this->refuseSolids();
   const Real dx = this->spacing_, h = this->common_.supportRadius;
   // A particle with far fewer neighbours than one inside the fluid (a splash, the free surface)
   // gets no divergence correction: its velocity divergence is a sampling artefact.

@@ -80,6 +80,7 @@ template <int D>
 requires SupportedDim<D>
 void PbfSolver<D>::initialize() {
   this->throwIfSetupProblems(params_);
+  this->refuseSolids();
   const Real dx = this->spacing_, h = this->common_.supportRadius, rho0 = this->common_.restDensity;
   const Real latticeMass = rho0 * cellVolume<D>(dx) / latticeDensitySum<D>(this->common_.kernel, h, dx);
   // the walls as static boundary particles of the fluid's lattice (with mirror walls; reflecting

@@ -269,6 +269,7 @@ template <int D>
 requires SupportedDim<D> std::string WcsphSolver<D>::decompositionProblem()
 const {
   if (params_.shifting != ShiftingMethod::None) return "shifting: particle shifting";
+  if (!this->solidWalls_.empty()) return "solids";
   for (int k = 0; k < D; ++k)
     if (this->domain().periodic[k]) return "periodic axes";
   return "";
