@@ -1,13 +1,29 @@
 // Static solids as walls (boundary/solid_walls.hpp, the Adami et al. 2012 wall model of the WCSPH
 // solver): resting columns in containers that are solids, not the domain box.
 //
-// STATE AT THE FIRST SLICE (issue 12): the three column tests FAIL their pressure criterion, which
-// is kept as reasoned (the box column's 5 %), not loosened. Measured (1 s, dx = 0.01, defaults):
-//   2D diamond (45-degree walls): slope / (-rho0 g) 0.837, p(lowest) / rho0 g (H - y) 0.920
-//   2D box solid:                 1.074, 1.060      (mirror-wall box column: 1.048)
-//   3D box solid:                 0.969, 0.949      (mirror-wall box column: 0.991)
-// No particle reached a wall in any of them (min SDF 0.045, 0.203, 0.224 dx; 0 pushbacks) and all
-// are at rest (kinetic / m g H ~ 1e-5): the walls hold, the extrapolated wall pressure is off.
+// STATE (issue 12, branch solids2): the three column tests FAIL their pressure criterion, which
+// is kept as reasoned (the box column's 5 %), not loosened. What the test reads is one snapshot at
+// t = 1 s, and what it fails on is acoustic noise, not the hydrostatic profile:
+//   At t = 1 s (dx = 0.01, defaults; slope / (-rho0 g), p(lowest) / rho0 g (H - y)):
+//     2D diamond 1.082, 1.059 (first slice: 0.837, 0.920); 2D box solid 1.059, 1.041 (1.074,
+//     1.060); 3D box solid 0.959, 0.947 (0.969, 0.949). No particle reached a wall (min SDF
+//     0.045, 0.133, 0.225 dx; 0 pushbacks), kinetic / m g H ~ 1e-5.
+//   The snapshot slope swings with the column's sound waves (period ~ 4H/c0 = 0.04 s). Sampled
+//   at 400 fps (sphkit run --format csv, the fit of this test per frame), 0.9-1.0 s: 2D box
+//   solid 0.96..1.10, diamond 0.87..1.14; the domain's mirror walls around the same 0.4 x 0.2
+//   column 1.00..1.04. The pressure averaged per particle over 0.5-1.0 s meets the issue's 3 %:
+//   2D box solid slope 1.023, p(lowest) 1.017 (mirror walls, same column: 1.019, 1.015);
+//   diamond 1.005, 1.009; 3D box solid 1.003, 1.002 (mirror walls, same column: 0.992, 0.996;
+//   200 fps, 0.9-1.0 s: 0.93..1.08 against 0.97..1.01). (The mirror-wall column of the same 0.4 x 0.2 size also misses
+//   5 % at some instants: 1.064 at t = 1 s in a run with 1 fps output; hydrostatic_test.cpp's 0.2 x 0.2 column
+//   reads 1.048.) So the walls give the right mean pressure; what is wrong is that they let the column ring 3-7 times
+//   louder than the mirror walls, and the ringing grows over the first second (diamond before the density fix below:
+//   0.93..1.10 at 0.5 s, 0.76..1.27 at 0.9-1.0 s). The density sum now counts a wall particle with particle i's mass
+//   times the hydrostatic factor 1 + g.(x_w - x_i)/k (as the mirror ghosts carry it): it halves the ringing (box solid
+//   0.86..1.19 -> 0.96..1.10, diamond 0.76..1.27 -> 0.87..1.14 at 0.9-1.0 s) and leaves the mean
+//   as it was (1.022 -> 1.023, 1.005 -> 1.005). Not found yet: what excites the rest (the
+//   slope already swings 0.93..1.06 in the first 0.1 s with the solids, 0.98..1.00 with mirror
+//   walls, so the initial state is not the walls' equilibrium).
 #include <gtest/gtest.h>
 
 #include <algorithm>

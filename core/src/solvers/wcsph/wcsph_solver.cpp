@@ -295,10 +295,14 @@ void WcsphSolver<D>::densityPass(const K& Wk, const W& walls) {
         rho += P.mass[j] * ghostFactor(m, x[j]) * Wk.value(nb.distance);
       });
       // boundary particles of solids, counted with particle i's own mass: Adami et al.'s
-      // (2012, eq. 21) number density rho_i = m_i sum_j W_ij over fluid and wall particles
+      // (2012, eq. 21) number density rho_i = m_i sum_j W_ij over fluid and wall particles,
+      // times the hydrostatic factor 1 + g.(x_w - x_i)/k of the wall's depth below i, as the
+      // mirror ghosts carry it (ghostFactor): without it a column's bottom row sums short and the
+      // column rings about twice as loud (solid_wall_test.cpp)
       if (solids)
-        this->solidWalls_.forEachNeighbor(xi,
-                                          [&](const NeighborInfo<D>& nb) { rho += P.mass[i] * Wk.value(nb.distance); });
+        this->solidWalls_.forEachNeighbor(xi, [&](const NeighborInfo<D>& nb) {
+          rho += P.mass[i] * (Real(1) - dot<D>(this->gravity_, nb.radiusVector) / stiffness_) * Wk.value(nb.distance);
+        });
       P.density[i] = rho;
       setPressure(i, rho);
     });
