@@ -30,9 +30,10 @@ Real r(double v) {
   return static_cast<Real>(v);
 }
 
-/// A solver's setup problem as a scene error with the JSON path of the parameter.
+/// A solver's setup problem as a scene error with the JSON path of the parameter (a key that is
+/// a JSON pointer already, "/solids", names a part of the scene outside the solver's section).
 SceneError sceneErrorOf(const SceneDesc& s, const SetupError& e) {
-  const std::string path = "/" + s.solver + (e.key.empty() ? "" : "/" + e.key);
+  const std::string path = e.key.starts_with('/') ? e.key : "/" + s.solver + (e.key.empty() ? "" : "/" + e.key);
   return SceneError(s.name + ": the " + s.solver + " solver cannot be set up:", {path + ": " + e.message});
 }
 
@@ -137,12 +138,17 @@ Simulation<D>::Simulation(SceneDesc sc) : SimulationBase(std::move(sc)) {
   std::size_t total = 0;
   for (auto c : countBlockParticles(scene_)) total += c;
   P.reserve(total);
+  std::vector<Solid<D>> solids;
+  for (const auto& sd : scene_.solids) solids.push_back(sd.template solid<D>());
   for (const auto& b : scene_.fluids) {
     const std::size_t first = P.size();
     if (b.shape == FluidBlockDesc::Shape::Box)
       addFluidBox<D>(P, toVec<D>(b.min), toVec<D>(b.max), r(b.spacing), common.restDensity, toVec<D>(b.velocity));
     else
       addFluidSphere<D>(P, toVec<D>(b.center), r(b.radius), r(b.spacing), common.restDensity, toVec<D>(b.velocity));
+    // particles that would start inside a solid (the count is the loader's, SceneDesc)
+    if (!solids.empty())
+      P.removeIf([&](std::size_t i) { return i >= first && !fluidPointFree<D>(solids, P.position[i]); });
     // a particle inside the block sums to exactly rho0
     solver_->normalizeLatticeMass(r(b.spacing), first);
   }
@@ -335,6 +341,12 @@ std::string summaryJson(const SimulationBase& sim, const RunStats& st) {
   j["threads"] = numThreads();
   j["particles_emitted"] = sim.counters().particlesEmitted;
   j["particles_removed"] = sim.counters().particlesRemoved;
+  if (!scene.solids.empty()) {
+    std::size_t dropped = 0;
+    for (auto n : scene.blockParticlesInSolids) dropped += n;
+    j["solids"] = scene.solids.size();
+    j["particles_dropped_in_solids"] = dropped;
+  }
   nlohmann::json d = nlohmann::json::object();
   for (const auto& x : sim.diagnostics()) d[x.key] = x.value;
   j["solver_diagnostics"] = d;
