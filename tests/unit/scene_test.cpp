@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "scene_error_util.hpp"
 #include "sph/io/checkpoint.hpp"
 #include "sph/io/frame_writers.hpp"
 #include "sph/scene/param_docs.hpp"
@@ -24,22 +25,8 @@ std::string slurp(const std::filesystem::path& p) {
   return s.str();
 }
 
-/// The problems of a scene that must fail to load.
-std::vector<std::string> problemsOf(const std::string& text, const std::vector<std::string>& overrides = {}) {
-  try {
-    parseScene(text, "test", overrides);
-  } catch (const SceneError& e) {
-    return e.problems.empty() ? std::vector<std::string>{e.what()} : e.problems;
-  }
-  ADD_FAILURE() << "scene was accepted: " << text;
-  return {};
-}
-
-bool anyContains(const std::vector<std::string>& v, const std::string& s) {
-  for (const auto& x : v)
-    if (x.find(s) != std::string::npos) return true;
-  return false;
-}
+using test::hasProblem;
+using test::problemsOf;
 
 const char* kMinimal2D = R"({"dimension": 2, "domain": {"min": [0, 0], "max": [1, 1]}, "particle_spacing": 0.05,
   "fluids": [{"min": [0, 0], "max": [0.5, 0.5]}]})";
@@ -102,9 +89,9 @@ TEST(SceneLoader, SetOverridesAnyKey) {
   EXPECT_EQ(s.name, "renamed");
   EXPECT_EQ(s.formats, (std::vector<std::string>{"ply", "csv"}));
   // an override of a key that does not exist is an unknown key, with its path
-  EXPECT_TRUE(anyContains(problemsOf(kMinimal2D, {"wcsph.stifness=1"}), "/wcsph/stifness: unknown key"));
-  EXPECT_TRUE(anyContains(problemsOf(kMinimal2D, {"fluids.3.spacing=1"}), "not an index"));
-  EXPECT_TRUE(anyContains(problemsOf(kMinimal2D, {"novalue"}), "key.path=value"));
+  EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"wcsph.stifness=1"}), "/wcsph/stifness: unknown key"));
+  EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"fluids.3.spacing=1"}), "not an index"));
+  EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"novalue"}), "key.path=value"));
 }
 
 TEST(SceneLoader, ListsEveryProblemWithItsPath) {
@@ -112,25 +99,25 @@ TEST(SceneLoader, ListsEveryProblemWithItsPath) {
     "fluids": [{"min": [0, 0], "max": [0.5, 0.5]}, {"min": [0, 0], "max": [0.5, 0.5], "spacing": -0.01}],
     "wcsph": {"viscosity": "thick", "alpha": -1, "colour": 3}, "time": {"end": 0}, "kernel": {"support_radius": 0.01}})";
   const auto p = problemsOf(bad);
-  EXPECT_TRUE(anyContains(p, "/fluids/1/spacing: must be > 0, got -0.01"));
-  EXPECT_TRUE(anyContains(p, "/wcsph/viscosity: must be a number, got string \"thick\""));
-  EXPECT_TRUE(anyContains(p, "/wcsph/alpha: must be >= 0, got -1"));
-  EXPECT_TRUE(anyContains(p, "/wcsph/colour: unknown key"));
-  EXPECT_TRUE(anyContains(p, "/time/end: must be > 0, got 0"));
-  EXPECT_TRUE(anyContains(p, "/kernel/support_radius: must be > /particle_spacing"));
+  EXPECT_TRUE(hasProblem(p, "/fluids/1/spacing: must be > 0, got -0.01"));
+  EXPECT_TRUE(hasProblem(p, "/wcsph/viscosity: must be a number, got string \"thick\""));
+  EXPECT_TRUE(hasProblem(p, "/wcsph/alpha: must be >= 0, got -1"));
+  EXPECT_TRUE(hasProblem(p, "/wcsph/colour: unknown key"));
+  EXPECT_TRUE(hasProblem(p, "/time/end: must be > 0, got 0"));
+  EXPECT_TRUE(hasProblem(p, "/kernel/support_radius: must be > /particle_spacing"));
   EXPECT_GE(p.size(), 6u);
 }
 
 TEST(SceneLoader, GeometryProblems) {
-  EXPECT_TRUE(anyContains(problemsOf(kMinimal2D, {"fluids.0.max=[1.5,0.5]"}), "/fluids/0: fluid outside the domain"));
-  EXPECT_TRUE(anyContains(problemsOf(kMinimal2D, {"fluids=[]"}), "no fluid"));
-  EXPECT_TRUE(anyContains(problemsOf(kMinimal2D, {"fluids.0.max=[0.01,0.5]"}), "/fluids/0: empty fluid"));
-  EXPECT_TRUE(anyContains(problemsOf(kMinimal2D, {"domain.max=[0,1]"}), "/domain/max/0: must be > /domain/min/0"));
+  EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"fluids.0.max=[1.5,0.5]"}), "/fluids/0: fluid outside the domain"));
+  EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"fluids=[]"}), "no fluid"));
+  EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"fluids.0.max=[0.01,0.5]"}), "/fluids/0: empty fluid"));
+  EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"domain.max=[0,1]"}), "/domain/max/0: must be > /domain/min/0"));
   EXPECT_TRUE(
-      anyContains(problemsOf(kMinimal2D, {"fluids.0.max=[0.5]"}), "/fluids/0/max: must be an array of 2 numbers"));
-  EXPECT_TRUE(anyContains(problemsOf(kMinimal2D, {"dimension=4"}), "/dimension: must be 2 or 3"));
-  EXPECT_TRUE(anyContains(problemsOf(kMinimal2D, {"fluids.0.shape=\"sphere\""}), "/fluids/0/shape: must be one of"));
-  EXPECT_TRUE(anyContains(problemsOf(kMinimal2D, {"output.fps=1e7"}), "/output/fps: gives 10000001 frames"));
+      hasProblem(problemsOf(kMinimal2D, {"fluids.0.max=[0.5]"}), "/fluids/0/max: must be an array of 2 numbers"));
+  EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"dimension=4"}), "/dimension: must be 2 or 3"));
+  EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"fluids.0.shape=\"sphere\""}), "/fluids/0/shape: must be one of"));
+  EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"output.fps=1e7"}), "/output/fps: gives 10000001 frames"));
 }
 
 TEST(SceneLoader, ParseErrorGivesLineAndColumn) {
@@ -333,7 +320,7 @@ TEST(SceneLoader, ValuesThatOverflowAFloatAndImpossibleSetupsAreSceneErrors) {
   for (const char* ov : {"gravity=[0,1e300]", "fluids.0.velocity=[1e300,0]", "fluids.0.rest_density=1e300",
                          "domain.max=[1e300,1]", "wcsph.stiffness=1e300"}) {
     const auto p = problemsOf(kMinimal2D, {ov});
-    EXPECT_TRUE(anyContains(p, "must fit a " + std::to_string(8 * sizeof(Real)) + "-bit float"))
+    EXPECT_TRUE(hasProblem(p, "must fit a " + std::to_string(8 * sizeof(Real)) + "-bit float"))
         << ov << ": " << p.front();
   }
   // automatic stiffness with nothing to scale it by: no gravity, no motion

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "scene_error_util.hpp"
 #include "sph/geometry/mesh_solid.hpp"
 #include "sph/scene/scene_loader.hpp"
 #include "sph/scene/simulation.hpp"
@@ -15,23 +16,8 @@
 namespace sph {
 namespace {
 
-std::vector<std::string> problemsOf(const std::string& text, const std::vector<std::string>& overrides = {}) {
-  try {
-    parseScene(text, "test", overrides);
-  } catch (const SceneError& e) {
-    return e.problems.empty() ? std::vector<std::string>{e.what()} : e.problems;
-  }
-  ADD_FAILURE() << "scene was accepted: " << text;
-  return {};
-}
-
-::testing::AssertionResult hasProblem(const std::vector<std::string>& v, const std::string& s) {
-  for (const auto& x : v)
-    if (x.find(s) != std::string::npos) return ::testing::AssertionSuccess();
-  auto r = ::testing::AssertionFailure() << "no problem contains \"" << s << "\"; got:";
-  for (const auto& x : v) r << "\n  " << x;
-  return r;
-}
+using test::hasProblem;
+using test::problemsOf;
 
 // a 2D tank 1 x 1 with fluid in its lower half and one solid, set by --set solids.0=...
 const char* kTank2D = R"({"dimension": 2, "domain": {"min": [0, 0], "max": [1, 1]}, "particle_spacing": 0.02,
@@ -158,13 +144,7 @@ class TempDir {
 };
 
 std::vector<std::string> fileProblems(const std::filesystem::path& file) {
-  try {
-    loadSceneFile(file);
-  } catch (const SceneError& e) {
-    return e.problems.empty() ? std::vector<std::string>{e.what()} : e.problems;
-  }
-  ADD_FAILURE() << "scene was accepted: " << file;
-  return {};
+  return test::sceneErrorProblems([&] { loadSceneFile(file); }, file.string());
 }
 
 void writeText(const std::filesystem::path& p, const std::string& text) {

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "../../unit/scene_error_util.hpp"
 #include "sph/scene/scene_loader.hpp"
 #include "sph/solvers/pbf/pbf_params.hpp"
 #include "sph/solvers/registry.hpp"
@@ -16,13 +17,7 @@ const char* kScene = R"({"dimension": 2, "domain": {"min": [0, 0], "max": [1, 1]
   "solver": "pbf", "fluids": [{"min": [0, 0], "max": [0.5, 0.5]}]})";
 
 std::vector<std::string> problemsOf(const std::vector<std::string>& overrides) {
-  try {
-    parseScene(kScene, "test", overrides);
-  } catch (const SceneError& e) {
-    return e.problems.empty() ? std::vector<std::string>{e.what()} : e.problems;
-  }
-  ADD_FAILURE() << "scene was accepted";
-  return {};
+  return test::problemsOf(kScene, overrides);
 }
 
 bool anyStartsWith(const std::vector<std::string>& v, const std::string& s) {
