@@ -81,6 +81,12 @@ void WcsphSolver<D>::initialize() {
 
   const auto& P = this->particles_;
   const Real h = this->common_.supportRadius;
+  // V_w of a solid's boundary particle: the volume of a lattice particle, as the fluid's
+  // (solidWallPass); fixed until the kernel or the spacing change, which initialize again
+  if (!this->solidWalls_.empty()) {
+    const Real dx = this->solidWalls_.spacing();
+    wallVolume_ = cellVolume<D>(dx) / latticeDensitySum<D>(this->common_.kernel, h, dx);
+  }
   if (params_.stiffness > 0) {
     stiffness_ = params_.stiffness;
   } else if (stiffness_ <= 0) {
@@ -328,8 +334,7 @@ void WcsphSolver<D>::solidWallPass(const K& Wk) {
   auto& Wl = this->solidWalls_;
   const auto& P = this->particles_;
   const std::span<const Vec<D>> x = P.position;
-  const Real rho0 = this->common_.restDensity, dx = Wl.spacing();
-  wallVolume_ = cellVolume<D>(dx) / latticeDensitySum<D>(this->common_.kernel, this->common_.supportRadius, dx);
+  const Real rho0 = this->common_.restDensity;
   const bool noSlip = this->wallParams_.slip == WallSlip::NoSlip, clamp = params_.clampNegativePressure;
   const Real pb = params_.backgroundPressure;
   // the lowest gauge pressure the inverse equation of state takes (Tait: 1 + p/B > 0)
