@@ -68,7 +68,7 @@ std::vector<std::string> problems(sph::SimulationBase& sim) {
   for (int k = 0; k < s.dimension; ++k)
     if (s.periodic[static_cast<std::size_t>(k)])
       p.push_back("/domain/periodic/" + std::to_string(k) + ": periodic axes" + later);
-  // what the solver itself cannot run decomposed (WCSPH: particle shifting)
+  // what the solver itself cannot run decomposed (SolverBase::decompositionProblem)
   sph::withDimension(sim, [&](auto& S) {
     // (periodic axes and solids are reported above, at /domain/periodic and /solids)
     if (const std::string why = S.solver().decompositionProblem();

@@ -354,6 +354,23 @@ TEST(DecomposedWcsph, DamBreak2DContinuityDensityBitwise) {
   solverBitwise<2>("dam_break_2d.json", {"wcsph.density=\"continuity\"", "wcsph.density_diffusion=0.1"}, 60);
 }
 
+// Shifting reads the neighbours' positions after the move and their concentration gradients
+// (the free-surface normal), and the "max" velocity scale is a reduction over all ranks.
+TEST(DecomposedWcsph, DamBreak2DShiftingBitwise) {
+  solverBitwise<2>("dam_break_2d.json",
+                   {"wcsph.density=\"continuity\"", "wcsph.density_diffusion=0.1", "wcsph.shifting=\"lind\"",
+                    "wcsph.shifting_velocity=\"max\"", "wcsph.shifting_coefficient=4"},
+                   60);
+  solverBitwise<2>("dam_break_2d.json", {"wcsph.shifting=\"lind\""}, 60);
+}
+
+TEST(DecomposedWcsph, DamBreak3DShiftingBitwise) {
+  solverBitwise<3>("dam_break_3d.json",
+                   {"particle_spacing=0.016", "kernel.support_radius=0.032", "wcsph.density=\"continuity\"",
+                    "wcsph.density_diffusion=0.1", "wcsph.shifting=\"lind\"", "wcsph.shifting_velocity=\"max\""},
+                   15);
+}
+
 TEST(DecomposedWcsph, DamBreak3DBitwise) {
   solverBitwise<3>("dam_break_3d.json", {"particle_spacing=0.016", "kernel.support_radius=0.032"}, 15);
 }

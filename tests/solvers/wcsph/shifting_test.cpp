@@ -3,6 +3,7 @@
 // surface.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -10,6 +11,7 @@
 
 #include "../../physics/physics_util.hpp"
 #include "../../unit/test_util.hpp"
+#include "sph/kernels/cubic_spline.hpp"
 #include "sph/parallel/parallel_for.hpp"
 #include "sph/scene/fluid_block.hpp"
 #include "sph/solvers/wcsph/wcsph_solver.hpp"
@@ -28,7 +30,8 @@ constexpr Real kDx = 0.01f, kRho0 = 1000;
 
 /// A lattice of n^D particles filling a fully periodic box of side n dx, without gravity.
 template <int D>
-std::unique_ptr<WcsphSolver<D>> periodicLattice(int n, ShiftingMethod shifting, Real dt) {
+std::unique_ptr<WcsphSolver<D>> periodicLattice(int n, ShiftingMethod shifting, Real dt,
+                                                ShiftingVelocity velocity = ShiftingVelocity::Particle) {
   SolverSetup<D> setup;
   setup.common.supportRadius = 2 * kDx;
   setup.common.gravity = {0, 0, 0};
@@ -40,6 +43,7 @@ std::unique_ptr<WcsphSolver<D>> periodicLattice(int n, ShiftingMethod shifting, 
   p.stiffness = 100;  // c0 = 10 m/s
   p.alpha = 0.1f;
   p.shifting = shifting;
+  p.shiftingVelocity = velocity;
   auto s = std::make_unique<WcsphSolver<D>>(setup, p);
   addFluidBox<D>(s->particles(), setup.domain.min, setup.domain.max, kDx, kRho0);
   s->normalizeLatticeMass(kDx);
@@ -114,6 +118,59 @@ TYPED_TEST(ShiftingTest, PerturbedLatticeBecomesMoreUniform) {
   this->RecordProperty("variance_shifted", std::to_string(shifted));
   EXPECT_LT(shifted, plain) << "initial " << init0;
   EXPECT_LT(shifted, init0);
+}
+
+// The velocity scale U in D = A hs U dt: "particle" takes each particle's own speed |v_i| (Lind
+// et al. 2012), "max" the largest speed after the move for every particle (Sun et al. 2017), so a
+// particle at rest is shifted as much as the fastest one. One particle of a perturbed periodic
+// lattice is set moving; after one step each shift is compared with -A hs U dt grad C_i, grad C_i
+// summed here by brute force over every particle's nearest periodic image at the positions before
+// the shift (x - dr), V_j = m_j / rho_j with the step's summed densities.
+TYPED_TEST(ShiftingTest, VelocityScaleIsTheParticlesOrTheFlowsLargest) {
+  constexpr int D = TestFixture::D;
+  const int n = D == 2 ? 12 : 6;
+  const Real dt = 1e-4f, L = static_cast<Real>(n) * kDx;
+  const CubicSplineKernel<D> W(2 * kDx);
+  for (const ShiftingVelocity scale : {ShiftingVelocity::Particle, ShiftingVelocity::Max}) {
+    auto s = periodicLattice<D>(n, ShiftingMethod::Lind, dt, scale);
+    auto& P = s->particles();
+    std::mt19937 rng(5);
+    for (auto& x : P.position) x += test::randomVec<D>(rng, -0.1f * kDx, 0.1f * kDx);
+    s->checkBoundary();
+    P.velocity[0][0] = 1;
+    s->step();
+    const auto& shift = *P.findVectorField("shift");
+    double umax = 0;
+    for (const auto& v : P.velocity) umax = std::max(umax, static_cast<double>(glm::length(v)));
+    std::size_t slow = 0;  // particles shifted as by less than a fifth of the fastest speed
+    for (std::size_t i = 0; i < P.size(); ++i) {
+      const Vec<D> xi = P.position[i] - shift[i];
+      std::array<double, 3> g{0, 0, 0};
+      for (std::size_t j = 0; j < P.size(); ++j) {
+        if (j == i) continue;
+        Vec<D> r = xi - (P.position[j] - shift[j]);
+        for (int k = 0; k < D; ++k) r[k] -= L * std::round(r[k] / L);
+        const Real d = glm::length(r);
+        if (!(d < W.supportRadius())) continue;
+        const Vec<D> gw = W.gradient(r, d);
+        for (int k = 0; k < D; ++k) g[k] += static_cast<double>(P.mass[j] / P.density[j]) * gw[k];
+      }
+      const double u = scale == ShiftingVelocity::Max ? umax : glm::length(P.velocity[i]);
+      if (u < 0.2 * umax) ++slow;
+      const double a = s->params().shiftingCoefficient * kDx * u * dt;  // A hs U dt, hs = dx
+      double err = 0, norm = 0;
+      for (int k = 0; k < D; ++k) {
+        err = std::max(err, std::abs(shift[i][k] + a * g[k]));
+        norm = std::max(norm, std::abs(a * g[k]));
+      }
+      ASSERT_LE(err, 1e-3 * norm + 1e-9 * kDx) << "particle " << i << ", scale " << static_cast<int>(scale);
+    }
+    // the check means something: with "max" every particle is shifted by the full U, with
+    // "particle" those the pressure forces of the perturbation set moving (a few cm/s after one
+    // step, against the 1 m/s of the moving one) hardly
+    if (scale == ShiftingVelocity::Particle) EXPECT_GT(slow, P.size() / 2);
+    if (scale == ShiftingVelocity::Max) EXPECT_EQ(slow, 0u);
+  }
 }
 
 TYPED_TEST(ShiftingTest, OneAndTwoThreadsGiveBitwiseSameState) {

@@ -274,7 +274,6 @@ requires SupportedDim<D> DensityError WcsphSolver<D>::decomposedDensityError(con
 template <int D>
 requires SupportedDim<D> std::string WcsphSolver<D>::decompositionProblem()
 const {
-  if (params_.shifting != ShiftingMethod::None) return "shifting: particle shifting";
   if (!this->solidWalls_.empty()) return "solids";
   for (int k = 0; k < D; ++k)
     if (this->domain().periodic[k]) return "periodic axes";
@@ -577,10 +576,15 @@ template <int D>
 requires SupportedDim<D>
 void WcsphSolver<D>::particleShifting(Real dt) {
   if (params_.shifting == ShiftingMethod::None) return;
-  withKernelAndWalls([&](const auto& k, const auto& w) { concentrationGradientPass(k, w); });
-  withKernelAndWalls([&](const auto& k, const auto& w) { shiftPass(k, w, dt); });
   auto& P = this->particles_;
-  parallelFor(P.size(), [&](std::size_t i) { P.position[i] += shift_[i]; });
+  auto* d = this->decomposition_;
+  // decomposed, the ghosts' positions are those before the move: their owners' new ones first,
+  // and the neighbours' grad C for the free-surface normal
+  if (d) d->refresh(P.position);
+  withKernelAndWalls([&](const auto& k, const auto& w) { concentrationGradientPass(k, w); });
+  if (d) d->refresh(gradC_);
+  withKernelAndWalls([&](const auto& k, const auto& w) { shiftPass(k, w, dt); });
+  parallelFor(this->ownedCount(), [&](std::size_t i) { P.position[i] += shift_[i]; });
   this->checkFinite(kStageNames[kShift], "position", nullptr, &P.position);
 }
 
@@ -597,7 +601,7 @@ void WcsphSolver<D>::concentrationGradientPass(const K& Wk, const W& walls) {
   auto& P = this->particles_;
   const std::span<const Vec<D>> x = P.position;
   const auto& nbrs = this->neighbors_;
-  parallelFor(P.size(), [&](std::size_t i) {
+  parallelFor(this->ownedCount(), [&](std::size_t i) {
     const Vec<D> xi = x[i];
     Vec<D> grad(0);
     Real div = 0;
@@ -624,9 +628,10 @@ template <int D>
 requires SupportedDim<D>
 template <class K, class W>
 void WcsphSolver<D>::shiftPass(const K& Wk, const W& walls, Real dt) {
-  // dr_i = -D_i grad C_i with the diffusivity D_i = A hs |v_i| dt (Lind et al. 2012,
+  // dr_i = -D_i grad C_i with the diffusivity D_i = A hs U dt (Lind et al. 2012,
   // section 3; hs = h/2 the smoothing length), so the shift scales with the distance the particle
-  // moved in this step and vanishes in a fluid at rest. On the free surface (div r_i below the
+  // (U = |v_i|) or the fastest particle (U = max |v_j|) moved in this step and vanishes in a
+  // fluid at rest. On the free surface (div r_i below the
   // threshold) the concentration drops towards the outside, so -grad C_i would pull the particle
   // off the surface: only the part along the surface is kept, dr_i = -D_i (I - n n) grad C_i
   // (Lind et al. 2012: their free-surface form with the normal coefficient alpha = 0). The normal
@@ -638,8 +643,13 @@ void WcsphSolver<D>::shiftPass(const K& Wk, const W& walls, Real dt) {
   const auto& nbrs = this->neighbors_;
   const Real a = params_.shiftingCoefficient * (this->common_.supportRadius / 2) * dt;
   const Real surface = params_.shiftingSurfaceThreshold * static_cast<Real>(D);
-  parallelFor(P.size(), [&](std::size_t i) {
-    const Real Di = a * std::sqrt(lengthSquared<D>(P.velocity[i]));
+  // U = max |v_j| (shifting_velocity "max"): over the fluid after the move, every rank's
+  const bool flowWide = params_.shiftingVelocity == ShiftingVelocity::Max;
+  const Real umax =
+      flowWide ? std::sqrt(this->maxOverParticles([&](std::size_t i) { return lengthSquared<D>(P.velocity[i]); }))
+               : Real(0);
+  parallelFor(this->ownedCount(), [&](std::size_t i) {
+    const Real Di = a * (flowWide ? umax : std::sqrt(lengthSquared<D>(P.velocity[i])));
     const Vec<D> gi = gradC_[i];
     if (!(divR_[i] < surface)) {
       shift_[i] = -Di * gi;

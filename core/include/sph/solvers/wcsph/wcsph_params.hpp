@@ -28,12 +28,23 @@ enum class ShiftingMethod {
          ///< 2012, J. Comput. Phys. 231, section 3), its normal part removed at the free surface
 };
 
+/// The speed U in the shifting diffusivity D = A hs U dt.
+enum class ShiftingVelocity {
+  Particle,  ///< U = |v_i|, the particle's own speed (Lind et al. 2012)
+  Max,       ///< U = max_j |v_j|, the flow's largest speed in this step, the same for every particle:
+             ///< the velocity scale of the delta-plus-SPH shifting (Sun, Colagrossi, Marrone & Zhang
+             ///< 2017, CMAME 315, whose coefficient CFL Ma (2h)^2 is a flow-wide Mach number), so that
+             ///< particles near stagnation points, where a lattice stretches, are shifted too
+};
+
 inline constexpr Choice kEquationOfStateChoices[] = {{"linear", static_cast<int>(EquationOfState::Linear)},
                                                      {"tait", static_cast<int>(EquationOfState::Tait)}};
 inline constexpr Choice kDensityMethodChoices[] = {{"summation", static_cast<int>(DensityMethod::Summation)},
                                                    {"continuity", static_cast<int>(DensityMethod::Continuity)}};
 inline constexpr Choice kShiftingChoices[] = {{"none", static_cast<int>(ShiftingMethod::None)},
                                               {"lind", static_cast<int>(ShiftingMethod::Lind)}};
+inline constexpr Choice kShiftingVelocityChoices[] = {{"particle", static_cast<int>(ShiftingVelocity::Particle)},
+                                                      {"max", static_cast<int>(ShiftingVelocity::Max)}};
 
 /// In both equations of state the stiffness k = c0^2 is the slope dP/drho at rest density, so
 /// c0 = sqrt(k) is the numerical speed of sound.
@@ -53,8 +64,9 @@ struct WcsphParams {
                                 ///< the flow has suction: against the tensile instability)
   bool fuseForceStages = true;  ///< run viscosity and pressure in one neighbour pass (same result)
   ShiftingMethod shifting = ShiftingMethod::None;
-  Real shiftingCoefficient = 2;          ///< A in D = A hs |v_i| dt (Lind et al. 2012 use 2)
-  Real shiftingSurfaceThreshold = 0.9f;  ///< free surface where div r_i < this x dimension
+  Real shiftingCoefficient = 2;                                    ///< A in D = A hs U dt (Lind et al. 2012 use 2)
+  ShiftingVelocity shiftingVelocity = ShiftingVelocity::Particle;  ///< U in D
+  Real shiftingSurfaceThreshold = 0.9f;                            ///< free surface where div r_i < this x dimension
 
   void describe(ParamVisitor& v) {
     v.enumeration(
@@ -87,12 +99,17 @@ struct WcsphParams {
         {"fuse_force_stages", "", "viscosity and pressure in one neighbour pass (bitwise the same result, faster)"},
         fuseForceStages);
     v.enumeration({"shifting", "",
-                   "particle shifting after each move: none, or lind: dr_i = -A hs |v_i| dt grad C_i, C the "
+                   "particle shifting after each move: none, or lind: dr_i = -A hs U dt grad C_i, C the "
                    "particle concentration (Lind et al. 2012), tangential only at the free surface"},
                   shifting, kShiftingChoices);
-    v.real({"shifting_coefficient", "", "A in the shifting diffusivity D = A hs |v_i| dt (Lind et al. 2012: 2)",
+    v.real({"shifting_coefficient", "", "A in the shifting diffusivity D = A hs U dt (Lind et al. 2012: 2)",
             Range::positive(), "", true},
            shiftingCoefficient);
+    v.enumeration({"shifting_velocity", "",
+                   "U in the shifting diffusivity: particle, the particle's own speed |v_i| (Lind et al. 2012); "
+                   "max, the largest fluid speed of the step, for every particle (the flow-wide velocity scale of "
+                   "Sun et al. 2017's delta-plus-SPH: particles at stagnation points are shifted too)"},
+                  shiftingVelocity, kShiftingVelocityChoices);
     v.real({"shifting_surface_threshold", "",
             "a particle with div r_i < this x dimension is on the free surface and keeps only the part of its "
             "shift along the surface (0.9: 1.8 in 2D, 2.7 in 3D; on a lattice of the cubic spline at h = 2 dx "
