@@ -380,6 +380,79 @@ def run_headline(c, r):
     return ""
 
 
+def configuration_runs(case):
+    """The runs of a case that a configuration's overrides define: all but the ones the runner adds
+    with its own density scheme (labelled "delta-SPH"), which a configuration overrides anyway."""
+    return [r for r in case["runs"] if "delta-SPH" not in r["label"]]
+
+
+def compare_configurations(configs, outdir):
+    """configurations.md: for each case and each of its finest runs, the metrics of every
+    configuration side by side, then particles, steps and wall time. configs: [(name, indir)],
+    each indir a `sphkit validate --out` folder of one configuration (its summary.json)."""
+    loaded = []
+    for name, indir in configs:
+        with open(os.path.join(indir, "summary.json")) as f:
+            loaded.append((name, json.load(f)))
+    names = [c["name"] for c in loaded[0][1]["cases"]]
+    names = [n for n in CASE_ORDER if n in names] + [n for n in names if n not in CASE_ORDER]
+    md = ["## Configurations", '<a id="configurations"></a>', ""]
+    md.append("Every case run once per configuration, the same resolutions, one configuration after the other "
+              "(`scripts/validate-configurations.sh`). A configuration is a set of scene overrides applied to every "
+              "case (the runner's extra delta-SPH runs are left out here: a configuration sets the density scheme "
+              "itself):")
+    md.append("")
+    md.append("| configuration | overrides | command |\n|---|---|---|")
+    for name, s in loaded:
+        ov = " ".join(f"`{x}`" for x in s.get("overrides", []))
+        md.append(f"| **{name}** | {ov} | `{s.get('command', '')}` ({s.get('threads', '?')} threads) |")
+    md.append("")
+    for n in names:
+        per = []
+        for name, s in loaded:
+            c = next((c for c in s["cases"] if c["name"] == n), None)
+            per.append((name, c))
+        first = next(c for _, c in per if c)
+        # the finest run of each support ratio / series: the last run of each distinct label suffix
+        labels = [r["label"] for r in configuration_runs(first)]
+        groups = {}
+        for lab in labels:
+            key = lab.split(", ", 1)[1] if ", " in lab else ""
+            groups[key] = lab  # the last (finest) label of each group
+        md.append(f"### {first['title']}")
+        md.append("")
+        for lab in groups.values():
+            runs = []
+            for name, c in per:
+                r = next((r for r in configuration_runs(c) if r["label"] == lab), None) if c else None
+                runs.append((name, r))
+            ref = next(r for _, r in runs if r)
+            md.append(f"{lab}:")
+            md.append("")
+            md.append("| metric | " + " | ".join(name for name, _ in runs) + " | what |")
+            md.append("|---|" + "---|" * len(runs) + "---|")
+            for m0 in ref["metrics"]:
+                cells = []
+                for _, r in runs:
+                    m = next((m for m in r["metrics"] if m["key"] == m0["key"]), None) if r else None
+                    cells.append(fmt(m["value"], m["unit"]) if m else "")
+                md.append(f"| `{m0['key']}` | " + " | ".join(cells) + " | " + m0["what"].replace("|", "\\|") + " |")
+            for key, what in (("particles", "particles"), ("steps", "time steps"),
+                              ("wall_time_s", "wall time (s), one configuration after the other")):
+                cells = []
+                for _, r in runs:
+                    v = r[key] if r else None
+                    cells.append("" if v is None else (f"{v:.1f}" if key == "wall_time_s" else str(v)))
+                md.append(f"| *{key}* | " + " | ".join(cells) + f" | {what} |")
+            md.append("")
+    text = "\n".join(md) + "\n"
+    os.makedirs(outdir, exist_ok=True)
+    with open(os.path.join(outdir, "configurations.md"), "w") as f:
+        f.write(text)
+    print(f"wrote {os.path.join(outdir, 'configurations.md')}")
+    return text
+
+
 def legacy_sections(report_md):
     """The case sections of an earlier report.md (written before summary.json was kept beside it):
     {name: (summary-table row, section text, provenance)}. Lets a run of a subset of the cases keep
@@ -425,7 +498,16 @@ def main():
     ap.add_argument("--replace", action="store_true",
                     help="report only the cases of this run (default: keep the other cases' sections from the "
                          "earlier report, docs/validation/summary.json)")
+    ap.add_argument("--compare", nargs="+", metavar="NAME=DIR",
+                    help="write OUT/configurations.md from one `sphkit validate --out DIR` folder per configuration "
+                         "(the section report.md includes) instead of the report")
     a = ap.parse_args()
+    if a.compare:
+        configs = [tuple(x.split("=", 1)) for x in a.compare]
+        if any(len(c) != 2 for c in configs):
+            ap.error("--compare takes NAME=DIR pairs")
+        compare_configurations(configs, a.outdir)
+        return 0
     with open(os.path.join(a.indir, "summary.json")) as f:
         summary = json.load(f)
     os.makedirs(a.outdir, exist_ok=True)
@@ -513,6 +595,12 @@ def main():
         for note in c.get("notes", []):
             md.append(note)
             md.append("")
+    # the configuration comparison (report.py --compare, scripts/validate-configurations.sh), kept
+    # beside the report and written into it
+    conf = os.path.join(a.outdir, "configurations.md")
+    if os.path.exists(conf):
+        with open(conf) as f:
+            md.append(f.read())
     if os.path.exists(a.findings):
         with open(a.findings) as f:
             md.append(f.read())

@@ -22,7 +22,8 @@ struct ValidateOptions {
   std::vector<std::string> cases, sets;
   std::string resolution = "low", out = "out/validation", report;
   int threads = 0;
-  bool noReport = false, list = false, updateDocs = false;
+  double supportRatio = 2;
+  bool noReport = false, list = false, updateDocs = false, noSchemeRuns = false;
 };
 
 std::string quote(const std::string& s) {
@@ -60,6 +61,8 @@ int runValidate(const ValidateOptions& o) {
   opts.outDir = o.out;
   opts.log = &std::cerr;
   opts.overrides = o.sets;
+  opts.supportRatio = o.supportRatio;
+  opts.schemeRuns = !o.noSchemeRuns;
   std::vector<v::CaseResult> results;
   for (const auto* c : chosen) {
     std::cerr << c->name << ": " << c->title << " (" << o.resolution << " resolution)" << std::endl;
@@ -69,6 +72,8 @@ int runValidate(const ValidateOptions& o) {
   cmd << "sphkit validate";
   for (const auto* c : chosen) cmd << " " << c->name;
   cmd << " --resolution " << o.resolution;
+  if (o.supportRatio != 2) cmd << " --support-ratio " << o.supportRatio;
+  if (o.noSchemeRuns) cmd << " --no-scheme-runs";
   for (const auto& x : o.sets) cmd << " --set " << x;
   v::writeSummary(opts, results, cmd.str());
 
@@ -121,6 +126,14 @@ Command addValidateCommand(CLI::App& app) {
                 "Write the report into docs/validation in the source tree (the committed report; make validate)")
       ->excludes(report);
   sub->add_option("--set", o->sets, "Override a key of every case's scene (key.path=value), to test a hypothesis");
+  sub->add_option("--support-ratio", o->supportRatio,
+                  "Kernel support radius in particle spacings for the cases that scale it with the resolution (all "
+                  "but taylor_green, which runs 4 and 10)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_flag("--no-scheme-runs", o->noSchemeRuns,
+                "Leave out the extra runs with the runner's delta-SPH scheme (a configuration that sets the density "
+                "scheme itself, scripts/validate-configurations.sh)");
   sub->add_flag("--no-report", o->noReport, "Only run and write the CSVs");
   sub->add_flag("--list", o->list, "List the cases and exit");
   sub->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::PositiveNumber);

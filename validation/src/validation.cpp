@@ -77,8 +77,10 @@ std::unique_ptr<Simulation<D>> load(const Options& o, const std::string& scene,
   return std::unique_ptr<Simulation<D>>(static_cast<Simulation<D>*>(any.release()));
 }
 
-std::vector<std::string> resolutionOverrides(double dx, double endTime, Scheme scheme = Scheme::Default) {
-  std::vector<std::string> v{"particle_spacing=" + fmt(dx, "%.17g"), "kernel.support_radius=" + fmt(2 * dx, "%.17g"),
+std::vector<std::string> resolutionOverrides(const Options& o, double dx, double endTime,
+                                             Scheme scheme = Scheme::Default) {
+  std::vector<std::string> v{"particle_spacing=" + fmt(dx, "%.17g"),
+                             "kernel.support_radius=" + fmt(o.supportRatio * dx, "%.17g"),
                              "time.end=" + fmt(endTime, "%.17g")};
   if (scheme == Scheme::DeltaSph) {
     v.push_back("wcsph.density=continuity");
@@ -261,7 +263,7 @@ RunResult runMartinMoyce(const Options& o, int particlesAcross, double endT) {
   const double a = 0.05715;  // the scene's column width, m
   const double dx = a / particlesAcross;
   const double Tscale = std::sqrt(2 * kG / a), tauScale = std::sqrt(kG / a);
-  auto sim = load<2>(o, "martin_moyce_2d.json", resolutionOverrides(dx, endT / Tscale));
+  auto sim = load<2>(o, "martin_moyce_2d.json", resolutionOverrides(o, dx, endT / Tscale));
   RunResult r;
   r.label = "a/dx = " + std::to_string(particlesAcross);
   r.resolution = particlesAcross;
@@ -338,7 +340,7 @@ RunResult hydrostatic(const Options& o, int layers, double endTime, Scheme schem
   const double Hf = D == 2 ? 0.2 : 0.1;  // the scenes' water depth, m
   const double dx = Hf / layers;
   auto sim =
-      load<D>(o, D == 2 ? "hydrostatic_2d.json" : "hydrostatic_3d.json", resolutionOverrides(dx, endTime, scheme));
+      load<D>(o, D == 2 ? "hydrostatic_2d.json" : "hydrostatic_3d.json", resolutionOverrides(o, dx, endTime, scheme));
   const std::string name = D == 2 ? "hydrostatic_2d" : "hydrostatic_3d";
   RunResult r;
   r.label = "H/dx = " + std::to_string(layers) + schemeLabel(scheme);
@@ -518,7 +520,7 @@ RunResult runLobovsky(const Options& o, int layers, double endT, Scheme scheme) 
   const double H = 0.3, L = 1.61;
   const double dx = H / layers;
   const double Tscale = std::sqrt(kG / H);
-  auto sim = load<2>(o, "lobovsky_2d.json", resolutionOverrides(dx, endT / Tscale, scheme));
+  auto sim = load<2>(o, "lobovsky_2d.json", resolutionOverrides(o, dx, endT / Tscale, scheme));
   RunResult r;
   r.label = "H/dx = " + std::to_string(layers) + schemeLabel(scheme);
   r.resolution = layers;
@@ -634,7 +636,7 @@ RunResult runPoiseuille(const Options& o, int layers, double endS) {
   const double nu = base.number("/" + base.solver + "/viscosity"), F = base.number("/gravity/0");
   const double dx = L / layers, tScale = L * L / nu;  // t = s L^2 / nu
   const double umax = F * L * L / (8 * nu);
-  auto sim = load<2>(o, "poiseuille_2d.json", resolutionOverrides(dx, endS * tScale));
+  auto sim = load<2>(o, "poiseuille_2d.json", resolutionOverrides(o, dx, endS * tScale));
   RunResult r;
   r.label = "L/dx = " + std::to_string(layers);
   r.resolution = layers;
@@ -901,21 +903,24 @@ const std::vector<CaseInfo>& cases() {
        [](const Options& o) {
          CaseResult c{"hydrostatic_2d", "Hydrostatic tank 2D", {}, {}};
          for (int n : pick(o, {20, 40}, {20, 40, 60})) c.runs.push_back(runHydrostatic(o, 2, n, 3.0));
-         for (int n : pick(o, {40}, {40, 60})) c.runs.push_back(runHydrostatic(o, 2, n, 3.0, Scheme::DeltaSph));
+         if (o.schemeRuns)
+           for (int n : pick(o, {40}, {40, 60})) c.runs.push_back(runHydrostatic(o, 2, n, 3.0, Scheme::DeltaSph));
          return c;
        }},
       {"hydrostatic_3d", "Hydrostatic tank 3D",
        [](const Options& o) {
          CaseResult c{"hydrostatic_3d", "Hydrostatic tank 3D", {}, {}};
          for (int n : pick(o, {10}, {10, 15})) c.runs.push_back(runHydrostatic(o, 3, n, 3.0));
-         for (int n : pick(o, {10}, {15})) c.runs.push_back(runHydrostatic(o, 3, n, 3.0, Scheme::DeltaSph));
+         if (o.schemeRuns)
+           for (int n : pick(o, {10}, {15})) c.runs.push_back(runHydrostatic(o, 3, n, 3.0, Scheme::DeltaSph));
          return c;
        }},
       {"lobovsky", "Dam break 2D against Lobovsky et al. (2014), H = 0.3 m",
        [](const Options& o) {
          CaseResult c{"lobovsky", "Dam break 2D against Lobovsky et al. (2014), H = 0.3 m", {}, {}};
          for (int n : pick(o, {20}, {20, 40})) c.runs.push_back(runLobovsky(o, n, 8.0));
-         for (int n : pick(o, {20}, {40})) c.runs.push_back(runLobovsky(o, n, 8.0, Scheme::DeltaSph));
+         if (o.schemeRuns)
+           for (int n : pick(o, {20}, {40})) c.runs.push_back(runLobovsky(o, n, 8.0, Scheme::DeltaSph));
          return c;
        }},
       {"poiseuille", "Poiseuille start-up 2D (Morris, Fox & Zhu 1997)",
