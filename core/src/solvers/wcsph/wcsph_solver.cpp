@@ -601,6 +601,7 @@ void WcsphSolver<D>::concentrationGradientPass(const K& Wk, const W& walls) {
   auto& P = this->particles_;
   const std::span<const Vec<D>> x = P.position;
   const auto& nbrs = this->neighbors_;
+  const bool solids = !this->solidWalls_.empty();
   parallelFor(this->ownedCount(), [&](std::size_t i) {
     const Vec<D> xi = x[i];
     Vec<D> grad(0);
@@ -619,6 +620,16 @@ void WcsphSolver<D>::concentrationGradientPass(const K& Wk, const W& walls) {
     this->forEachGhost(walls, xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
       if (nb.distance > 0) add(j, m.linear(nb.radiusVector), nb.distance);
     });
+    // the boundary particles of solids fill the support too, each with its lattice volume V_w:
+    // without them a particle next to a solid sees the concentration fall towards the wall and
+    // is shifted into it
+    if (solids)
+      this->solidWalls_.forEachNeighbor(xi, [&](const NeighborInfo<D>& nb) {
+        if (!(nb.distance > 0)) return;
+        const Vec<D> gradW = Wk.gradient(nb.radiusVector, nb.distance);
+        grad += wallVolume_ * gradW;
+        div -= wallVolume_ * dot<D>(nb.radiusVector, gradW);
+      });
     gradC_[i] = grad;
     divR_[i] = div;
   });
