@@ -287,8 +287,8 @@ interpolated pressure on the centre line (`probePressure`) what a sensor would r
 needs for the exact pressure. Surface flatness: the water height the colour-function gauge
 (`probeWaterHeight`) reads every dx along the centre line (`surface_gauge_std`), and the top particle of each
 lattice column (`surface_std`, which also counts how the particles are packed under the surface).
-Runs labelled "delta-SPH" use the continuity density with δ-SPH diffusion δ = 0.1
-(`--set wcsph.density=continuity --set wcsph.density_diffusion=0.1`); the others the default density summation.""",
+Runs labelled "summation" use the specification's density summation without diffusion or shifting
+(`--set wcsph.density=summation`); the others the defaults (continuity density, δ-SPH δ = 0.1, particle shifting).""",
     "hydrostatic_3d": """The same in 3D: a 0.1 × 0.1 m tank filled 0.1 m deep
 (`validation/scenes/hydrostatic_3d.json`), 3 s.""",
     "lobovsky": """Lobovsky et al. (2014), H = 0.3 m: tank 1.61 m × 0.6 m, column 0.6 m × 0.3 m at the left wall
@@ -297,19 +297,20 @@ sensor points on the right wall (`probePressure`), water heights come from the c
 gauges (`probeWaterHeight`), sampled every 0.005 in t√(g/H). Single impact peaks scatter
 strongly between repetitions of the experiment, so the metrics are the arrival time and the
 mean post-impact level (3 ≤ T ≤ 5) at sensor 1, and the RMS deviation of the gauge heights.
-Runs labelled "delta-SPH" use the continuity density with δ-SPH diffusion δ = 0.1; the others density summation.""",
+Runs labelled "summation" use the specification's density summation without diffusion or shifting; the others the
+defaults (continuity density, δ-SPH δ = 0.1, particle shifting).""",
     "poiseuille": """Start-up of plane Poiseuille flow (Morris, Fox & Zhu 1997): plates at y = 0 and y = L = 1 mm,
 periodic along x (0.5 mm), ν = 1e-6 m²/s, body force F = 1e-4 m/s² along x switched on at t = 0 on fluid
 at rest, so u_max = F L²/(8ν) = 1.25e-5 m/s, Re = 0.0125 and s = νt/L² = t in seconds
 (`validation/scenes/poiseuille_2d.json`: no-slip walls by antisymmetric mirror ghosts, cubic spline
-with support 2 dx, density summation, α = 0, c0 = 1e-3 m/s = 80 u_max). The particles are binned into
+with support 2 dx, the default density scheme, α = 0, c0 = 1e-3 m/s = 80 u_max). The particles are binned into
 rows of height dx; each row's mean vx is compared with the series solution (the header of
 `validation/data/analytic_poiseuille_startup_morris1997.csv`, 200 terms, evaluated at the row's mean
 height) at the table's times, and the end state (s = 1) with the steady profile 4η(1 − η). Metric:
 the L2 error ‖u − u_exact‖/‖u_exact‖ over the rows.""",
     "taylor_green": """Taylor–Green vortex, periodic [0, 1]², U = L = ρ0 = 1, ν = 0.01 (Re = 100), c0 = 10 U
 (`validation/scenes/taylor_green_2d.json`: continuity density with δ-SPH diffusion δ = 0.1, Wendland C2
-kernel, α = 0, no background pressure, negative pressures kept). The runner sets the analytic velocity
+kernel, α = 0, no background pressure, negative pressures kept, the default particle shifting). The runner sets the analytic velocity
 u = −U cos 2πx sin 2πy, v = U sin 2πx cos 2πy on the square lattice and the density of the analytic
 pressure p = −(ρU²/4)(cos 4πx + cos 4πy). Exact decay: U e^{bt} with b = −8π²ν/L². Three measures of
 the decay: the particle maximum max|v| (what the reference table gives), the kinetic energy
@@ -317,7 +318,7 @@ the decay: the particle maximum max|v| (what the reference table gives), the kin
 velocities onto it, which ignores the velocity noise of a disordered particle arrangement); decay
 rates are least-squares fits of their logarithms over 0.1 ≤ t ≤ 1. The support radius h is given in
 particle spacings: 4 dx is the usual δ-SPH set-up (Wendland with h/dx = 2), 10 dx the scene's
-default (see the findings).""",
+(chosen before shifting existed, when 4 dx decayed 27-40 % too fast: see the findings).""",
 }
 
 
@@ -344,8 +345,8 @@ PLOTTERS = {"dam_break": plot_dam_break, "hydrostatic_2d": plot_hydrostatic, "hy
 def headline(c):
     # cases run with both density schemes: the finest run of each
     if c["name"].startswith("hydrostatic") or c["name"] == "lobovsky":
-        plain = [r for r in c["runs"] if "delta-SPH" not in r["label"]]
-        delta = [r for r in c["runs"] if "delta-SPH" in r["label"]]
+        plain = configuration_runs(c)
+        delta = [r for r in c["runs"] if r not in plain]
         parts = [f"{r['label']}: {run_headline(c, r)}" for r in (plain[-1:] + delta[-1:])]
         return "; ".join(parts)
     return run_headline(c, c["runs"][-1])
@@ -382,11 +383,12 @@ def run_headline(c, r):
 
 def configuration_runs(case):
     """The runs of a case that a configuration's overrides define: all but the ones the runner adds
-    with its own density scheme (labelled "delta-SPH"), which a configuration overrides anyway."""
-    return [r for r in case["runs"] if "delta-SPH" not in r["label"]]
+    with its own density scheme (labelled "summation"; "delta-SPH" in reports before δ-SPH and shifting
+    became the defaults), which a configuration overrides anyway."""
+    return [r for r in case["runs"] if "delta-SPH" not in r["label"] and "summation" not in r["label"]]
 
 
-def compare_configurations(configs, outdir):
+def compare_configurations(configs, outdir, note=""):
     """configurations.md: for each case and each of its finest runs, the metrics of every
     configuration side by side, then particles, steps and wall time. configs: [(name, indir)],
     each indir a `sphkit validate --out` folder of one configuration (its summary.json)."""
@@ -399,7 +401,7 @@ def compare_configurations(configs, outdir):
     md = ["## Configurations", '<a id="configurations"></a>', ""]
     md.append("Every case run once per configuration, the same resolutions, one configuration after the other "
               "(`scripts/validate-configurations.sh`). A configuration is a set of scene overrides applied to every "
-              "case (the runner's extra delta-SPH runs are left out here: a configuration sets the density scheme "
+              "case (the runner's extra runs with its own density scheme are left out here: a configuration sets the density scheme "
               "itself):")
     md.append("")
     md.append("| configuration | overrides | command |\n|---|---|---|")
@@ -407,6 +409,9 @@ def compare_configurations(configs, outdir):
         ov = " ".join(f"`{x}`" for x in s.get("overrides", []))
         md.append(f"| **{name}** | {ov} | `{s.get('command', '')}` ({s.get('threads', '?')} threads) |")
     md.append("")
+    if note:
+        md.append(note)
+        md.append("")
     for n in names:
         per = []
         for name, s in loaded:
@@ -501,12 +506,14 @@ def main():
     ap.add_argument("--compare", nargs="+", metavar="NAME=DIR",
                     help="write OUT/configurations.md from one `sphkit validate --out DIR` folder per configuration "
                          "(the section report.md includes) instead of the report")
+    ap.add_argument("--note", help="a paragraph for configurations.md under the list of configurations (how the "
+                                   "runs were made, when not one after the other)")
     a = ap.parse_args()
     if a.compare:
         configs = [tuple(x.split("=", 1)) for x in a.compare]
         if any(len(c) != 2 for c in configs):
             ap.error("--compare takes NAME=DIR pairs")
-        compare_configurations(configs, a.outdir)
+        compare_configurations(configs, a.outdir, a.note or "")
         return 0
     with open(os.path.join(a.indir, "summary.json")) as f:
         summary = json.load(f)
@@ -556,9 +563,12 @@ def main():
               "takes much more than a few minutes (on a shared machine; wall times in each section's cost table).")
     md.append("")
     md.append("Solver: WCSPH as in the README. The free-surface cases (dam breaks, hydrostatic tanks) use its defaults: "
-              "cubic spline, support h = 2 dx, linear equation of state with c0 = 10 √(2 g H_fluid), Monaghan "
-              "artificial viscosity α = 0.02 plus ν = 1e-6 m²/s, mirror ghost walls, symplectic Euler, CFL 0.4. "
-              "The hydrostatic and Lobovsky cases also run with δ-SPH (continuity density, δ = 0.1; runs labelled so). "
+              "cubic spline, support h = 2 dx, continuity density with δ-SPH diffusion δ = 0.1, particle shifting "
+              "(Lind et al. 2012 with the flow's largest speed as the velocity scale, A = 4), linear equation of "
+              "state with c0 = 10 √(2 g H_fluid), Monaghan artificial viscosity α = 0.02 plus ν = 1e-6 m²/s, mirror "
+              "ghost walls, symplectic Euler, CFL 0.4 (chosen by the configuration comparison below). "
+              "The hydrostatic and Lobovsky cases also run with the specification's density summation (no diffusion, "
+              "no shifting; runs labelled \"summation\"). "
               "The Poiseuille and Taylor–Green scenes set their own options (periodic axes, no-slip walls, kernel, "
               "density method), listed in their sections; nothing is tuned per resolution.")
     md.append("")

@@ -23,6 +23,7 @@ namespace {
 
 struct BenchOptions {
   std::vector<int> dims;
+  std::vector<std::string> sets;
   std::vector<std::size_t> particles;
   int steps = 0;  // 0: chosen per size
   int warmup = 3;
@@ -62,6 +63,7 @@ nlohmann::ordered_json benchOne(int dim, std::size_t requested, int steps, int w
   std::vector<std::string> overrides;
   if (o.subdivision > 0) overrides.push_back("numerics.grid_subdivision=" + std::to_string(o.subdivision));
   if (o.separateForces) overrides.push_back("wcsph.fuse_force_stages=false");
+  overrides.insert(overrides.end(), o.sets.begin(), o.sets.end());
   if (o.solver != "wcsph") {
     // the bench scene is written for WCSPH (a fixed step, a wcsph section): another solver takes
     // its own adaptive step
@@ -210,6 +212,10 @@ Command addBenchCommand(CLI::App& app) {
   sub->add_flag("--separate-forces", o->separateForces, "Run viscosity and pressure as two passes (not fused)");
   sub->add_option("--solver", o->solver,
                   "Solver to time (a registered one: wcsph, dfsph, pbf; others at their adaptive step)");
+  sub->add_option("--set", o->sets,
+                  "Override a key of the bench scene (key.path=value), e.g. wcsph.density=continuity: the bench "
+                  "scene runs the specification's density summation")
+      ->type_name("KEY=VALUE");
   sub->add_option("--sim-time", o->simTime, "Run each size for this simulated time (s) instead of a number of steps")
       ->check(CLI::PositiveNumber);
   return {sub, [o] { return bench(*o); }};

@@ -52,8 +52,11 @@ def test_a_view_keeps_its_simulation_alive():
 
 
 def test_a_velocity_changed_in_numpy_changes_the_next_step():
-    a = sphkit.load(SCENES / "dam_break_2d.json")
-    b = sphkit.load(SCENES / "dam_break_2d.json")
+    # without particle shifting, whose flow-wide velocity scale (the default) would let the one
+    # changed velocity shift every particle a little: then only that particle moves differently
+    plain = {"wcsph.shifting": "none"}
+    a = sphkit.load(SCENES / "dam_break_2d.json", plain)
+    b = sphkit.load(SCENES / "dam_break_2d.json", plain)
     # a particle in the middle of the column
     x = b.particles.position
     k = int(np.argmin(np.linalg.norm(x - np.array([0.0286, 0.057], dtype=sphkit.REAL), axis=1)))

@@ -111,7 +111,7 @@ void checkHydrostaticAtRest(const RunResult& r) {
   EXPECT_LT(r.metric("surface_gauge_std"), 0.25);
   EXPECT_GT(r.metric("surface_offset"), -0.6);
   EXPECT_LT(r.metric("surface_offset"), 0.1);
-  // no particle reaches a wall (they start 0.5 dx from it; measured closest 0.16-0.40 dx)
+  // no particle reaches a wall (they start 0.5 dx from it; measured closest 0.16-0.42 dx)
   EXPECT_GT(r.metric("wall_min_gap"), 0.1);
 }
 
@@ -125,42 +125,44 @@ void checkHydrostaticProfile(const RunResult& r, double probeBound) {
   EXPECT_LT(r.metric("pressure_probe_max_rel"), probeBound);
 }
 
-// 2D with delta-SPH (continuity density, delta = 0.1), H/dx = 40: measured slope 0.99 %, bottom 0.49 %,
-// layer RMS 0.28 %, sensor max 4.65 % (the 3 % is missed at single points). Less
-// chaotic than summation but not insensitive: before a change that only moved the rounding of
-// the viscosity term it gave 2.06 % and 3.2 %, and runs perturbed by a viscosity of 0 to 1e-5
-// slopes of 1.4-2.1 % and sensors of 3.0-3.2 %.
+// 2D at the defaults (continuity density with delta-SPH, particle shifting), H/dx = 40, the
+// same run as in the high-resolution report: measured slope 1.62 %, bottom 1.35 %, layer RMS
+// 0.72 %, sensor max 1.45 %, every layer within 1.36 %: the 2 % at every sensor. (At
+// H/dx = 20 1.14 %; at H/dx = 60 the sensors reach 6.1 %, as with delta-SPH alone: not tested.)
+// Before shifting, delta-SPH alone gave sensors of 4.65 % here (3.0-3.2 % in runs perturbed
+// by a negligible viscosity).
 TEST(Hydrostatic, Tank2D) {
-  const RunResult r = runHydrostatic({}, 2, 40, 3.0, Scheme::DeltaSph);
+  const RunResult r = runHydrostatic({}, 2, 40, 3.0);
   record(r);
-  checkHydrostaticProfile(r, 5.0);
+  checkHydrostaticProfile(r, 2.0);
+  EXPECT_LT(r.metric("pressure_interior_max_rel"), 2.0);
   checkHydrostaticAtRest(r);
 }
 
-// 2D with density summation (the default), H/dx = 40: the final state depends on how the
+// 2D with the specification's density summation, H/dx = 40: the final state depends on how the
 // lattice happened to rearrange, chaotically: the fitted slope was 2.1, 2.3, 5.3, 6.7 and 7.0 %
 // off, and the sensor's largest error 4-11 %, in five runs that differ only by a viscosity of 0
 // to 1e-5 m^2/s (far below the artificial viscosity). No bound on the profile would test the
 // code rather than the luck of one realisation, so only the state of rest is checked here
 // (the profile is in the report; validation/findings.md).
 TEST(Hydrostatic, Tank2DSummation) {
-  const RunResult r = runHydrostatic({}, 2, 40, 3.0);
+  const RunResult r = runHydrostatic({}, 2, 40, 3.0, Scheme::Summation);
   record(r);
   checkHydrostaticAtRest(r);
 }
 
-// 3D, H/dx = 10. Summation: slope 0.44-0.68 %, RMS 0.97-1.16 %, sensor 2.5-2.9 %. delta-SPH:
-// slope 0.24 %, RMS 0.18 %, sensor 1.0 % (the 3 % at every point).
+// 3D, H/dx = 10. Defaults: sensor 0.89 %, every layer within 1.05 %. Summation: slope
+// 0.44-0.68 %, RMS 0.97-1.16 %, sensor 2.5-2.9 %.
 TEST(Hydrostatic, Tank3D) {
   const RunResult r = runHydrostatic({}, 3, 10, 3.0);
   record(r);
-  checkHydrostaticProfile(r, 5.0);
+  checkHydrostaticProfile(r, 2.0);
   checkHydrostaticAtRest(r);
 }
-TEST(Hydrostatic, Tank3DDeltaSph) {
-  const RunResult r = runHydrostatic({}, 3, 10, 3.0, Scheme::DeltaSph);
+TEST(Hydrostatic, Tank3DSummation) {
+  const RunResult r = runHydrostatic({}, 3, 10, 3.0, Scheme::Summation);
   record(r);
-  checkHydrostaticProfile(r, 3.0);
+  checkHydrostaticProfile(r, 5.0);
   checkHydrostaticAtRest(r);
 }
 
@@ -168,7 +170,8 @@ TEST(Hydrostatic, Tank3DDeltaSph) {
 TEST(Lobovsky, SurgeArrivesAtTheWallSensorWhenMeasured) {
   const RunResult r = runLobovsky({}, 20, 6.0);
   record(r);
-  // measured arrival at sensor 1: T = 2.444; simulated 2.457 (H/dx = 20)
+  // measured arrival at sensor 1: T = 2.444; simulated 2.392 at the defaults (H/dx = 20; 2.457
+  // with density summation)
   EXPECT_LT(std::abs(r.metric("p1_arrival_dev")), 0.1);
 }
 
@@ -211,11 +214,10 @@ TEST(Poiseuille, StartUpProfilesL40) {
 }
 
 // Taylor-Green vortex, Re = 100, 100 x 100 particles, Wendland C2 with support 10 dx (the scene),
-// delta-SPH, to t = 1; decay rates fitted over 0.1 <= t <= 1 against b = -8 pi^2 nu. Measured
-// at N = 100 (N = 200 in the report): decay rate of the kinetic energy +0.58 % (+1.40 %), of the
-// mode amplitude +0.08 % (+1.17 %), of the particle maximum max|v| +3.9 % (+3.5 %); max|v|
-// within 3.0 % (2.0 %) of U exp(b t), the mode within 0.7 % (0.8 %). With the usual support of
-// 4 dx the vortex decays 27-40 % too fast at both resolutions (not tested: findings.md).
+// delta-SPH and the default shifting, to t = 1; decay rates fitted over 0.1 <= t <= 1 against
+// b = -8 pi^2 nu. Measured at N = 100: decay rate of the kinetic energy -0.28 %, of the mode
+// amplitude -0.3 %, of the particle maximum max|v| +0.05 % (without shifting: +0.58, +0.08,
+// +3.9 %).
 TEST(TaylorGreen, DecayRateRe100) {
   const RunResult r = runTaylorGreen({}, 100, 1.0);
   record(r);
@@ -224,6 +226,21 @@ TEST(TaylorGreen, DecayRateRe100) {
   EXPECT_LT(std::abs(r.metric("decay_umax_dev")), 5.0);  // the target
   EXPECT_LT(r.metric("umax_max_rel"), 5.0);
   EXPECT_LT(r.metric("mode_max_rel"), 2.0);
+}
+
+// The same at the usual support of 4 dx (Wendland C2, h = 2 dx), where without shifting the
+// particles stretch into lines at the stagnation points and the vortex decays 27-40 % too fast.
+// Shifting with the flow's largest speed (the default) keeps the lattice regular there:
+// measured at N = 100 decay rate of E_k +0.34 %, of max|v| +0.78 %; the target is 5 %.
+// (Shifting with each particle's own speed, Lind's form, leaves the stagnation points alone:
+// +16.6 % at A = 2, +3.4 % only at A = 8; validation/findings.md.)
+TEST(TaylorGreen, DecayRateRe100AtTheUsualSupport) {
+  const RunResult r = runTaylorGreen({}, 100, 1.0, 4);
+  record(r);
+  EXPECT_LT(std::abs(r.metric("decay_ke_dev")), 5.0);
+  EXPECT_LT(std::abs(r.metric("decay_mode_dev")), 5.0);
+  EXPECT_LT(std::abs(r.metric("decay_umax_dev")), 5.0);
+  EXPECT_LT(r.metric("umax_max_rel"), 5.0);
 }
 
 }  // namespace

@@ -82,19 +82,16 @@ std::vector<std::string> resolutionOverrides(const Options& o, double dx, double
   std::vector<std::string> v{"particle_spacing=" + fmt(dx, "%.17g"),
                              "kernel.support_radius=" + fmt(o.supportRatio * dx, "%.17g"),
                              "time.end=" + fmt(endTime, "%.17g")};
-  if (scheme == Scheme::DeltaSph) {
-    v.push_back("wcsph.density=continuity");
-    v.push_back("wcsph.density_diffusion=0.1");
-  }
+  if (scheme == Scheme::Summation) v.push_back("wcsph.density=summation");
   return v;
 }
 
 // Run labels and CSV suffixes name the scheme when it is not the scene's own.
 std::string schemeLabel(Scheme s) {
-  return s == Scheme::DeltaSph ? ", delta-SPH" : "";
+  return s == Scheme::Summation ? ", summation" : "";
 }
 std::string schemeTag(Scheme s) {
-  return s == Scheme::DeltaSph ? "_delta" : "";
+  return s == Scheme::Summation ? "_summation" : "";
 }
 
 /// The solver's speed of sound when it reports one (weakly compressible solvers), else NaN.
@@ -904,7 +901,7 @@ const std::vector<CaseInfo>& cases() {
          CaseResult c{"hydrostatic_2d", "Hydrostatic tank 2D", {}, {}};
          for (int n : pick(o, {20, 40}, {20, 40, 60})) c.runs.push_back(runHydrostatic(o, 2, n, 3.0));
          if (o.schemeRuns)
-           for (int n : pick(o, {40}, {40, 60})) c.runs.push_back(runHydrostatic(o, 2, n, 3.0, Scheme::DeltaSph));
+           for (int n : pick(o, {40}, {40, 60})) c.runs.push_back(runHydrostatic(o, 2, n, 3.0, Scheme::Summation));
          return c;
        }},
       {"hydrostatic_3d", "Hydrostatic tank 3D",
@@ -912,7 +909,7 @@ const std::vector<CaseInfo>& cases() {
          CaseResult c{"hydrostatic_3d", "Hydrostatic tank 3D", {}, {}};
          for (int n : pick(o, {10}, {10, 15})) c.runs.push_back(runHydrostatic(o, 3, n, 3.0));
          if (o.schemeRuns)
-           for (int n : pick(o, {10}, {15})) c.runs.push_back(runHydrostatic(o, 3, n, 3.0, Scheme::DeltaSph));
+           for (int n : pick(o, {10}, {15})) c.runs.push_back(runHydrostatic(o, 3, n, 3.0, Scheme::Summation));
          return c;
        }},
       {"lobovsky", "Dam break 2D against Lobovsky et al. (2014), H = 0.3 m",
@@ -920,7 +917,7 @@ const std::vector<CaseInfo>& cases() {
          CaseResult c{"lobovsky", "Dam break 2D against Lobovsky et al. (2014), H = 0.3 m", {}, {}};
          for (int n : pick(o, {20}, {20, 40})) c.runs.push_back(runLobovsky(o, n, 8.0));
          if (o.schemeRuns)
-           for (int n : pick(o, {20}, {40})) c.runs.push_back(runLobovsky(o, n, 8.0, Scheme::DeltaSph));
+           for (int n : pick(o, {20}, {40})) c.runs.push_back(runLobovsky(o, n, 8.0, Scheme::Summation));
          return c;
        }},
       {"poiseuille", "Poiseuille start-up 2D (Morris, Fox & Zhu 1997)",

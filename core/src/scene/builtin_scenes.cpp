@@ -36,7 +36,8 @@ std::string benchDamBreakSceneJson(int dimension, std::size_t particles) {
          "  \"domain\": " + domain + ",\n" + "  \"particle_spacing\": " + jsonReal(dx) + ",\n" +
          "  \"gravity\": " + gravity + ",\n" + "  \"fluids\": [" + block + "],\n" +
          "  \"kernel\": {\"type\": \"cubic_spline\", \"support_radius\": " + jsonReal(h) + "},\n" +
-         "  \"wcsph\": {\"equation_of_state\": \"tait\", \"stiffness\": " + jsonReal(k) + ", \"tait_exponent\": 7},\n" +
+         "  \"wcsph\": {\"equation_of_state\": \"tait\", \"stiffness\": " + jsonReal(k) +
+         ", \"tait_exponent\": 7, \"density\": \"summation\"},\n" +
          "  \"time\": {\"end\": 1000, \"fixed_dt\": " + jsonReal(dt) + "},\n" +
          "  \"output\": {\"fps\": 0, \"formats\": []}\n}\n";
 }

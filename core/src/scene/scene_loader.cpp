@@ -370,6 +370,7 @@ void readSolver(Obj& root, Sections& sec, SceneDesc& s, Problems& p) {
   Obj own(p, root.get(entry->name), "/" + entry->name);
   JsonParamReader r(sec, &own, s.dimension);
   params->describe(r);
+  params->completeDefaults([&](std::string_view key) { return own.has(std::string(key)); });
   for (const auto& m : params->crossProblems(s.common)) {
     const auto colon = m.find(": ");
     p.add("/" + entry->name + "/" + m.substr(0, colon), colon == std::string::npos ? m : m.substr(colon + 2));

@@ -25,6 +25,10 @@ class SolverParams {
   /// Rules between fields ("key: ..." each), given the common parameters they may depend on;
   /// the ranges are checked through describe().
   virtual std::vector<std::string> crossProblems(const CommonParams& common) const = 0;
+  /// After a scene's section is read: the defaults that depend on another key's value, for the
+  /// keys the section did not give (given(key)); e.g. WCSPH's density diffusion and shifting,
+  /// which a scene that asks for density summation does not get unless it says so.
+  virtual void completeDefaults(const std::function<bool(std::string_view)>& given) = 0;
 };
 
 /// SolverParams holding a parameter struct P (with describe(ParamVisitor&) and, optionally,
@@ -43,6 +47,9 @@ class SolverParamsOf final : public SolverParams {
       return value.crossProblems();
     else
       return {};
+  }
+  void completeDefaults(const std::function<bool(std::string_view)>& given) override {
+    if constexpr (requires(P & p) { p.completeDefaults(given); }) value.completeDefaults(given);
   }
   P value{};
 };
@@ -70,7 +77,14 @@ SolverEntry makeSolverEntry(std::string name, std::string title) {
   SolverEntry e;
   e.name = std::move(name);
   e.title = std::move(title);
-  e.defaults = [] { return std::make_unique<SolverParamsOf<P>>(); };
+  // a scene's defaults: P::sceneDefaults() where P has one (the configuration its measurements
+  // chose), else P's own member defaults
+  e.defaults = []() -> std::unique_ptr<SolverParams> {
+    if constexpr (requires { P::sceneDefaults(); })
+      return std::make_unique<SolverParamsOf<P>>(P::sceneDefaults());
+    else
+      return std::make_unique<SolverParamsOf<P>>();
+  };
   e.make2 = [](const SolverSetup<2>& s, const SolverParams& p) -> std::unique_ptr<Solver<2>> {
     return std::make_unique<S<2>>(s, dynamic_cast<const SolverParamsOf<P>&>(p).value);
   };

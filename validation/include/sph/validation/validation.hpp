@@ -59,10 +59,11 @@ struct CaseResult {
 
 enum class Resolution { Low, High };
 
-/// The density scheme of a run: the scene's own (density summation, the solver's default), or
-/// the continuity density with delta-SPH diffusion 0.1 (`wcsph.density = continuity`,
-/// `wcsph.density_diffusion = 0.1`) on top of it.
-enum class Scheme { Default, DeltaSph };
+/// The density scheme of a run: the scene's own (the solver's defaults: continuity density with
+/// delta-SPH diffusion and particle shifting), or the specification's method for comparison,
+/// density summation without diffusion or shifting (`wcsph.density = summation`, which takes
+/// both away where the scene does not set them).
+enum class Scheme { Default, Summation };
 
 struct Options {
   Resolution resolution = Resolution::Low;

@@ -1,7 +1,9 @@
 #pragma once
 // The WCSPH solver's own parameters (the scene's `wcsph` section); what every solver shares is
 // in CommonParams.
+#include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "sph/params/param.hpp"
@@ -48,6 +50,11 @@ inline constexpr Choice kShiftingVelocityChoices[] = {{"particle", static_cast<i
 
 /// In both equations of state the stiffness k = c0^2 is the slope dP/drho at rest density, so
 /// c0 = sqrt(k) is the numerical speed of sound.
+///
+/// Two sets of defaults: the members' (WcsphParams{}) are the specification's method, density
+/// summation without diffusion or shifting, which the stage tests build on; a scene that does not
+/// say gets sceneDefaults(), the configuration the validation cases measured best
+/// (docs/validation/report.md, "Configurations").
 struct WcsphParams {
   EquationOfState equationOfState = EquationOfState::Linear;
   Real stiffness = 0;                 ///< k, m^2/s^2 (= c0^2). 0: chosen at initialize() so that
@@ -116,6 +123,30 @@ struct WcsphParams {
             "a flat surface row has 1.48 / 2.49, the interior 2.02 / 3.06)",
             Range::closed(0, 1), "", true},
            shiftingSurfaceThreshold);
+  }
+
+  /// What a scene gets for the keys it does not give: the continuity density with delta-SPH
+  /// diffusion (0.1) and shifting with the flow-wide velocity scale (A = 4). Measured against every
+  /// validation case with the specification's method, delta-SPH alone and summation with
+  /// shifting (scripts/validate-configurations.sh, docs/validation/report.md).
+  static WcsphParams sceneDefaults() {
+    WcsphParams p;
+    p.density = DensityMethod::Continuity;
+    p.densityDiffusion = 0.1f;
+    p.shifting = ShiftingMethod::Lind;
+    p.shiftingVelocity = ShiftingVelocity::Max;
+    p.shiftingCoefficient = 4;
+    return p;
+  }
+
+  /// A scene that asks for density summation and says nothing of the density diffusion or the
+  /// shifting gets neither: the specification's method is one key away (`"density":
+  /// "summation"`); summation with shifting is a choice to make explicitly (it breaks up free
+  /// surfaces in the dam breaks, docs/validation).
+  void completeDefaults(const std::function<bool(std::string_view)>& given) {
+    if (density != DensityMethod::Summation) return;
+    if (!given("density_diffusion")) densityDiffusion = 0;
+    if (!given("shifting")) shifting = ShiftingMethod::None;
   }
 
   /// Rules between fields, "key: ..." each (the ranges are the visitor's).
