@@ -389,7 +389,7 @@ def configuration_runs(case):
 
 
 def compare_configurations(configs, outdir, note=""):
-    """configurations.md: for each case and each of its finest runs, the metrics of every
+    """configurations.md: for each case and each of its runs, the metrics of every
     configuration side by side, then particles, steps and wall time. configs: [(name, indir)],
     each indir a `sphkit validate --out` folder of one configuration (its summary.json)."""
     loaded = []
@@ -418,15 +418,11 @@ def compare_configurations(configs, outdir, note=""):
             c = next((c for c in s["cases"] if c["name"] == n), None)
             per.append((name, c))
         first = next(c for _, c in per if c)
-        # the finest run of each support ratio / series: the last run of each distinct label suffix
+        # every run of the case (each resolution, each support ratio): one table each
         labels = [r["label"] for r in configuration_runs(first)]
-        groups = {}
-        for lab in labels:
-            key = lab.split(", ", 1)[1] if ", " in lab else ""
-            groups[key] = lab  # the last (finest) label of each group
         md.append(f"### {first['title']}")
         md.append("")
-        for lab in groups.values():
+        for lab in labels:
             runs = []
             for name, c in per:
                 r = next((r for r in configuration_runs(c) if r["label"] == lab), None) if c else None
@@ -487,7 +483,8 @@ def legacy_sections(report_md):
                     body.append(b)
             while body and not body[-1].strip():
                 body.pop()
-            out[name] = (rows.get(name, ""), "\n".join(body), own)
+            if name != "configurations":  # written from configurations.md every time
+                out[name] = (rows.get(name, ""), "\n".join(body), own)
             i = j
         else:
             i += 1
