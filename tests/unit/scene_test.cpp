@@ -12,6 +12,8 @@
 #include "sph/scene/param_docs.hpp"
 #include "sph/scene/scene_loader.hpp"
 #include "sph/scene/simulation.hpp"
+#include "sph/solvers/registry.hpp"
+#include "sph/solvers/wcsph/wcsph_params.hpp"
 
 namespace sph {
 namespace {
@@ -64,6 +66,33 @@ TEST(SceneDefault, DefaultSimulationIsTheSceneFile) {
   for (int s = 0; s < 5; ++s) a->step(), b->step();
   EXPECT_EQ(0, std::memcmp(A.position.data(), B.position.data(), A.size() * sizeof(Vec<2>)));
   EXPECT_EQ(a->time(), b->time());
+}
+
+// The WCSPH defaults a scene gets (WcsphParams::sceneDefaults: continuity density, delta-SPH 0.1,
+// shifting at the flow's largest speed with A = 4), and the specification's method one key away:
+// "density": "summation" alone turns the diffusion and the shifting off; given explicitly they stay.
+TEST(SceneLoader, WcsphDefaultsAndTheSpecificationsMethodOneKeyAway) {
+  auto wcsph = [](const std::vector<std::string>& sets) {
+    const SceneDesc s = parseScene(kMinimal2D, "test", sets);
+    return dynamic_cast<const SolverParamsOf<WcsphParams>&>(*s.solverParams).value;
+  };
+  const WcsphParams d = wcsph({});
+  EXPECT_EQ(d.density, DensityMethod::Continuity);
+  EXPECT_EQ(d.densityDiffusion, Real(0.1));
+  EXPECT_EQ(d.shifting, ShiftingMethod::Lind);
+  EXPECT_EQ(d.shiftingVelocity, ShiftingVelocity::Max);
+  EXPECT_EQ(d.shiftingCoefficient, Real(4));
+  const WcsphParams spec = wcsph({"wcsph.density=\"summation\""});
+  EXPECT_EQ(spec.density, DensityMethod::Summation);
+  EXPECT_EQ(spec.densityDiffusion, Real(0));
+  EXPECT_EQ(spec.shifting, ShiftingMethod::None);
+  const WcsphParams chosen = wcsph({"wcsph.density=\"summation\"", "wcsph.shifting=\"lind\""});
+  EXPECT_EQ(chosen.shifting, ShiftingMethod::Lind);
+  // the C++ struct's own defaults are the specification's method
+  EXPECT_EQ(WcsphParams{}.density, DensityMethod::Summation);
+  EXPECT_EQ(WcsphParams{}.shifting, ShiftingMethod::None);
+  EXPECT_TRUE(WcsphParams{}.validate().empty());
+  EXPECT_TRUE(WcsphParams::sceneDefaults().validate().empty());
 }
 
 TEST(SceneLoader, FillsDefaultsAndCountsParticles) {
