@@ -656,9 +656,7 @@ void WcsphSolver<D>::shiftPass(const K& Wk, const W& walls, Real dt) {
   const Real surface = params_.shiftingSurfaceThreshold * static_cast<Real>(D);
   // U = max |v_j| (shifting_velocity "max"): over the fluid after the move, every rank's
   const bool flowWide = params_.shiftingVelocity == ShiftingVelocity::Max;
-  const Real umax =
-      flowWide ? std::sqrt(this->maxOverParticles([&](std::size_t i) { return lengthSquared<D>(P.velocity[i]); }))
-               : Real(0);
+  const Real umax = flowWide ? this->maxSpeed() : Real(0);
   parallelFor(this->ownedCount(), [&](std::size_t i) {
     const Real Di = a * (flowWide ? umax : std::sqrt(lengthSquared<D>(P.velocity[i])));
     const Vec<D> gi = gradC_[i];
