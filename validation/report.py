@@ -430,14 +430,9 @@ def compare_configurations(configs, outdir, note=""):
             ref = next(r for _, r in runs if r)
             md.append(f"{lab}:")
             md.append("")
-            md.append("| metric | " + " | ".join(name for name, _ in runs) + " | what |")
-            md.append("|---|" + "---|" * len(runs) + "---|")
-            for m0 in ref["metrics"]:
-                cells = []
-                for _, r in runs:
-                    m = next((m for m in r["metrics"] if m["key"] == m0["key"]), None) if r else None
-                    cells.append(fmt(m["value"], m["unit"]) if m else "")
-                md.append(f"| `{m0['key']}` | " + " | ".join(cells) + " | " + m0["what"].replace("|", "\\|") + " |")
+            # the report's metric table, one column per configuration (empty where it lacks the run)
+            columns = {"runs": [{"label": name, "metrics": r["metrics"] if r else []} for name, r in runs]}
+            md.append(metric_table(columns, [m["key"] for m in ref["metrics"]]).rstrip("\n"))
             for key, what in (("particles", "particles"), ("steps", "time steps"),
                               ("wall_time_s", "wall time (s), one configuration after the other")):
                 cells = []
