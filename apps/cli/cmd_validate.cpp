@@ -132,8 +132,8 @@ Command addValidateCommand(CLI::App& app) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   sub->add_flag("--no-scheme-runs", o->noSchemeRuns,
-                "Leave out the extra runs with the runner's delta-SPH scheme (a configuration that sets the density "
-                "scheme itself, scripts/validate-configurations.sh)");
+                "Leave out the runner's extra runs with the specification's density summation (a configuration that "
+                "sets the density scheme itself, scripts/validate-configurations.sh)");
   sub->add_flag("--no-report", o->noReport, "Only run and write the CSVs");
   sub->add_flag("--list", o->list, "List the cases and exit");
   sub->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::PositiveNumber);

@@ -73,7 +73,7 @@ struct Options {
   std::vector<std::string> overrides;   ///< `--set` values applied to every case's scene (diagnostics)
   double supportRatio = 2;              ///< kernel support radius in spacings, for the cases that set it per resolution
                                         ///< (all but Taylor-Green, which runs its own 4 and 10)
-  bool schemeRuns = true;               ///< also the runs with the runner's own density scheme (delta-SPH), which a
+  bool schemeRuns = true;               ///< also the runs with the runner's own density scheme (summation), which a
                                         ///< configuration that sets the scheme itself makes duplicates
 };
 
