@@ -18,13 +18,13 @@ class HydrostaticTest : public ::testing::Test {
 TYPED_TEST_SUITE(HydrostaticTest, test::Dims);
 
 // The solver options a column must stay hydrostatic with.
-enum class Variant { Defaults, ContinuityDeltaSph, WendlandC2, NoSlip };
+enum class Variant { Defaults, Summation, WendlandC2, NoSlip };
 const char* variantName(Variant v) {
   switch (v) {
     case Variant::Defaults:
-      return "defaults";
-    case Variant::ContinuityDeltaSph:
-      return "continuity density + delta-SPH 0.1";
+      return "defaults (continuity density, delta-SPH 0.1, shifting)";
+    case Variant::Summation:
+      return "density summation (the specification's method)";
     case Variant::WendlandC2:
       return "Wendland C2";
     case Variant::NoSlip:
@@ -38,15 +38,13 @@ void checkColumnSettles(Variant variant) {
   SCOPED_TRACE(variantName(variant));
   const Real H = D == 2 ? 0.2f : 0.1f, dx = 0.01f, rho0 = 1000, g = 9.81f;
   std::vector<std::string> overrides;
-  if (variant == Variant::ContinuityDeltaSph) {
-    overrides = {"wcsph.density=continuity",
-                 "wcsph.density_diffusion=0.1"};  // with the hydrostatic part subtracted it must not drain the column
-  }
+  // (the defaults' delta-SPH term has its hydrostatic part subtracted: it must not drain the column)
+  if (variant == Variant::Summation) overrides = {"wcsph.density=summation"};
   if (variant == Variant::WendlandC2) {
     // A kernel for wider supports: at h = 2 dx its lattice gradient moment is 5-6 % short of the
     // integral and the column settles 8 % too steep (2D). Measured slopes / (-rho0 g): 2D at 3 dx
-    // 1.064, at 4 dx 1.031; 3D at 3 dx 0.992. (Defaults: 1.048 in 2D, 0.991 in 3D; continuity +
-    // delta-SPH 1.012 and 0.994; no-slip 1.015 and 0.998.)
+    // 1.064, at 4 dx 1.031; 3D at 3 dx 0.992. (Summation: 1.048 in 2D, 0.991 in 3D; continuity +
+    // delta-SPH 1.012 and 0.994; no-slip 1.015 and 0.998; measured before shifting was a default.)
     overrides = {"kernel.type=wendland_c2", "kernel.support_radius=" + jsonReal((D == 2 ? 4 : 3) * dx)};
   }
   if (variant == Variant::NoSlip) overrides = {"boundary.wall=no_slip"};
@@ -96,7 +94,7 @@ void checkColumnSettles(Variant variant) {
 // compression (c0 = 10 sqrt(2gH)), and nothing leaves the box: on the defaults and with each
 // density, kernel and wall option.
 TYPED_TEST(HydrostaticTest, ColumnSettlesToHydrostaticPressure) {
-  for (Variant v : {Variant::Defaults, Variant::ContinuityDeltaSph, Variant::WendlandC2, Variant::NoSlip})
+  for (Variant v : {Variant::Defaults, Variant::Summation, Variant::WendlandC2, Variant::NoSlip})
     checkColumnSettles<TestFixture::D>(v);
 }
 
