@@ -20,6 +20,7 @@
 #include "sph/boundary/domain.hpp"
 #include "sph/geometry/solid.hpp"
 #include "sph/neighbors/uniform_grid.hpp"
+#include "sph/boundary/solid_load.hpp"
 
 namespace sph {
 
@@ -46,6 +47,14 @@ class SolidWalls {
     if (!position.empty()) grid_.forEachNeighbor(x, position, std::forward<F>(f));
   }
 
+  /// The point solid s's torque is taken about: the centre of its surface's bounding box (a
+  /// sphere's centre, a box's centre), or its placement's translation when the surface is
+  /// unbounded (a plane).
+  Vec<D> referencePoint(std::size_t s) const;
+  /// Per solid, the sums over its boundary particles of `force` and of (x_w - c) x force, c its
+  /// referencePoint, added in boundary-particle order (the same for any thread count).
+  std::vector<SolidLoad> loads() const;
+
   /// The safety net: if x is inside a solid's material (distance < 0), moves it to the surface
   /// along the normal, x - d n, and reverses its inward normal velocity scaled by `restitution`.
   /// Returns true if it pushed x back.
@@ -71,6 +80,7 @@ class SolidWalls {
   std::vector<Real> pressure;    ///< Pa
   std::vector<Real> density;     ///< kg/m^3
   std::vector<Vec<D>> velocity;  ///< m/s, the velocity the viscous terms see
+  std::vector<Vec<D>> force;     ///< N, what the fluid exerts on the boundary particle (loads())
 
  private:
   std::vector<Solid<D>> solids_;

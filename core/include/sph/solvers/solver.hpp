@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "sph/boundary/domain.hpp"
+#include "sph/boundary/solid_load.hpp"
 #include "sph/params/param.hpp"
 #include "sph/particles/particle_set.hpp"
 #include "sph/solvers/common_params.hpp"
@@ -165,6 +166,10 @@ class Solver {
   /// Mean number of neighbours per particle in the last neighbour search (the particle itself
   /// not counted).
   virtual double meanNeighbors() const = 0;
+  /// The force and torque the fluid exerted on each solid in the last step, in the scene's order
+  /// (the reaction to the boundary particles' pair forces on the fluid); empty without solids
+  /// or before the first step.
+  virtual std::vector<SolidLoad> solidLoads() const { return {}; }
 
   // --- domain decomposition (docs/mpi.md) ---
   /// Runs the following steps on this rank's share of the particles, with ghosts and reductions

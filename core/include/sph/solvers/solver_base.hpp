@@ -66,6 +66,7 @@ class SolverBase : public Solver<D> {
   /// Times checkBoundary() found a particle inside a solid and pushed it back to its surface,
   /// over the run (0 in a good run: the boundary particles keep the fluid out).
   std::uint64_t solidPushbacks() const { return solidPushbacks_; }
+  std::vector<SolidLoad> solidLoads() const override { return solidLoads_; }
   const WallParams& wallParams() const { return wallParams_; }
   const UniformGrid<D>& grid() const { return grid_; }
   /// Neighbours of every particle, rebuilt by gridSearch().
@@ -167,6 +168,7 @@ class SolverBase : public Solver<D> {
   WallModel<D> walls_;
   SolidWalls<D> solidWalls_;
   std::uint64_t solidPushbacks_ = 0;
+  std::vector<SolidLoad> solidLoads_;  ///< of the last step, filled by a solver with a solid wall model
   Vec<D> gravity_{0};
   Real spacing_ = 0;
   ParticleSet<D> particles_;

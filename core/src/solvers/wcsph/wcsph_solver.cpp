@@ -436,6 +436,7 @@ requires SupportedDim<D>
 void WcsphSolver<D>::pressureAcceleration() {
   forceStages<false, true>();
   this->checkFinite(kStageNames[kPressure], "acceleration", nullptr, &this->particles_.acceleration);
+  if (!this->solidWalls_.empty()) this->withSolverKernel([&](const auto& k) { solidLoadPass(k); });
 }
 
 template <int D>
@@ -493,20 +494,11 @@ void WcsphSolver<D>::forcePass(const K& Wk, const W& walls) {
         accP += terms.pressure(pi, P.mass[j] * f, pg / (rhog * rhog), gradW);
       }
     });
-    // boundary particles of solids (Adami et al. 2012): mass rho_w V_w, the extrapolated
-    // pressure and the wall velocity of solidWallPass
+    // boundary particles of solids (Adami et al. 2012)
     if (solids)
       this->solidWalls_.forEachNeighbor(xi, [&](const NeighborInfo<D>& nb) {
         if (nb.distance <= 0) return;
-        const auto& Wl = this->solidWalls_;
-        const auto w = static_cast<std::size_t>(nb.particleIndex);
-        const Real rhow = Wl.density[w], mw = rhow * wallVolume_;
-        const Real dW = Wk.derivative(nb.distance);
-        const Vec<D> gradW = nb.radiusVector * (dW / nb.distance);
-        if constexpr (viscous)
-          accV += terms.viscosity(vi, rhoi, invRhoi, mw, rhow, Real(1) / rhow, nb.radiusVector, nb.distanceSquared,
-                                  Wl.velocity[w], gradW, dW * nb.distance);
-        if constexpr (pressure) accP += terms.pressure(pi, mw, Wl.pressure[w] / (rhow * rhow), gradW);
+        solidPair<viscous, pressure>(Wk, terms, i, nb, accV, accP);
       });
     // same order as the separate stages: viscosity first, then pressure
     if constexpr (viscous) P.acceleration[i] += accV;
@@ -516,9 +508,60 @@ void WcsphSolver<D>::forcePass(const K& Wk, const W& walls) {
 
 template <int D>
 requires SupportedDim<D>
+template <bool viscous, bool pressure, class K>
+void WcsphSolver<D>::solidPair(const K& Wk, const PairForces<D>& terms, std::size_t i, const NeighborInfo<D>& nb,
+                               Vec<D>& accV, Vec<D>& accP) const {
+  // boundary particle w = nb.particleIndex of a solid on fluid particle i (Adami et al. 2012):
+  // mass rho_w V_w, the extrapolated pressure and the wall velocity of solidWallPass;
+  // nb.radiusVector = x_i - x_w
+  const auto& P = this->particles_;
+  const auto& Wl = this->solidWalls_;
+  const auto w = static_cast<std::size_t>(nb.particleIndex);
+  const Real rhow = Wl.density[w], mw = rhow * wallVolume_;
+  const Real dW = Wk.derivative(nb.distance);
+  const Vec<D> gradW = nb.radiusVector * (dW / nb.distance);
+  if constexpr (viscous)
+    accV += terms.viscosity(P.velocity[i], P.density[i], invRho_[i], mw, rhow, Real(1) / rhow, nb.radiusVector,
+                            nb.distanceSquared, Wl.velocity[w], gradW, dW * nb.distance);
+  if constexpr (pressure) accP += terms.pressure(pOverRho2_[i], mw, Wl.pressure[w] / (rhow * rhow), gradW);
+}
+
+template <int D>
+requires SupportedDim<D>
+template <class K>
+void WcsphSolver<D>::solidLoadPass(const K& Wk) {
+  // What the fluid exerts on each boundary particle w: the reaction to the pair forces w exerts
+  // on the fluid particles f within h of it (forcePass, the same terms: Newton's third law),
+  //   F_w = - sum_f m_f (a_visc + a_pressure)_{f <- w},
+  // a gather over the fluid around w; SolidWalls::loads() adds them up per solid.
+  auto& Wl = this->solidWalls_;
+  const auto& P = this->particles_;
+  const std::span<const Vec<D>> x = P.position;
+  const auto terms = PairForces<D>::make(this->common_.supportRadius, params_.viscosity, params_.alpha, params_.beta,
+                                         params_.epsilon, soundSpeed_);
+  parallelFor(Wl.size(), [&](std::size_t w) {
+    Vec<D> F(0);
+    this->grid_.forEachNeighbor(Wl.position[w], x, [&](const NeighborInfo<D>& nb) {
+      if (nb.distance <= 0) return;
+      const auto f = static_cast<std::size_t>(nb.particleIndex);
+      NeighborInfo<D> fw = nb;  // seen from f: radiusVector = x_f - x_w
+      fw.particleIndex = static_cast<int>(w);
+      fw.radiusVector = -nb.radiusVector;
+      Vec<D> aV(0), aP(0);
+      solidPair<true, true>(Wk, terms, f, fw, aV, aP);
+      F -= P.mass[f] * (aV + aP);
+    });
+    Wl.force[w] = F;
+  });
+  this->solidLoads_ = Wl.loads();
+}
+
+template <int D>
+requires SupportedDim<D>
 void WcsphSolver<D>::viscosityAndPressureAcceleration() {
   forceStages<true, true>();
   this->checkFinite(kStageNames[kPressure], "acceleration", nullptr, &this->particles_.acceleration);
+  if (!this->solidWalls_.empty()) this->withSolverKernel([&](const auto& k) { solidLoadPass(k); });
 }
 
 template <int D>

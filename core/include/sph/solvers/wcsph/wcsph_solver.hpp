@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "sph/forces/pair_forces.hpp"
 #include "sph/solvers/density_error.hpp"
 #include "sph/solvers/solver_base.hpp"
 #include "sph/solvers/wcsph/wcsph_params.hpp"
@@ -79,6 +80,15 @@ class WcsphSolver final : public SolverBase<D> {
   void solidWallPass(const K& kernel);
   template <bool viscous, bool pressure, class K, class W>
   void forcePass(const K& kernel, const W& walls);
+  /// Adds the viscous and pressure accelerations boundary particle nb.particleIndex gives fluid
+  /// particle i to accV and accP (nb from i: radiusVector = x_i - x_w).
+  template <bool viscous, bool pressure, class K>
+  void solidPair(const K& kernel, const PairForces<D>& terms, std::size_t i, const NeighborInfo<D>& nb, Vec<D>& accV,
+                 Vec<D>& accP) const;
+  /// The force of the fluid on every boundary particle and the loads per solid (solidLoads()),
+  /// after the force stages, from the same pair terms.
+  template <class K>
+  void solidLoadPass(const K& kernel);
   template <bool viscous, bool pressure>
   void forceStages();
   template <class K, class W>
