@@ -64,7 +64,7 @@ bool isRunFile(const std::string& n) {
     return n.size() >= std::strlen(s) && n.compare(n.size() - std::strlen(s), std::string::npos, s) == 0;
   };
   const bool checkpoint = n.rfind("checkpoint_", 0) == 0 || n.rfind("interrupted.", 0) == 0;
-  if (n == kMarker || n == "probes.csv") return true;
+  if (n == kMarker || n == "probes.csv" || n == "solid_forces.csv") return true;
   if (n.rfind("frame_", 0) == 0 && (ends(".vtu") || ends(".ply") || ends(".csv"))) return true;
   // serial checkpoints; those of an MPI run: per rank .rankRRRR.sphc and the .json manifest
   if (checkpoint && (ends(".sphc") || ends(".json"))) return true;
@@ -290,6 +290,7 @@ int runLoop(sph::SimulationBase& sim, const RunOptions& o, const std::string& sc
     fs::create_directories(outDir, ec);
     const fs::path cp = obs.writeCheckpoint("interrupted");
     if (!scene.probes.empty()) sph::writeFileAtomic(outDir / "probes.csv", sim.probeCsv());
+    if (outputNeeded && !scene.solids.empty()) sph::writeFileAtomic(outDir / "solid_forces.csv", sim.solidForceCsv());
     error("interrupted at t = " + num(sim.time()) + " s, step " + std::to_string(sim.stepCount()) +
           "; checkpoint written to " + cp.string() + "\n  continue with: " + launcher() + "sphkit run " +
           (sceneArg.empty() ? std::string() : sceneArg + " ") + "--resume " + cp.string());
@@ -297,6 +298,8 @@ int runLoop(sph::SimulationBase& sim, const RunOptions& o, const std::string& sc
   }
   if (o.checkpointEvery > 0) obs.writeCheckpoint("checkpoint_final");
   if (!scene.probes.empty()) sph::writeFileAtomic(outDir / "probes.csv", sim.probeCsv());  // docs/scene-format.md
+  // with the frames (not with --format none), docs/scene-format.md
+  if (outputNeeded && !scene.solids.empty()) sph::writeFileAtomic(outDir / "solid_forces.csv", sim.solidForceCsv());
   const double wall = nowSeconds() - start;
   bar.update(sim.time(), sim.stepCount() - steps0, sim.particleCount(), wall, true);
   bar.done();

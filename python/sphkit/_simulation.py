@@ -333,6 +333,17 @@ class Simulation:
         table = np.array(rows, dtype=np.float64).reshape(len(rows), len(names) + 1)
         return {"t": table[:, 0], **{n: table[:, i + 1] for i, n in enumerate(names)}}
 
+    def solid_forces(self) -> dict[str, np.ndarray]:
+        """The loads of the fluid on the scene's solids so far, as ``solid_forces.csv``: at every
+        frame after t = 0 one row per solid, ``"t"`` (s), ``"solid"`` (its index in ``solids``),
+        the force ``"fx"``, ``"fy"`` (, ``"fz"``) in N (N/m in 2D) and the torque about the
+        solid's reference point (the centre of its bounding box) in N m, ``"tz"`` in 2D, ``"tx"``,
+        ``"ty"``, ``"tz"`` in 3D; each the mean over the steps since the previous frame, weighted
+        by their time steps. Empty arrays without solids."""
+        names, rows = self._core.solid_forces()
+        table = np.array(rows, dtype=np.float64).reshape(len(rows), len(names))
+        return {n: table[:, i] for i, n in enumerate(names)}
+
     @property
     def params(self) -> "Params":
         """The solver's parameters, by their ``--set`` names (see :class:`Params`)."""

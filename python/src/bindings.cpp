@@ -709,5 +709,14 @@ NB_MODULE(_core, m) {
             for (const auto& p : s.sim().scene().probes) names.push_back(p.name);
             return std::make_pair(names, s.sim().probeSamples());
           },
-          "The probe names and the samples so far (t first, one value per probe).");
+          "The probe names and the samples so far (t first, one value per probe).")
+      .def(
+          "solid_forces",
+          [](PySimulation& s) {
+            std::vector<std::string> names{"t", "solid", "fx", "fy"};
+            if (s.sim().dimension() == 3) names.insert(names.end(), {"fz", "tx", "ty"});
+            names.push_back("tz");
+            return std::make_pair(names, s.sim().solidForceSamples());
+          },
+          "The columns of solid_forces.csv and its rows so far (one per solid and frame).");
 }

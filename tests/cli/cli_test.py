@@ -431,7 +431,28 @@ def test_interrupt_and_output_folder(tmp):
     check(rc == 2 and "not a folder" in err, f"--out names a file: {rc} {err}")
 
 
+def test_solid_forces(tmp):
+    # a scene with a solid writes solid_forces.csv beside its frames: a row per solid and frame
+    # after t = 0, finite, and the wedge in the dam break's path is pushed downstream and down
+    out_dir = tmp / "o"
+    run_ok("run", SCENES / "dam_break_obstacle_2d.json", "--end-time", 0.3, "--fps", 20, "--format", "csv",
+           "--out", out_dir, "--quiet")
+    rows = read_csv(out_dir / "solid_forces.csv")
+    check(list(rows[0]) == ["t", "solid", "fx", "fy", "tz"], f"solid_forces.csv header: {list(rows[0])}")
+    check([round(float(r["t"]), 6) for r in rows] == [round(0.05 * k, 6) for k in range(1, 7)],
+          f"one row per frame after t = 0: {[r['t'] for r in rows]}")
+    vals = [float(r[k]) for r in rows for k in ("fx", "fy", "tz")]
+    check(all(v == v and abs(v) < 1e30 for v in vals), "finite loads")
+    late = rows[-1]
+    check(float(late["fx"]) > 0 and float(late["fy"]) < 0, f"the surge pushes the wedge downstream and down: {late}")
+    # --format none writes nothing, solids or not
+    out, _ = run_ok("run", SCENES / "dam_break_obstacle_2d.json", "--max-steps", 3, "--format", "none", "--json",
+                    "--quiet", cwd=tmp)
+    check(json.loads(out)["output_dir"] is None and not (tmp / "out").exists(), "--format none: no folder")
+
+
 TESTS = {
+    "SolidForces": test_solid_forces,
     "VersionHelpUsage": test_version_help_usage,
     "BrokenScenes": test_broken_scenes,
     "EveryScene": test_every_scene_runs,

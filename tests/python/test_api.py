@@ -261,6 +261,32 @@ def test_probes_and_diagnostics():
     assert diag["sound_speed"] > 0 and diag == sim.summary()["solver_diagnostics"]
 
 
+def test_solid_forces_balance_the_fluids_momentum():
+    # a tilted square container (fluid inside) with the water sloshing sideways: the impulse the
+    # rows add up to (mean x interval) is what the fluid's momentum balance leaves for the walls,
+    # M g T - (P(T) - P(0)), the fluid's own pair forces cancelling in pairs
+    scene = {"name": "diamond", "dimension": 2, "domain": {"min": [0, 0], "max": [1, 1]},
+             "particle_spacing": 0.01, "fluids": [{"min": [0.2, 0.2], "max": [0.8, 0.5], "velocity": [0.3, 0]}],
+             "solids": [{"shape": "polygon", "points": [[0.5, 0.295], [0.705, 0.5], [0.5, 0.705], [0.295, 0.5]],
+                         "inside": "fluid"}],
+             "initial_pressure": "hydrostatic", "output": {"formats": []}}
+    sim = sphkit.load(scene)
+    m = sim.particles.mass.copy().astype(np.float64)
+    p0 = m @ sim.particles.velocity.astype(np.float64)
+    sim.run(until=0.05, every=0.01)
+    p1 = m @ sim.particles.velocity.astype(np.float64)
+    f = sim.solid_forces()
+    assert list(f) == ["t", "solid", "fx", "fy", "tz"]
+    assert np.allclose(f["t"], [0.01, 0.02, 0.03, 0.04, 0.05]) and np.all(f["solid"] == 0)
+    span = np.diff(np.concatenate([[0.0], f["t"]]))
+    impulse = np.array([span @ f["fx"], span @ f["fy"]])
+    expect = m.sum() * np.array([0.0, -9.81]) * sim.time - (p1 - p0)
+    scale = m.sum() * 9.81 * sim.time
+    assert abs(p1[0] - p0[0]) > 0.1 * abs(p0[0])  # the walls turned the flow
+    assert np.all(np.abs(impulse - expect) < 1e-4 * scale), (impulse, expect)
+    assert sphkit.load(SCENES / "dam_break_2d.json").solid_forces()["fx"].shape == (0,)
+
+
 def test_stubs_and_docstrings_ship_with_the_module():
     from importlib import resources
     files = {p.name for p in resources.files(sphkit).iterdir()}

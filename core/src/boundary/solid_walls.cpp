@@ -7,7 +7,8 @@ SolidWalls<D>::SolidWalls(std::vector<Solid<D>> solids, Real dx, Real h, const D
     : solids_(std::move(solids)), dx_(dx) {
   if (solids_.empty()) return;
   const Lattice<D> lattice{dx, domain.min};
-  const Aabb<D> region = Aabb<D>::of(domain.min, domain.max);
+  Aabb<D> region = Aabb<D>::of(domain.min, domain.max);
+  for (int k = 0; k < D; ++k) region.min[k] -= h, region.max[k] += h;  // see the header
   for (std::size_t s = 0; s < solids_.size(); ++s) {
     const auto shell = solids_[s].sampleShell(h, lattice, region);
     perSolid_.push_back(shell.size());

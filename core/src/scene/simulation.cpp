@@ -123,6 +123,48 @@ std::string SimulationBase::probeCsv() const {
   return out;
 }
 
+std::string SimulationBase::solidForceCsv() const {
+  if (scene_.solids.empty()) return "";
+  std::string out = dimension() == 2 ? "t,solid,fx,fy,tz\n" : "t,solid,fx,fy,fz,tx,ty,tz\n";
+  char b[32];
+  for (const auto& row : solidForceRows_) {
+    for (std::size_t i = 0; i < row.size(); ++i) {
+      std::snprintf(b, sizeof b, i == 1 ? ",%.0f" : "%s%.9g", i ? "," : "", row[i]);
+      out += b;
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+void SimulationBase::accumulateSolidLoads(const std::vector<SolidLoad>& loads, double before, double dt) {
+  if (loads.empty()) return;
+  if (solidImpulse_.size() != loads.size()) solidImpulse_.assign(loads.size(), SolidLoad{});
+  if (nextLoadFrame_ == 0) {
+    // the first frame after the start of this step (frame 0 is at t = 0 and ends no interval)
+    nextLoadFrame_ = 1;
+    while (nextLoadFrame_ < frameCount() && frameTime(nextLoadFrame_) <= before + 1e-9 * std::max(1.0, before))
+      ++nextLoadFrame_;
+  }
+  for (std::size_t s = 0; s < loads.size(); ++s)
+    for (int k = 0; k < 3; ++k) {
+      solidImpulse_[s].force[k] += dt * loads[s].force[k];
+      solidImpulse_[s].torque[k] += dt * loads[s].torque[k];
+    }
+  solidSpan_ += dt;
+  if (nextLoadFrame_ >= frameCount() || !reached(frameTime(nextLoadFrame_)) || !(solidSpan_ > 0)) return;
+  const int D = dimension();
+  for (std::size_t s = 0; s < loads.size(); ++s) {
+    std::vector<double> row{time(), static_cast<double>(s)};
+    for (int k = 0; k < D; ++k) row.push_back(solidImpulse_[s].force[k] / solidSpan_);
+    for (int k = D == 2 ? 2 : 0; k < 3; ++k) row.push_back(solidImpulse_[s].torque[k] / solidSpan_);
+    solidForceRows_.push_back(std::move(row));
+  }
+  solidImpulse_.assign(loads.size(), SolidLoad{});
+  solidSpan_ = 0;
+  while (nextLoadFrame_ < frameCount() && reached(frameTime(nextLoadFrame_))) ++nextLoadFrame_;
+}
+
 // --- Simulation<D> ---------------------------------------------------------------------------
 
 template <int D>
@@ -246,6 +288,7 @@ void Simulation<D>::sink() {
 template <int D>
 StepInfo Simulation<D>::step(double dtCap) {
   emit();
+  const double before = time();
   StepInfo info;
   try {
     info = solver_->step(std::isfinite(dtCap) ? r(dtCap) : std::numeric_limits<Real>::infinity());
@@ -264,6 +307,7 @@ StepInfo Simulation<D>::step(double dtCap) {
                   static_cast<double>(info.maxSpeed), std::string(solver_->name()).c_str(), static_cast<double>(limit));
     throw DivergenceError("guard", b, time(), stepCount());
   }
+  if (!scene_.solids.empty()) accumulateSolidLoads(solver_->solidLoads(), before, time() - before);
   sink();
   if (!scene_.probes.empty() && time() >= nextProbe_ - 1e-12 * std::max(1.0, nextProbe_)) sampleProbes();
   return info;

@@ -6,7 +6,12 @@
 // The boundary particles lie on the cell-centred lattice of the particle spacing dx anchored at
 // the domain's lower corner (the fluid blocks' lattice when they start at a multiple of dx), in
 // the material within one support radius h of the surface, -h <= d < 0 (Solid::sampleShell),
-// clipped to the domain. Each carries the solid's normal at its position. They never move; their
+// clipped to the domain grown by h on every side, so that fluid next to a wall of the domain
+// still has a whole shell under it where a solid meets that wall (a floor plane, a wedge on the
+// floor). Clipped at the domain itself, the particles along the side walls of a 3D plane floor
+// in mirror walls sank onto it (28,860 safety-net pushbacks in 1 s; the floor carried 86 % of
+// the weight: solid_force_test.cpp, PlaneFloor...). Each carries the solid's normal at its
+// position. They never move; their
 // pressure, density and velocity are extrapolated from the fluid every step by the solver
 // (what they are depends on its equation of state; for WCSPH: Adami, Hu & Adams 2012,
 // wcsph_solver.cpp), so this class only holds the geometry, a neighbour grid over the boundary
@@ -18,9 +23,9 @@
 #include <vector>
 
 #include "sph/boundary/domain.hpp"
+#include "sph/boundary/solid_load.hpp"
 #include "sph/geometry/solid.hpp"
 #include "sph/neighbors/uniform_grid.hpp"
-#include "sph/boundary/solid_load.hpp"
 
 namespace sph {
 
@@ -29,7 +34,7 @@ class SolidWalls {
  public:
   SolidWalls() = default;
   /// Samples the shells of `solids` (thickness h, lattice spacing dx from domain.min, within the
-  /// domain) and builds the neighbour grid of cell size h over them.
+  /// domain grown by h) and builds the neighbour grid of cell size h over them.
   SolidWalls(std::vector<Solid<D>> solids, Real dx, Real h, const Domain<D>& domain);
 
   /// No solids at all (the stages skip every solid term).
@@ -48,8 +53,8 @@ class SolidWalls {
   }
 
   /// The point solid s's torque is taken about: the centre of its surface's bounding box (a
-  /// sphere's centre, a box's centre), or its placement's translation when the surface is
-  /// unbounded (a plane).
+  /// sphere's centre, a box's centre), or its placement's translation (the origin unless the
+  /// scene moves it) when the surface is unbounded (a plane).
   Vec<D> referencePoint(std::size_t s) const;
   /// Per solid, the sums over its boundary particles of `force` and of (x_w - c) x force, c its
   /// referencePoint, added in boundary-particle order (the same for any thread count).

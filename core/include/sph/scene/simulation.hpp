@@ -143,6 +143,16 @@ class SimulationBase {
   const std::vector<std::vector<double>>& probeSamples() const { return probeRows_; }
   /// The samples as CSV (header `t,<probe name>...`, 9 significant digits); "" without probes.
   std::string probeCsv() const;
+  /// The loads on the scene's solids so far: at every frame time after t = 0, one row per solid
+  /// (t in s, the solid's index in `solids`, force fx fy [fz] in N, torque in N m: tz in 2D, tx
+  /// ty tz in 3D, about the solid's reference point, SolidWalls::referencePoint), each the mean
+  /// over the steps since the previous frame, weighted by their dt (the impulse over the
+  /// interval divided by its length, so that acoustic noise averages out and impulses add up).
+  /// Not in checkpoints, as the probes. Empty without solids.
+  const std::vector<std::vector<double>>& solidForceSamples() const { return solidForceRows_; }
+  /// The rows as CSV (header `t,solid,fx,fy,tz` in 2D, `t,solid,fx,fy,fz,tx,ty,tz` in 3D,
+  /// 9 significant digits); "" without solids.
+  std::string solidForceCsv() const;
 
  protected:
   explicit SimulationBase(SceneDesc scene) : scene_(std::move(scene)) {}
@@ -154,6 +164,13 @@ class SimulationBase {
   double checkpointInterval_ = 0;
   std::vector<std::vector<double>> probeRows_;
   double nextProbe_ = 0;  ///< s, time of the next probe sample
+  /// Adds a step's solid loads (dt s, taken from `before` s) to the running impulses and writes
+  /// the rows of solidForceSamples() when the step reached a frame time.
+  void accumulateSolidLoads(const std::vector<SolidLoad>& loads, double before, double dt);
+  std::vector<std::vector<double>> solidForceRows_;
+  std::vector<SolidLoad> solidImpulse_;  ///< N s and N m s since the last row
+  double solidSpan_ = 0;                 ///< s covered by solidImpulse_
+  std::uint64_t nextLoadFrame_ = 0;      ///< the frame of the next row (0: not yet found)
 
   // --- particles added and removed between steps, by front ends (the Python package) -------
  public:
