@@ -289,7 +289,7 @@ int runLoop(sph::SimulationBase& sim, const RunOptions& o, const std::string& sc
     std::error_code ec;
     fs::create_directories(outDir, ec);
     const fs::path cp = obs.writeCheckpoint("interrupted");
-    if (!scene.probes.empty()) sph::writeFileAtomic(outDir / "probes.csv", sim.probeCsv());
+    if (outputNeeded && !scene.probes.empty()) sph::writeFileAtomic(outDir / "probes.csv", sim.probeCsv());
     if (outputNeeded && !scene.solids.empty()) sph::writeFileAtomic(outDir / "solid_forces.csv", sim.solidForceCsv());
     error("interrupted at t = " + num(sim.time()) + " s, step " + std::to_string(sim.stepCount()) +
           "; checkpoint written to " + cp.string() + "\n  continue with: " + launcher() + "sphkit run " +
@@ -297,7 +297,7 @@ int runLoop(sph::SimulationBase& sim, const RunOptions& o, const std::string& sc
     return kInterrupted;
   }
   if (o.checkpointEvery > 0) obs.writeCheckpoint("checkpoint_final");
-  if (!scene.probes.empty()) sph::writeFileAtomic(outDir / "probes.csv", sim.probeCsv());  // docs/scene-format.md
+  if (outputNeeded && !scene.probes.empty()) sph::writeFileAtomic(outDir / "probes.csv", sim.probeCsv());
   // with the frames (not with --format none), docs/scene-format.md
   if (outputNeeded && !scene.solids.empty()) sph::writeFileAtomic(outDir / "solid_forces.csv", sim.solidForceCsv());
   const double wall = nowSeconds() - start;
@@ -430,7 +430,9 @@ int runScene(const RunOptions& o) {
   const fs::path outDir = !o.out.empty()                 ? fs::path(o.out)
                           : !scene->outputFolder.empty() ? fs::path(scene->outputFolder)
                                                          : fs::path("out") / scene->name;
-  const bool outputNeeded = !scene->formats.empty() || o.checkpointEvery > 0 || !scene->probes.empty();
+  // `--format none` writes nothing at all (no frames, probes.csv or solid_forces.csv)
+  const bool outputNeeded =
+      o.checkpointEvery > 0 || (o.format != "none" && (!scene->formats.empty() || !scene->probes.empty()));
   if (outputNeeded) {
     int rc = kOk;
 #ifdef SPH_HAVE_MPI
@@ -463,7 +465,8 @@ Command addRunCommand(CLI::App& app) {
   sub->add_option("--end-time", o->endTime, "Simulated time to stop at, s (sets time.end)")->check(CLI::PositiveNumber);
   sub->add_option("--fps", o->fps, "Frames per simulated second (sets output.fps; 0: only the last frame)")
       ->check(CLI::NonNegativeNumber);
-  sub->add_option("--format", o->format, "Comma-separated frame formats: vtk, ply, csv, or none (sets output.formats)");
+  sub->add_option("--format", o->format,
+                  "Comma-separated frame formats: vtk, ply, csv (sets output.formats), or none: no files at all");
   sub->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::PositiveNumber);
   sub->add_option("--set", o->sets, "Override a scene key, e.g. --set wcsph.stiffness=2e5 (repeatable)")
       ->expected(1)

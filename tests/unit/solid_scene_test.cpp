@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -129,6 +130,92 @@ TEST(SolidScene, BadInputIsASceneErrorWithItsPath) {
   EXPECT_TRUE(hasProblem(problemsOf(kTank2D, with(R"({"shape": "box", "min": [0.2, 0.6], "max": [0.8, 0.9],
                                                        "inside": "fluid"})")),
                          "/fluids/0: fluid entirely inside solids"));
+}
+
+// Prescribed motion (geometry/motion.hpp): the pose of eq. (1) against its own derivatives by
+// finite differences, its inverse, and the keyframes against their interpolation by hand.
+TEST(SolidMotion, PoseVelocityAndAccelerationAreConsistent) {
+  Motion<2> m;
+  m.translation.kind = Signal::Kind::Sinusoid, m.translation.components = 2;
+  m.translation.amplitude = {0.03, -0.01}, m.translation.period = 0.7, m.translation.phase = 0.4;
+  m.rotation.kind = Signal::Kind::Sinusoid, m.rotation.amplitude = {0.5}, m.rotation.period = 1.3;
+  m.center = {0.4, 0.2, 0};
+  const Vec<2> x0(0.55f, 0.31f);
+  for (double t : {0.0, 0.13, 0.5, 1.1}) {
+    const auto p = m.pose(t);
+    const Vec<2> x = Motion<2>::place(p, x0);
+    const Vec<2> back = Motion<2>::unplace(p, x);
+    EXPECT_NEAR(back[0], x0[0], 1e-6) << t;
+    EXPECT_NEAR(back[1], x0[1], 1e-6) << t;
+    // the distance to the centre's path is kept (rigid)
+    const double r0 = std::hypot(x0[0] - 0.4, x0[1] - 0.2), r = std::hypot(x[0] - 0.4 - p.d[0], x[1] - 0.2 - p.d[1]);
+    EXPECT_NEAR(r, r0, 1e-6);
+    // velocity and acceleration of the material point against central differences of its path
+    const double e = 1e-4;
+    auto path = [&](double s) {
+      const auto q = m.pose(s);
+      Vec3d c = Motion<2>::lift(x0);
+      for (int k = 0; k < 3; ++k) c[k] -= m.center[k];
+      c = Motion<2>::rotate(q, c, q.theta);
+      return Vec3d{c[0] + m.center[0] + q.d[0], c[1] + m.center[1] + q.d[1], 0};
+    };
+    const Vec3d a = path(t - e), b = path(t), c = path(t + e);
+    const Vec<2> v = Motion<2>::velocityAt(p, x), acc = Motion<2>::accelerationAt(p, x);
+    for (int k = 0; k < 2; ++k) {
+      EXPECT_NEAR(v[k], (c[k] - a[k]) / (2 * e), 1e-5) << t;
+      EXPECT_NEAR(acc[k], (c[k] - 2 * b[k] + a[k]) / (e * e), 2e-3) << t;
+    }
+  }
+  // zero at t = 0: the solid starts where the scene places it
+  const auto p0 = m.pose(0);
+  EXPECT_EQ(p0.d[0], 0.0);
+  EXPECT_EQ(p0.theta, 0.0);
+  // keyframes: held before the first and after the last time, linear between, minus the value at 0
+  Signal k;
+  k.kind = Signal::Kind::Keyframes, k.components = 1, k.times = {0.5, 1.0, 2.0}, k.values = {1.0, 3.0, 2.0};
+  EXPECT_EQ(k.value(0.2, 0), 0.0);
+  EXPECT_DOUBLE_EQ(k.value(0.75, 0), 1.0);
+  EXPECT_DOUBLE_EQ(k.value(1.5, 0), 1.5);
+  EXPECT_DOUBLE_EQ(k.value(5, 0), 1.0);
+  EXPECT_DOUBLE_EQ(k.rateAt(0.75, 0), 4.0);
+  EXPECT_DOUBLE_EQ(k.rateAt(1.5, 0), -1.0);
+  EXPECT_EQ(k.rateAt(0.2, 0), 0.0);
+  EXPECT_DOUBLE_EQ(k.maxRate(0), 4.0);
+  // 3D: a quarter turn about z takes x to y
+  Motion<3> r;
+  r.rotation.kind = Signal::Kind::Constant, r.rotation.rate = {M_PI / 2};
+  const Vec<3> y = Motion<3>::place(r.pose(1), Vec<3>(1, 0, 0));
+  EXPECT_NEAR(y[0], 0, 1e-6);
+  EXPECT_NEAR(y[1], 1, 1e-6);
+}
+
+TEST(SolidMotion, SceneKeysAndTheirErrors) {
+  const std::string box = R"({"shape": "box", "min": [0.4, 0.1], "max": [0.5, 0.3], "motion": )";
+  auto with = [&](const std::string& motion) { return std::vector<std::string>{"solids.0=" + box + motion + "}"}; };
+  // read: degrees to radians, the centre by default the solid's bounds' centre
+  auto sc = parseScene(kTank2D, "t", with(R"({"rotation": {"type": "constant", "angular_velocity": 90}})"));
+  const Motion<2> m = sc.solids[0].motion<2>();
+  EXPECT_NEAR(m.rotation.rate[0], M_PI / 2, 1e-12);
+  EXPECT_NEAR(m.center[0], 0.45, 1e-6);
+  EXPECT_NEAR(m.center[1], 0.2, 1e-6);
+  EXPECT_TRUE(hasProblem(problemsOf(kTank2D, with(R"({})")), "/solids/0/motion: needs a \"translation\""));
+  EXPECT_TRUE(hasProblem(problemsOf(kTank2D, with(R"({"translation": {"velocity": [1, 0]}})")),
+                         "/solids/0/motion/translation/type: is required"));
+  EXPECT_TRUE(hasProblem(problemsOf(kTank2D, with(R"({"translation": {"type": "sinusoid", "amplitude": [0.01, 0],
+                                                       "period": 0}})")),
+                         "/solids/0/motion/translation/period: must be > 0"));
+  EXPECT_TRUE(hasProblem(problemsOf(kTank2D, with(R"({"translation": {"type": "keyframes", "times": [0, 1, 1],
+                                                       "positions": [[0, 0], [0.1, 0], [0.2, 0]]}})")),
+                         "/solids/0/motion/translation/times/2: must be > the time before it"));
+  EXPECT_TRUE(hasProblem(problemsOf(kTank2D, with(R"({"translation": {"type": "keyframes", "times": [0, 1],
+                                                       "positions": [[0, 0]]}})")),
+                         "/solids/0/motion/translation/positions: needs one entry per time (2), got 1"));
+  EXPECT_TRUE(hasProblem(problemsOf(kTank2D, with(R"({"translation": {"type": "constant", "velocity": [1, 0]},
+                                                       "spin": 1})")),
+                         "/solids/0/motion/spin: unknown key"));
+  // a motion that carries the solid out of the domain (1 m/s for the tank's run)
+  EXPECT_TRUE(hasProblem(problemsOf(kTank2D, with(R"({"translation": {"type": "constant", "velocity": [1, 0]}})")),
+                         "/solids/0/motion: the motion leaves the domain: at t = "));
 }
 
 class TempDir {

@@ -1,10 +1,16 @@
 #include "sph/boundary/solid_walls.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace sph {
 
 template <int D>
-SolidWalls<D>::SolidWalls(std::vector<Solid<D>> solids, Real dx, Real h, const Domain<D>& domain)
-    : solids_(std::move(solids)), dx_(dx) {
+SolidWalls<D>::SolidWalls(std::vector<Solid<D>> solids, Real dx, Real h, const Domain<D>& domain,
+                          std::vector<Motion<D>> motions)
+    : solids_(std::move(solids)), dx_(dx), h_(h), motions_(std::move(motions)) {
+  for (const auto& m : motions_) moving_ = moving_ || m.moves();
+  poses_.resize(solids_.size());
   if (solids_.empty()) return;
   const Lattice<D> lattice{dx, domain.min};
   Aabb<D> region = Aabb<D>::of(domain.min, domain.max);
@@ -22,13 +28,49 @@ SolidWalls<D>::SolidWalls(std::vector<Solid<D>> solids, Real dx, Real h, const D
   density.assign(position.size(), 0);
   velocity.assign(position.size(), Vec<D>(0));
   force.assign(position.size(), Vec<D>(0));
+  wallVelocity.assign(position.size(), Vec<D>(0));
+  wallAcceleration.assign(position.size(), Vec<D>(0));
+  if (moving_) restPosition_ = position, restNormal_ = normal;
   if (!position.empty()) grid_.build(position, h, 1);
 }
 
 template <int D>
+Real SolidWalls<D>::maxWallSpeed() const {
+  if (!moving_) return 0;
+  std::vector<double> radius(solids_.size(), 0);
+  for (std::size_t w = 0; w < restPosition_.size(); ++w) {
+    const auto& c = motions_[owner[w]].center;
+    double r2 = 0;
+    for (int k = 0; k < D; ++k) r2 += (double(restPosition_[w][k]) - c[k]) * (double(restPosition_[w][k]) - c[k]);
+    radius[owner[w]] = std::max(radius[owner[w]], std::sqrt(r2));
+  }
+  double v = 0;
+  for (std::size_t s = 0; s < motions_.size(); ++s) v = std::max(v, motions_[s].maxSpeed(radius[s]));
+  return static_cast<Real>(v);
+}
+
+template <int D>
+void SolidWalls<D>::moveTo(double t) {
+  posedAt_ = t;
+  if (!moving_) return;
+  for (std::size_t s = 0; s < solids_.size(); ++s)
+    if (s < motions_.size()) poses_[s] = motions_[s].pose(t);
+  for (std::size_t w = 0; w < position.size(); ++w) {
+    const std::size_t s = owner[w];
+    if (s >= motions_.size() || !motions_[s].moves()) continue;
+    const auto& p = poses_[s];
+    position[w] = Motion<D>::place(p, restPosition_[w]);
+    normal[w] = Motion<D>::turn(p, restNormal_[w]);
+    wallVelocity[w] = Motion<D>::velocityAt(p, position[w]);
+    wallAcceleration[w] = Motion<D>::accelerationAt(p, position[w]);
+  }
+  if (!position.empty()) grid_.build(position, h_, 1);
+}
+
+template <int D>
 Vec<D> SolidWalls<D>::referencePoint(std::size_t s) const {
-  const Aabb<D> b = solids_[s].surfaceBounds();
-  return b.bounded() ? b.center() : solids_[s].placement().translation;
+  const Vec<D> c = solids_[s].referencePoint();
+  return s < motions_.size() && motions_[s].moves() ? Motion<D>::place(poses_[s], c) : c;
 }
 
 template <int D>

@@ -220,6 +220,69 @@ std::shared_ptr<const Solid<D>> buildSolid(const SolidInput& in, double dx, doub
   return std::make_shared<const Solid<D>>(shape, pl, in.interior);
 }
 
+/// One signal of `motion` (geometry/motion.hpp) at `sp`: `n` components (the translation's D, or
+/// the rotation's angle, given in degrees and stored in radians: `toRad`).
+Signal readSignal(Obj& parent, const std::string& key, int n, bool angle, Problems& p) {
+  Signal sig;
+  const json* v = parent.get(key);
+  if (!v) return sig;
+  const std::string sp = parent.path(key);
+  Obj o(p, v, sp);
+  const double unit = angle ? M_PI / 180 : 1;
+  sig.components = n;
+  const std::string type = o.string("type", "", {"constant", "sinusoid", "keyframes"});
+  if (!o.has("type")) p.add(sp + "/type", "is required (\"constant\", \"sinusoid\" or \"keyframes\")");
+  auto values = [&](const std::string& k, bool required) {
+    std::vector<double> out(static_cast<std::size_t>(n), 0);
+    if (angle) {
+      out[0] = o.number(k, 0, Range::any(), required) * unit;
+    } else {
+      const Vec3d w = o.vec(k, n, {}, Range::any(), required);
+      for (int c = 0; c < n; ++c) out[static_cast<std::size_t>(c)] = w[static_cast<std::size_t>(c)];
+    }
+    return out;
+  };
+  if (type == "constant") {
+    sig.kind = Signal::Kind::Constant;
+    sig.rate = values(angle ? "angular_velocity" : "velocity", true);
+  } else if (type == "sinusoid") {
+    sig.kind = Signal::Kind::Sinusoid;
+    sig.amplitude = values("amplitude", true);
+    sig.period = o.number("period", 1, Range::positive(), true);
+    sig.phase = o.number("phase", 0, Range::any(), false, "(degrees)") * M_PI / 180;
+  } else if (type == "keyframes") {
+    sig.kind = Signal::Kind::Keyframes;
+    const std::string vk = angle ? "angles" : "positions";
+    o.array("times", [&](const json& q, const std::string& qp) {
+      const double t = o.numberValue(q, qp, 0, Range::atLeast(0));
+      if (!sig.times.empty() && !(t > sig.times.back()))
+        p.add(qp, "must be > the time before it (" + fmt(sig.times.back()) + "), got " + fmt(t));
+      sig.times.push_back(t);
+    });
+    o.array(vk, [&](const json& q, const std::string& qp) {
+      if (angle) {
+        sig.values.push_back(o.numberValue(q, qp, 0, Range::any()) * unit);
+        return;
+      }
+      if (!q.is_array() || q.size() != static_cast<std::size_t>(n)) {
+        p.add(qp, "must be an array of " + std::to_string(n) + " numbers, got " +
+                      (q.is_array() ? std::to_string(q.size()) + " elements" : describe(q)));
+        for (int c = 0; c < n; ++c) sig.values.push_back(0);
+        return;
+      }
+      for (int c = 0; c < n; ++c)
+        sig.values.push_back(
+            o.numberValue(q[static_cast<std::size_t>(c)], qp + "/" + std::to_string(c), 0, Range::any()));
+    });
+    if (sig.times.size() < 2) p.add(sp + "/times", "needs at least 2 keyframe times (s, increasing)");
+    if (sig.values.size() != sig.times.size() * static_cast<std::size_t>(n))
+      p.add(sp + "/" + vk, "needs one entry per time (" + std::to_string(sig.times.size()) + "), got " +
+                               std::to_string(sig.values.size() / static_cast<std::size_t>(n)));
+  }
+  o.finish();
+  return sig;
+}
+
 /// `solids`: each entry read, then built into its Solid (the geometry's errors at the entry's
 /// path). Needs the spacing and the support radius (mesh bands), so it runs after readCommon.
 void readSolids(Obj& root, SceneDesc& s, Problems& p, const std::filesystem::path& baseDir) {
@@ -278,6 +341,24 @@ void readSolids(Obj& root, SceneDesc& s, Problems& p, const std::filesystem::pat
       in.file = std::filesystem::path(d.file).is_absolute() ? std::filesystem::path(d.file) : baseDir / d.file;
       d.resolvedFile = in.file.string();
       in.voxelSize = o.number("voxel_size", 0, Range::atLeast(0), false, "(0: the particle spacing)");
+    }
+    if (const json* mv = o.get("motion")) {
+      Obj m(p, mv, fp + "/motion");
+      d.translation = readSignal(m, "translation", dim, false, p);
+      d.rotation = readSignal(m, "rotation", 1, true, p);
+      d.centerGiven = m.has("center");
+      d.center = m.vec("center", dim, {}, Range::any());
+      if (dim == 3) {
+        d.axis = m.vec("axis", 3, {0, 0, 1}, Range::any());
+        const double len = std::sqrt(d.axis[0] * d.axis[0] + d.axis[1] * d.axis[1] + d.axis[2] * d.axis[2]);
+        if (!(len > 0))
+          p.add(fp + "/motion/axis", "must be a non-zero vector, got " + vecText(d.axis, 3));
+        else
+          for (auto& c : d.axis) c /= len;
+      }
+      if (m.present() && !d.moves())
+        p.add(fp + "/motion", "needs a \"translation\" or a \"rotation\" (each with its \"type\")");
+      m.finish();
     }
     o.finish();
     if (p.size() == before && dx > 0 && h > 0 && std::isfinite(h)) {
@@ -542,6 +623,33 @@ void checkSolidsIn(SceneDesc& s, Problems& p) {
       if (behind == 0)
         p.add(fp, "solid outside the domain: the plane's material (behind it) does not reach into the domain " +
                       vecText(s.domainMin, D) + " .. " + vecText(s.domainMax, D));
+    }
+    // a moving solid's surface stays within the same bound over the run: the corners of its
+    // bounds at the pose of every keyframe time and of 1000 times evenly over [0, end]
+    const SolidDesc& sd = s.solids[i];
+    if (sd.moves() && b.bounded() && std::isfinite(s.endTime) && s.endTime > 0) {
+      const Motion<D> m = sd.template motion<D>();
+      std::vector<double> times;
+      for (int k = 0; k <= 1000; ++k) times.push_back(s.endTime * k / 1000);
+      for (const Signal* g : {&m.translation, &m.rotation})
+        for (double t : g->times)
+          if (t <= s.endTime) times.push_back(t);
+      for (double t : times) {
+        const auto pose = m.pose(t);
+        bool within = true;
+        for (int c = 0; c < (1 << D) && within; ++c) {
+          Vec<D> x;
+          for (int k = 0; k < D; ++k) x[k] = (c >> k) & 1 ? b.max[k] : b.min[k];
+          x = Motion<D>::place(pose, x);
+          for (int k = 0; k < D; ++k) within = within && x[k] >= lo[k] - h && x[k] <= hi[k] + h;
+        }
+        if (!within) {
+          p.add(fp + "/motion", "the motion leaves the domain: at t = " + fmt(t) +
+                                    " s the solid's bounds reach beyond " + vecText(s.domainMin, D) + " .. " +
+                                    vecText(s.domainMax, D) + " by more than the support radius " + fmt(h));
+          break;
+        }
+      }
     }
   }
   s.blockParticlesInSolids.assign(s.fluids.size(), 0);

@@ -12,7 +12,7 @@ requires SupportedDim<D> SolverBase<D>::SolverBase(const SolverSetup<D>& setup)
       gravity_(setup.common.template gravityVec<D>()),
       spacing_(setup.particleSpacing > 0 ? setup.particleSpacing : setup.common.supportRadius / 2) {
   if (!setup.solids.empty())
-    solidWalls_ = SolidWalls<D>(setup.solids, spacing_, setup.common.supportRadius, setup.domain);
+    solidWalls_ = SolidWalls<D>(setup.solids, spacing_, setup.common.supportRadius, setup.domain, setup.motions);
 }
 
 template <int D>
@@ -150,7 +150,8 @@ void SolverBase<D>::commonChanged() {
   walls_ = makeWallModel<D>(domainOf(walls_), wallParams_);
   // the shells are one support radius thick: sampled again for a changed kernel
   if (!solidWalls_.empty())
-    solidWalls_ = SolidWalls<D>(solidWalls_.solids(), solidWalls_.spacing(), common_.supportRadius, domainOf(walls_));
+    solidWalls_ = SolidWalls<D>(solidWalls_.solids(), solidWalls_.spacing(), common_.supportRadius, domainOf(walls_),
+                                solidWalls_.motions());
 }
 
 template <int D>

@@ -20,10 +20,12 @@
 // The domain's box walls keep their own model (wall_model.hpp: mirror ghosts or reflection);
 // solids come on top of it. With no solids everything here is empty and no stage looks at it.
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "sph/boundary/domain.hpp"
 #include "sph/boundary/solid_load.hpp"
+#include "sph/geometry/motion.hpp"
 #include "sph/geometry/solid.hpp"
 #include "sph/neighbors/uniform_grid.hpp"
 
@@ -35,7 +37,19 @@ class SolidWalls {
   SolidWalls() = default;
   /// Samples the shells of `solids` (thickness h, lattice spacing dx from domain.min, within the
   /// domain grown by h) and builds the neighbour grid of cell size h over them.
-  SolidWalls(std::vector<Solid<D>> solids, Real dx, Real h, const Domain<D>& domain);
+  SolidWalls(std::vector<Solid<D>> solids, Real dx, Real h, const Domain<D>& domain,
+             std::vector<Motion<D>> motions = {});
+
+  /// Whether any solid has a prescribed motion (motion.hpp).
+  bool moving() const { return moving_; }
+  const std::vector<Motion<D>>& motions() const { return motions_; }
+  /// Puts the moving solids at their pose of time t: boundary particles, normals, the material's
+  /// velocity and acceleration at each (wallVelocity, wallAcceleration), the neighbour grid.
+  /// Nothing for static solids. `posedAt()`: the time of the last call (NaN before).
+  void moveTo(double t);
+  double posedAt() const { return posedAt_; }
+  /// A bound on the speed of the moving solids' boundary particles over the run, m/s (0: static).
+  Real maxWallSpeed() const;
 
   /// No solids at all (the stages skip every solid term).
   bool empty() const { return solids_.empty(); }
@@ -63,18 +77,28 @@ class SolidWalls {
   /// The safety net: if x is inside a solid's material (distance < 0), moves it to the surface
   /// along the normal, x - d n, and reverses its inward normal velocity scaled by `restitution`.
   /// Returns true if it pushed x back.
+  /// A moving solid at its current pose, its normal velocity relative to the solid's material.
   bool enforce(Vec<D>& x, Vec<D>& v, Real restitution) const {
     bool hit = false;
-    for (const auto& s : solids_) {
-      const Real d = s.distance(x);
+    for (std::size_t i = 0; i < solids_.size(); ++i) {
+      const auto& s = solids_[i];
+      const bool moves = i < motions_.size() && motions_[i].moves();
+      const Vec<D> x0 = moves ? Motion<D>::unplace(poses_[i], x) : x;
+      const Real d = s.distance(x0);
       if (!(d < 0)) continue;
-      const Vec<D> n = s.normal(x);
+      const Vec<D> n = moves ? Motion<D>::turn(poses_[i], s.normal(x0)) : s.normal(x0);
       x -= d * n;
-      const Real vn = dot<D>(v, n);
+      const Vec<D> vw = moves ? Motion<D>::velocityAt(poses_[i], x) : Vec<D>(0);
+      const Real vn = dot<D>(v - vw, n);
       if (vn < 0) v -= (1 + restitution) * vn * n;
       hit = true;
     }
     return hit;
+  }
+  /// The solid's signed distance at x at its current pose.
+  Real distance(std::size_t s, const Vec<D>& x) const {
+    const bool moves = s < motions_.size() && motions_[s].moves();
+    return solids_[s].distance(moves ? Motion<D>::unplace(poses_[s], x) : x);
   }
 
   // The boundary particles: fixed geometry ...
@@ -86,12 +110,20 @@ class SolidWalls {
   std::vector<Real> density;     ///< kg/m^3
   std::vector<Vec<D>> velocity;  ///< m/s, the velocity the viscous terms see
   std::vector<Vec<D>> force;     ///< N, what the fluid exerts on the boundary particle (loads())
+  // ... and the solid's material there: 0 for static solids, the motion's for moving ones
+  std::vector<Vec<D>> wallVelocity;      ///< m/s
+  std::vector<Vec<D>> wallAcceleration;  ///< m/s^2
 
  private:
   std::vector<Solid<D>> solids_;
   std::vector<std::size_t> perSolid_;
-  Real dx_ = 0;
+  Real dx_ = 0, h_ = 0;
   UniformGrid<D> grid_;
+  std::vector<Motion<D>> motions_;                 ///< one per solid, or none
+  std::vector<typename Motion<D>::Pose> poses_;    ///< of moveTo's time, per solid
+  std::vector<Vec<D>> restPosition_, restNormal_;  ///< as sampled on the placed solids
+  bool moving_ = false;
+  double posedAt_ = std::numeric_limits<double>::quiet_NaN();
 };
 
 extern template class SolidWalls<2>;

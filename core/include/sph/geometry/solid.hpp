@@ -60,6 +60,12 @@ class Solid {
   /// Bounds of the closed surface (finite unless the shape is unbounded, e.g. a plane).
   Aabb<D> surfaceBounds() const { return shape_->placedBounds(T_); }
   bool bounded() const { return bounds().bounded(); }
+  /// The point its loads are taken about and it turns about by default (motion.hpp): the
+  /// centre of its surface's bounds, or its placement's translation when the surface is unbounded.
+  Vec<D> referencePoint() const {
+    const Aabb<D> b = surfaceBounds();
+    return b.bounded() ? b.center() : placement_.translation;
+  }
   /// Volume (area in 2D) of the material, m^D: s^D times the shape's; infinity when unbounded.
   Real volume() const;
   /// Volume enclosed by the surface, m^D, whichever side is the material.

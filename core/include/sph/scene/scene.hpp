@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "sph/boundary/mirror_walls.hpp"
+#include "sph/geometry/motion.hpp"
 #include "sph/geometry/solid.hpp"
 #include "sph/solvers/common_params.hpp"
 #include "sph/solvers/registry.hpp"
@@ -73,6 +74,25 @@ struct SolidDesc {
   std::string resolvedFile;                ///< mesh: the path relative to the scene file's folder
   std::shared_ptr<const Solid<2>> solid2;  ///< built when dimension == 2
   std::shared_ptr<const Solid<3>> solid3;  ///< built when dimension == 3
+  /// `motion` (geometry/motion.hpp): translation (m) and rotation (radians) of time; none when
+  /// static. The centre is `motion.center` when given, else the solid's reference point.
+  Signal translation, rotation;
+  bool centerGiven = false;
+  Vec3d center{}, axis{0, 0, 1};
+  bool moves() const { return translation.active() || rotation.active(); }
+  /// The Motion<D> of the solid (valid once the solid is built).
+  template <int D>
+  Motion<D> motion() const {
+    Motion<D> m;
+    m.translation = translation, m.rotation = rotation, m.axis = axis;
+    if (centerGiven) {
+      m.center = center;
+    } else {
+      const Vec<D> c = solid<D>().referencePoint();
+      for (int k = 0; k < D; ++k) m.center[static_cast<std::size_t>(k)] = double(c[k]);
+    }
+    return m;
+  }
   template <int D>
   const Solid<D>& solid() const {
     if constexpr (D == 2)
@@ -127,7 +147,10 @@ struct SceneDesc {
       s.domain.max[k] = static_cast<Real>(domainMax[u]);
       s.domain.periodic[u] = periodic[u];
     }
-    for (const auto& d : solids) s.solids.push_back(d.template solid<D>());
+    bool moving = false;
+    for (const auto& d : solids) s.solids.push_back(d.template solid<D>()), moving = moving || d.moves();
+    if (moving)
+      for (const auto& d : solids) s.motions.push_back(d.template motion<D>());
     return s;
   }
   /// The registry entry of `solver` (the loader has checked it exists).

@@ -30,6 +30,8 @@ struct SolverSetup {
   /// Static solids (boundary/solid_walls.hpp), sampled into boundary particles of the
   /// particle spacing.
   std::vector<Solid<D>> solids{};
+  /// Their prescribed motions (geometry/motion.hpp), one per solid, or none: all static.
+  std::vector<Motion<D>> motions{};
 };
 
 template <int D>

@@ -110,7 +110,9 @@ void WcsphSolver<D>::initialize() {
       }
     }
     const Real vmax = std::sqrt(this->maxOverParticles([&](std::size_t i) { return lengthSquared<D>(P.velocity[i]); }));
-    const Real c0 = std::max(Real(10) * std::sqrt(Real(2) * g * height), Real(10) * vmax);
+    // moving solids count with the largest speed of their material over the run (motion.hpp)
+    const Real c0 = std::max(
+        {Real(10) * std::sqrt(Real(2) * g * height), Real(10) * vmax, Real(10) * this->solidWalls_.maxWallSpeed()});
     if (!(c0 > 0))
       throw SetupError("stiffness",
                        "cannot be chosen automatically without gravity or moving fluid; set it (k = c0², m²/s²)");
@@ -325,11 +327,11 @@ void WcsphSolver<D>::solidWallPass(const K& Wk) {
   // the fluid particles f within h of it, r_wf = x_w - x_f:
   //   p_w = (sum_f p_f W_wf + (g - a_w) . sum_f rho_f r_wf W_wf) / sum_f W_wf        (eq. 27)
   //   v~_w = sum_f v_f W_wf / sum_f W_wf                                               (eq. 22)
-  // static walls: a_w = 0, v_w = 0. The viscous terms see 2 v_w - v~_w = -v~_w for no slip
-  // (eq. 23); for free slip v~_w with its normal component reversed (the mirror walls' free-slip
-  // image, mirror_walls.hpp: no shear, and an approaching particle still meets the wall). The
-  // density follows from p_w through the equation of state (eq. 28), the mass is rho_w V_w with
-  // V_w the volume of a lattice particle, dx^D / (dx^D sum_lattice W), as the fluid's.
+  // static walls: a_w = 0, v_w = 0; moving solids: the material's own (SolidWalls::moveTo). The viscous terms see 2 v_w
+  // - v~_w = -v~_w for no slip (eq. 23); for free slip v~_w with its normal component reversed (the mirror walls'
+  // free-slip image, mirror_walls.hpp: no shear, and an approaching particle still meets the wall). The density follows
+  // from p_w through the equation of state (eq. 28), the mass is rho_w V_w with V_w the volume of a lattice particle,
+  // dx^D / (dx^D sum_lattice W), as the fluid's.
   auto& Wl = this->solidWalls_;
   const auto& P = this->particles_;
   const std::span<const Vec<D>> x = P.position;
@@ -340,6 +342,7 @@ void WcsphSolver<D>::solidWallPass(const K& Wk) {
   const Real pMin = -Real(0.5) * rho0 * stiffness_ /
                     (params_.equationOfState == EquationOfState::Tait ? params_.taitExponent : Real(1));
   const Vec<D> g = this->gravity_;
+  const bool moving = Wl.moving();
   parallelFor(Wl.size(), [&](std::size_t w) {
     const Vec<D> xw = Wl.position[w];
     Real sumW = 0, sumPW = 0;
@@ -355,14 +358,20 @@ void WcsphSolver<D>::solidWallPass(const K& Wk) {
     Real p = pb;
     Vec<D> vt(0);
     if (sumW > 0) {
-      p = (sumPW + dot<D>(g, sumRhoRW)) / sumW;
+      p = (sumPW + dot<D>(moving ? g - Wl.wallAcceleration[w] : g, sumRhoRW)) / sumW;
       vt = sumVW / sumW;
     }
     if (clamp) p = std::max(p, Real(0));
     Wl.pressure[w] = p;
     Wl.density[w] = densityForPressure(std::max(p - pb, pMin));
     const Vec<D> n = Wl.normal[w];
-    Wl.velocity[w] = noSlip ? -vt : vt - (2 * dot<D>(vt, n)) * n;
+    if (!moving) {
+      Wl.velocity[w] = noSlip ? -vt : vt - (2 * dot<D>(vt, n)) * n;
+    } else {
+      // relative to the wall's own velocity v_w: 2 v_w - v~, or v~ - v_w reflected, plus v_w
+      const Vec<D> vw = Wl.wallVelocity[w], rel = vt - vw;
+      Wl.velocity[w] = noSlip ? Real(2) * vw - vt : vw + rel - (2 * dot<D>(rel, n)) * n;
+    }
   });
 }
 
@@ -412,13 +421,15 @@ void WcsphSolver<D>::densityRatePass(const K& Wk, const W& walls) {
       pair(r, nb.distanceSquared, P.mass[j] * f, P.density[j] * f, m.linear(P.velocity[j]),
            Wk.gradient(r, nb.distance));
     });
-    // boundary particles of solids: m_w (v_i - v_w).grad W with the wall's own velocity, 0
-    // (Adami et al. 2012, eq. 9); they take no part in the diffusion term
+    // boundary particles of solids: m_w (v_i - v_w).grad W with the wall's own velocity, 0 for
+    // static solids (Adami et al. 2012, eq. 9); they take no part in the diffusion term
     if (solids)
       this->solidWalls_.forEachNeighbor(xi, [&](const NeighborInfo<D>& nb) {
         if (nb.distance <= 0) return;
-        rate += this->solidWalls_.density[static_cast<std::size_t>(nb.particleIndex)] * wallVolume_ *
-                dot<D>(vi, Wk.gradient(nb.radiusVector, nb.distance));
+        const auto w = static_cast<std::size_t>(nb.particleIndex);
+        const auto& Wl = this->solidWalls_;
+        rate += Wl.density[w] * wallVolume_ *
+                dot<D>(Wl.moving() ? vi - Wl.wallVelocity[w] : vi, Wk.gradient(nb.radiusVector, nb.distance));
       });
     densityRate_[i] = rate + diffusion * diff;
   });
@@ -736,6 +747,9 @@ requires SupportedDim<D> StepInfo WcsphSolver<D>::step(Real dtCap) {
   // bad value is blamed on the particle that carries it, not on its neighbours.
   this->checkFinite(kStageNames[kReset], "position", nullptr, &P.position);
   this->checkFinite(kStageNames[kReset], "velocity", nullptr, &P.velocity);
+  // moving solids at the pose of the step's start (after a resume or a clock change)
+  if (this->solidWalls_.moving() && !(this->solidWalls_.posedAt() == this->time_))
+    this->solidWalls_.moveTo(this->time_);
   this->resetAcceleration();
   clock.lap(kReset);
   this->gridSearch();
@@ -752,6 +766,8 @@ requires SupportedDim<D> StepInfo WcsphSolver<D>::step(Real dtCap) {
     clock.lap(kPressure);
   }
   const Real dt = moveStep(dtCap);
+  // moving solids to the pose of the step's end, where the shift and the safety net meet them
+  if (this->solidWalls_.moving()) this->solidWalls_.moveTo(this->time_ + dt);
   clock.lap(kMove);
   if (params_.shifting != ShiftingMethod::None) {
     particleShifting(dt);

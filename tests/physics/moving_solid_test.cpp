@@ -1,0 +1,132 @@
+// Solids with prescribed motion (geometry/motion.hpp, issue 12 item 4), the wall velocity and
+// acceleration entering the WCSPH wall model (Adami et al. 2012), each against a value worked out
+// without the simulator:
+//  - Galilean invariance: water at rest in a container that moves at constant velocity, started
+//    with that velocity, stays at rest in the container's frame: it moves with it, keeps its
+//    hydrostatic pressure, and presses on it with its weight;
+//  - a piston wave maker makes waves of the height of linear wave-maker theory (Biesel 1951; Dean &
+//    Dalrymple, Water Wave Mechanics, eq. 6.20): H / S = 2 (cosh 2kh - 1) / (sinh 2kh + 2kh),
+//    S the stroke, k from the dispersion relation w^2 = g k tanh(kh).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "physics_util.hpp"
+#include "sph/parallel/parallel_for.hpp"
+#include "sph/scene/probes.hpp"
+
+namespace sph {
+namespace {
+
+// A box container 0.3 x 0.4 (fluid inside) filled 0.2 deep, moving at 0.2 m/s along x for 0.5 s in
+// a domain long enough; the water starts with the container's velocity.
+std::string movingContainerJson() {
+  return R"({"name": "moving_container", "dimension": 2, "domain": {"min": [0, 0], "max": [0.6, 0.5]},
+    "particle_spacing": 0.01,
+    "fluids": [{"min": [0, 0], "max": [0.6, 0.25], "velocity": [0.2, 0]}],
+    "solids": [{"shape": "box", "min": [0.05, 0.05], "max": [0.35, 0.45], "inside": "fluid",
+                "motion": {"translation": {"type": "constant", "velocity": [0.2, 0]}}}],
+    "initial_pressure": "hydrostatic", "time": {"end": 0.5}, "output": {"fps": 20, "formats": []}})";
+}
+
+TEST(MovingSolidTest, ContainerCarriesItsWaterAlongAtRest) {
+  setNumThreads(1);
+  auto s = test::simulationOf<2>(movingContainerJson());
+  const auto& P = s->particles();
+  double M = 0, x0 = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) M += P.mass[i], x0 += double(P.mass[i]) * double(P.position[i][0]);
+  x0 /= M;
+  ASSERT_EQ(P.size(), 30u * 20u);  // the container's inside below 0.25
+  s->run();
+  const auto& solver = dynamic_cast<const SolverBase<2>&>(s->solver());
+  EXPECT_EQ(solver.solidPushbacks(), 0u);
+  // the water moved with the container, 0.1 m, and is at rest relative to it
+  double x1 = 0, vx = 0, dev = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    x1 += double(P.mass[i]) * double(P.position[i][0]);
+    vx += double(P.mass[i]) * double(P.velocity[i][0]);
+    dev = std::max(dev, double(glm::length(P.velocity[i] - Vec<2>(0.2f, 0))));
+  }
+  x1 /= M, vx /= M;
+  // the container's wall pressure profile: p = rho0 g (H - y) at mid-depth, the probe at the
+  // centre of the water (moved with it)
+  const double pMid = probePressure<2>(P, Vec<2>(static_cast<Real>(0.2 + 0.1), 0.15f), 0.02f);
+  // the weight on the container over the second half
+  double fx = 0, fy = 0;
+  int n = 0;
+  for (const auto& r : s->solidForceSamples())
+    if (r[0] > 0.25 + 1e-9) fx += r[2], fy += r[3], ++n;
+  fx /= n, fy /= n;
+  const double W = M * 9.81f, pEx = 1000 * 9.81 * (0.25 - 0.15);
+  std::printf(
+      "[ measured ] moving container: water moved %.5f m (container 0.1), mean vx %.5f m/s, largest |v - "
+      "v_c| %.4f m/s; p at mid-depth %.2f Pa (rho0 g (H - y) = %.2f); force (%.4g, %.5g), weight %.5g\n",
+      x1 - x0, vx, dev, pMid, pEx, fx, fy, W);
+  EXPECT_NEAR(x1 - x0, 0.1, 0.001);
+  EXPECT_NEAR(vx, 0.2, 0.002);
+  // at rest relative to the container as much as the same water in the same container standing
+  // still (its lattice settles with a few particles at 0.04-0.08 m/s in either): the relative
+  // kinetic energy within twice the static run's
+  auto still = test::simulationOf<2>(movingContainerJson(),
+                                     {"fluids.0.velocity=[0, 0]", R"(solids.0={"shape": "box", "min": [0.05, 0.05],
+                                      "max": [0.35, 0.45], "inside": "fluid"})"});
+  still->run();
+  double keMoving = 0, keStill = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const Vec<2> u = P.velocity[i] - Vec<2>(0.2f, 0), v = still->particles().velocity[i];
+    keMoving += 0.5 * double(P.mass[i]) * double(glm::dot(u, u));
+    keStill += 0.5 * double(still->particles().mass[i]) * double(glm::dot(v, v));
+  }
+  std::printf("[ measured ] relative kinetic energy %.3e J, the container standing still %.3e J (M g H = %.3g J)\n",
+              keMoving, keStill, W * 0.2);
+  EXPECT_LT(keMoving, 2 * keStill);
+  EXPECT_LT(keMoving, 1e-4 * W * 0.2);
+  EXPECT_NEAR(pMid, pEx, 0.05 * pEx);
+  EXPECT_NEAR(fx, 0.0, 0.01 * W);
+  EXPECT_NEAR(fy, -W, 0.01 * W);
+  setNumThreads(0);
+}
+
+// The wave maker of scenes/wave_maker_2d.json at dx = 0.02: a piston of stroke S = 0.06 m and
+// period 1 s in water 0.3 deep. The wave front travels at the group velocity (0.93 m/s) and
+// reaches the gauge at 1 m after about 1.1 s; the reflection from the far wall comes back at
+// about 3.2 s; between 1.6 and 2.6 s the gauge sees the maker's own waves. Their height from
+// Biesel's transfer function is 0.0779 m; measured 0.0738 (-5.3 %), at dx = 0.01 0.0723 over
+// 1.0 - 2.0 s. 10 %: linear theory for waves of steepness H / L = 0.057, and the numerical
+// damping over 1 m.
+TEST(MovingSolidTest, PistonWaveMakerMakesBieselsWaveHeight) {
+  setNumThreads(1);
+  std::ifstream f(std::string(SPH_SCENES_DIR) + "/wave_maker_2d.json");
+  const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  ASSERT_FALSE(text.empty());
+  auto s = test::simulationOf<2>(text, {"particle_spacing=0.02", "kernel.support_radius=0.04", "fluids.0.spacing=0.02",
+                                        "time.end=2.6", "output.formats=[]"});
+  s->run();
+  const auto& rows = s->probeSamples();  // t, gauge_1m, p_paddle
+  double lo = INFINITY, hi = -INFINITY;
+  for (const auto& r : rows)
+    if (r[0] >= 1.6 && r[0] <= 2.6) lo = std::min(lo, r[1]), hi = std::max(hi, r[1]);
+  const double g = 9.81, h = 0.3, w = 2 * M_PI / 1.0, S = 0.06;
+  double k = w * w / g;  // Newton on g k tanh(kh) = w^2
+  for (int it = 0; it < 50; ++it)
+    k -= (g * k * std::tanh(k * h) - w * w) / (g * std::tanh(k * h) + g * k * h / std::pow(std::cosh(k * h), 2));
+  const double H = S * 2 * (std::cosh(2 * k * h) - 1) / (std::sinh(2 * k * h) + 2 * k * h);
+  const auto& solver = dynamic_cast<const SolverBase<2>&>(s->solver());
+  std::printf(
+      "[ measured ] piston wave maker: wave height at 1 m %.4f m over 1.6-2.6 s, Biesel %.4f m (kh = %.3f); "
+      "%llu pushbacks\n",
+      hi - lo, H, k * h, static_cast<unsigned long long>(solver.solidPushbacks()));
+  EXPECT_NEAR(hi - lo, H, 0.10 * H);
+  EXPECT_EQ(solver.solidPushbacks(), 0u);
+  setNumThreads(0);
+}
+
+}  // namespace
+}  // namespace sph
