@@ -445,6 +445,16 @@ def test_solid_forces(tmp):
     check(all(v == v and abs(v) < 1e30 for v in vals), "finite loads")
     late = rows[-1]
     check(float(late["fx"]) > 0 and float(late["fy"]) < 0, f"the surge pushes the wedge downstream and down: {late}")
+    # a moving solid's pose follows from the time: a resume is bitwise (the wave maker, coarse)
+    coarse = ["--set", "particle_spacing=0.02", "--set", "kernel.support_radius=0.04", "--set", "fluids.0.spacing=0.02",
+              "--end-time", 0.3, "--fps", 10, "--format", "csv", "--quiet"]
+    run_ok("run", SCENES / "wave_maker_2d.json", *coarse, "--out", tmp / "wa", "--checkpoint-every", 0.1)
+    run_ok("run", SCENES / "wave_maker_2d.json", *coarse, "--out", tmp / "wb", "--resume",
+           tmp / "wa" / "checkpoint_000001.sphc")
+    check((tmp / "wa" / "frame_000003.csv").read_bytes() == (tmp / "wb" / "frame_000003.csv").read_bytes(),
+          "a resume with a moving solid is bitwise")
+    resumed = read_csv(tmp / "wb" / "solid_forces.csv")
+    check(len(resumed) == 2 and float(resumed[0]["t"]) > 0.1, f"the resumed run's rows start after the resume: {resumed}")
     # --format none writes nothing, solids or not
     out, _ = run_ok("run", SCENES / "dam_break_obstacle_2d.json", "--max-steps", 3, "--format", "none", "--json",
                     "--quiet", cwd=tmp)
