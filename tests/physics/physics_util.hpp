@@ -33,6 +33,18 @@ inline std::string hydrostaticColumnJson(int D, float width, float height, float
          "[]}}";
 }
 
+/// A 2D container that is a solid (issue 12): a square turned by 45 degrees (a polygon, fluid
+/// inside: a V below its middle) in a domain of 1 x 1, filled from a lattice block up to y = 0.5
+/// (solid_wall_test.cpp says why its edges lie where they do); no frames.
+inline std::string diamondContainerJson() {
+  return R"({"name": "diamond", "dimension": 2, "domain": {"min": [0, 0], "max": [1, 1]},
+    "particle_spacing": 0.01,
+    "fluids": [{"min": [0.2, 0.2], "max": [0.8, 0.5]}],
+    "solids": [{"shape": "polygon", "points": [[0.5, 0.295], [0.705, 0.5], [0.5, 0.705], [0.295, 0.5]],
+                "inside": "fluid"}],
+    "initial_pressure": "hydrostatic", "time": {"end": 1000}, "output": {"fps": 0, "formats": []}})";
+}
+
 /// Builds a scene text in dimension D.
 template <int D>
 std::unique_ptr<Simulation<D>> simulationOf(const std::string& json, const std::vector<std::string>& overrides = {}) {

@@ -24,17 +24,6 @@
 namespace sph {
 namespace {
 
-// The tilted square container of solid_wall_test.cpp (fluid inside, a V below its middle), with
-// frames every 5 ms.
-std::string diamondJson() {
-  return R"({"name": "diamond", "dimension": 2, "domain": {"min": [0, 0], "max": [1, 1]},
-    "particle_spacing": 0.01,
-    "fluids": [{"min": [0.2, 0.2], "max": [0.8, 0.5]}],
-    "solids": [{"shape": "polygon", "points": [[0.5, 0.295], [0.705, 0.5], [0.5, 0.705], [0.295, 0.5]],
-                "inside": "fluid"}],
-    "initial_pressure": "hydrostatic", "time": {"end": 1000}, "output": {"fps": 200, "formats": []}})";
-}
-
 // A container with a vertical left wall and a slanted right one (x - y = 0.205, on the lattice's
 // diagonal as the diamond's edges), filled to y = 0.5: its water's centre of mass is not below the
 // centre of its bounding box, so its weight has a torque about it.
@@ -76,7 +65,7 @@ Momentum momentumOf(const Simulation<D>& s) {
 // and the CSV rows are its means over their frame intervals.
 TEST(SolidForceTest, ImpulseOnTheContainerIsWhatTheFluidsMomentumLeaves) {
   setNumThreads(1);
-  auto s = test::simulationOf<2>(diamondJson());
+  auto s = test::simulationOf<2>(test::diamondContainerJson(), {"output.fps=200"});  // frames every 5 ms
   for (auto& v : s->particles().velocity) v[0] = 0.3f;  // sloshing: pressure and viscous terms at work
   const Momentum m0 = momentumOf(*s);
   const double g = -9.81f;

@@ -79,12 +79,7 @@ namespace {
 // outermost wall particles at varying depths, and particles in contact may rest slightly below
 // d = 0 without passing any wall particle: measured in the report of issue 12's first slice.)
 std::string diamondJson() {
-  return R"({"name": "diamond", "dimension": 2, "domain": {"min": [0, 0], "max": [1, 1]},
-    "particle_spacing": 0.01,
-    "fluids": [{"min": [0.2, 0.2], "max": [0.8, 0.5]}],
-    "solids": [{"shape": "polygon", "points": [[0.5, 0.295], [0.705, 0.5], [0.5, 0.705], [0.295, 0.5]],
-                "inside": "fluid"}],
-    "initial_pressure": "hydrostatic", "time": {"end": 1000}, "output": {"fps": 0, "formats": []}})";
+  return test::diamondContainerJson();
 }
 
 // The same square given unturned and placed with a rotation of 45 degrees about its centre.
