@@ -77,6 +77,37 @@ int info(const InfoOptions& o) {
                 d.file.empty() ? "" : " ", d.file.c_str(),
                 container ? "container (fluid inside)" : "obstacle (fluid outside)", D == 2 ? "area" : "volume",
                 enclosed, D == 2 ? "²" : "³");
+    if (d.moves()) {
+      auto kind = [](const sph::Signal& g) {
+        using K = sph::Signal::Kind;
+        return g.kind == K::Constant ? "constant" : g.kind == K::Sinusoid ? "sinusoid" : "keyframes";
+      };
+      std::string what;
+      if (d.translation.active()) what += std::string("translation ") + kind(d.translation);
+      if (d.rotation.active()) what += std::string(what.empty() ? "" : ", ") + "rotation " + kind(d.rotation);
+      // a bound on the material's speed: from its bounds' farthest corner to the centre
+      auto line = [&]<int DD>(const sph::Solid<DD>& solid) {
+        const auto m = d.template motion<DD>();
+        const auto bb = solid.surfaceBounds();
+        double r = 0;
+        for (int c = 0; c < (1 << DD); ++c) {
+          double r2 = 0;
+          for (int k = 0; k < DD; ++k) {
+            const double x = (c >> k) & 1 ? bb.max[k] : bb.min[k];
+            r2 += (x - m.center[static_cast<std::size_t>(k)]) * (x - m.center[static_cast<std::size_t>(k)]);
+          }
+          r = std::max(r, std::sqrt(r2));
+        }
+        std::string c;
+        for (int k = 0; k < DD; ++k) c += (k ? ", " : "") + sph::formatNumber(m.center[static_cast<std::size_t>(k)]);
+        std::printf("  motion              %s about [%s], wall speed up to %.4g m/s\n", what.c_str(), c.c_str(),
+                    std::isfinite(r) ? m.maxSpeed(r) : m.maxSpeed(0));
+      };
+      if (D == 2)
+        line(*d.solid2);
+      else
+        line(*d.solid3);
+    }
   }
   double emitted = 0;
   for (std::size_t i = 0; i < s.emitters.size(); ++i) {
