@@ -129,7 +129,10 @@ std::string SimulationBase::solidForceCsv() const {
   char b[32];
   for (const auto& row : solidForceRows_) {
     for (std::size_t i = 0; i < row.size(); ++i) {
-      std::snprintf(b, sizeof b, i == 1 ? ",%.0f" : "%s%.9g", i ? "," : "", row[i]);
+      if (i == 1)
+        std::snprintf(b, sizeof b, ",%.0f", row[i]);  // the solid's index
+      else
+        std::snprintf(b, sizeof b, "%s%.9g", i ? "," : "", row[i]);
       out += b;
     }
     out += "\n";
