@@ -13,6 +13,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <type_traits>
 
 #include <nlohmann/json.hpp>
 
@@ -28,6 +29,7 @@
 #include "sph/parallel/parallel_for.hpp"
 #include "sph/scene/scene_loader.hpp"
 #include "sph/scene/simulation.hpp"
+#include "sph/solvers/solver_base.hpp"
 
 namespace fs = std::filesystem;
 
@@ -66,10 +68,12 @@ bool isRunFile(const std::string& n) {
   const bool checkpoint = n.rfind("checkpoint_", 0) == 0 || n.rfind("interrupted.", 0) == 0;
   if (n == kMarker || n == "probes.csv" || n == "solid_forces.csv") return true;
   if (n.rfind("frame_", 0) == 0 && (ends(".vtu") || ends(".ply") || ends(".csv"))) return true;
+  if (n.rfind("solids_", 0) == 0 && ends(".vtu")) return true;
   // serial checkpoints; those of an MPI run: per rank .rankRRRR.sphc and the .json manifest
   if (checkpoint && (ends(".sphc") || ends(".json"))) return true;
   if (ends(".pvd")) return true;
-  return n.find(".tmp.") != std::string::npos && (n.rfind("frame_", 0) == 0 || checkpoint);
+  return n.find(".tmp.") != std::string::npos &&
+         (n.rfind("frame_", 0) == 0 || n.rfind("solids_", 0) == 0 || checkpoint);
 }
 
 /// Makes `dir` ready for this run. Returns an exit code (0: ready).
@@ -178,8 +182,18 @@ class CliObserver final : public sph::RunObserver {
       return;
     }
 #endif
-    sph::withDimension(
-        sim_, [&](auto& s) { writer_.write(index, sph::frameOf(s.particles(), s.time(), sim_.scene().outputFields)); });
+    sph::withDimension(sim_, [&](auto& s) {
+      constexpr int D = std::decay_t<decltype(s)>::kDimension;
+      const auto frame = sph::frameOf(s.particles(), s.time(), sim_.scene().outputFields);
+      // a scene's solids beside the particles: solids_NNNNNN.vtu, part 1 of the .pvd
+      const auto* base = dynamic_cast<const sph::SolverBase<D>*>(&s.solver());
+      if (base && !base->solidWalls().empty()) {
+        const auto solids = sph::solidFrameOf(base->solidWalls(), s.time());
+        writer_.write(index, frame, &solids);
+      } else {
+        writer_.write(index, frame);
+      }
+    });
     ++frames_;
   }
   void checkpoint(std::uint64_t k) override {

@@ -455,6 +455,22 @@ def test_solid_forces(tmp):
           "a resume with a moving solid is bitwise")
     resumed = read_csv(tmp / "wb" / "solid_forces.csv")
     check(len(resumed) == 2 and float(resumed[0]["t"]) > 0.1, f"the resumed run's rows start after the resume: {resumed}")
+    # the solids beside the frames: solids_NNNNNN.vtu (read back with meshio), part 1 of the .pvd;
+    # the paddle where its motion puts it, x(t) = 0.03 sin(2 pi t), moving at its velocity
+    import math
+    import meshio
+    run_ok("run", SCENES / "wave_maker_2d.json", *coarse[:6], "--end-time", 0.2, "--fps", 10, "--format", "vtk",
+           "--out", tmp / "wv", "--quiet")
+    a, b = meshio.read(tmp / "wv" / "solids_000000.vtu"), meshio.read(tmp / "wv" / "solids_000002.vtu")
+    shift = b.points[:, 0] - a.points[:, 0]
+    check(abs(shift.min() - 0.03 * math.sin(0.4 * math.pi)) < 1e-5 and abs(shift.max() - shift.min()) < 1e-6,
+          f"the paddle moved {shift.min()}..{shift.max()}")
+    v = b.point_data["velocity"][:, 0]
+    check(abs(v.min() - 0.06 * math.pi * math.cos(0.4 * math.pi)) < 1e-5, f"the paddle's velocity {v.min()}")
+    check(set(b.point_data) >= {"pressure", "solid"} and b.point_data["pressure"].max() > 0, f"{list(b.point_data)}")
+    pvd = ET.parse(tmp / "wv" / "wave_maker_2d.pvd").getroot()
+    parts = [(d.get("part"), d.get("file")) for d in pvd.iter("DataSet")]
+    check(("1", "solids_000002.vtu") in parts and ("0", "frame_000002.vtu") in parts, f"pvd parts: {parts}")
     # --format none writes nothing, solids or not
     out, _ = run_ok("run", SCENES / "dam_break_obstacle_2d.json", "--max-steps", 3, "--format", "none", "--json",
                     "--quiet", cwd=tmp)

@@ -127,6 +127,31 @@ FrameData frameOf(const ParticleSet<D>& P, double time, const std::vector<std::s
 template FrameData frameOf<2>(const ParticleSet<2>&, double, const std::vector<std::string>&);
 template FrameData frameOf<3>(const ParticleSet<3>&, double, const std::vector<std::string>&);
 
+template <int D>
+FrameData solidFrameOf(const SolidWalls<D>& W, double time) {
+  FrameData f;
+  f.dimension = D;
+  f.time = time;
+  const std::size_t n = W.size();
+  f.position.assign(3 * n, 0);
+  f.velocity.assign(3 * n, 0);
+  FrameData::Extra solid{"solid", 1, std::vector<Real>(n)};
+  for (std::size_t w = 0; w < n; ++w) {
+    for (int k = 0; k < D; ++k) {
+      f.position[3 * w + static_cast<std::size_t>(k)] = W.position[w][k];
+      f.velocity[3 * w + static_cast<std::size_t>(k)] = W.wallVelocity[w][k];
+    }
+    f.id.push_back(w);
+    solid.values[w] = static_cast<Real>(W.owner[w]);
+  }
+  f.density = W.density;
+  f.pressure = W.pressure;
+  f.extra.push_back(std::move(solid));
+  return f;
+}
+template FrameData solidFrameOf<2>(const SolidWalls<2>&, double);
+template FrameData solidFrameOf<3>(const SolidWalls<3>&, double);
+
 std::string encodeVtu(const FrameData& f) {
   const std::size_t n = f.size();
   const char* real = kDoubleReal ? "Float64" : "Float32";
@@ -236,7 +261,8 @@ std::string encodeCsv(const FrameData& f) {
   return out;
 }
 
-std::string encodePvd(const std::vector<std::pair<double, std::string>>& frames) {
+std::string encodePvd(const std::vector<std::pair<double, std::string>>& frames,
+                      const std::vector<std::pair<double, std::string>>& solids) {
   std::string out =
       "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\" byte_order=\"LittleEndian\">\n  "
       "<Collection>\n";
@@ -244,6 +270,10 @@ std::string encodePvd(const std::vector<std::pair<double, std::string>>& frames)
   for (const auto& [t, file] : frames) {
     std::snprintf(buf, sizeof buf, "%.9g", t);
     out += "    <DataSet timestep=\"" + std::string(buf) + "\" part=\"0\" file=\"" + file + "\"/>\n";
+  }
+  for (const auto& [t, file] : solids) {
+    std::snprintf(buf, sizeof buf, "%.9g", t);
+    out += "    <DataSet timestep=\"" + std::string(buf) + "\" part=\"1\" file=\"" + file + "\"/>\n";
   }
   out += "  </Collection>\n</VTKFile>\n";
   return out;
@@ -255,11 +285,17 @@ std::string frameFileName(const std::string& format, std::uint64_t index) {
   return buf + (format == "vtk" ? std::string("vtu") : format);
 }
 
+std::string solidFrameFileName(std::uint64_t index) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "solids_%06llu.vtu", static_cast<unsigned long long>(index));
+  return buf;
+}
+
 FrameWriter::FrameWriter(std::filesystem::path folder, std::vector<std::string> formats, std::string sceneName,
                          double fps)
     : folder_(std::move(folder)), formats_(std::move(formats)), name_(std::move(sceneName)), fps_(fps) {}
 
-void FrameWriter::write(std::uint64_t index, const FrameData& frame) {
+void FrameWriter::write(std::uint64_t index, const FrameData& frame, const FrameData* solids) {
   if (formats_.empty()) return;
   for (const auto& fmt : formats_) {
     const auto path = folder_ / frameFileName(fmt, index);
@@ -272,16 +308,21 @@ void FrameWriter::write(std::uint64_t index, const FrameData& frame) {
   }
   ++written_;
   if (std::find(formats_.begin(), formats_.end(), "vtk") == formats_.end()) return;
+  if (solids) writeFileAtomic(folder_ / solidFrameFileName(index), encodeVtu(*solids));
   // The series lists every frame up to this one; after a resume the earlier ones are still
   // on disk, at index / fps.
-  while (!pvd_.empty() && pvd_.size() > index) pvd_.pop_back();
-  for (std::uint64_t k = pvd_.size(); k < index; ++k) {
-    std::error_code ec;
-    if (fps_ > 0 && std::filesystem::exists(folder_ / frameFileName("vtk", k), ec))
-      pvd_.emplace_back(static_cast<double>(k) / fps_, frameFileName("vtk", k));
-  }
-  pvd_.emplace_back(frame.time, frameFileName("vtk", index));
-  writeFileAtomic(folder_ / (name_ + ".pvd"), encodePvd(pvd_));
+  auto list = [&](std::vector<std::pair<double, std::string>>& v, auto&& nameOf) {
+    while (!v.empty() && v.size() > index) v.pop_back();
+    for (std::uint64_t k = v.size(); k < index; ++k) {
+      std::error_code ec;
+      if (fps_ > 0 && std::filesystem::exists(folder_ / nameOf(k), ec))
+        v.emplace_back(static_cast<double>(k) / fps_, nameOf(k));
+    }
+    v.emplace_back(frame.time, nameOf(index));
+  };
+  list(pvd_, [](std::uint64_t k) { return frameFileName("vtk", k); });
+  if (solids) list(pvdSolids_, [](std::uint64_t k) { return solidFrameFileName(k); });
+  writeFileAtomic(folder_ / (name_ + ".pvd"), encodePvd(pvd_, pvdSolids_));
 }
 
 }  // namespace sph

@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "sph/boundary/solid_walls.hpp"
 #include "sph/particles/particle_set.hpp"
 
 namespace sph {
@@ -40,6 +41,13 @@ struct FrameData {
 template <int D>
 FrameData frameOf(const ParticleSet<D>& particles, double time, const std::vector<std::string>& extra = {});
 
+/// The boundary particles of the solids as a frame: positions (where the moving solids are
+/// now), the material's velocity (0 for static solids), the pressure and density the solver
+/// extrapolated to them in its last step (0 before the first), id = the boundary particle's
+/// index, and the extra array "solid" (the solid's index in the scene's `solids`).
+template <int D>
+FrameData solidFrameOf(const SolidWalls<D>& walls, double time);
+
 /// The arrays frameOf can add for a particle set (besides the ones every frame has).
 template <int D>
 std::vector<std::string> exportableFields(const ParticleSet<D>& particles);
@@ -47,11 +55,15 @@ std::vector<std::string> exportableFields(const ParticleSet<D>& particles);
 std::string encodeVtu(const FrameData& f);
 std::string encodePly(const FrameData& f);
 std::string encodeCsv(const FrameData& f);
-/// A ParaView collection: (time, file name relative to the .pvd) per frame.
-std::string encodePvd(const std::vector<std::pair<double, std::string>>& frames);
+/// A ParaView collection: (time, file name relative to the .pvd) per frame, as part 0; the
+/// solids' frames, when given, as part 1 (ParaView shows the two as the blocks of one dataset).
+std::string encodePvd(const std::vector<std::pair<double, std::string>>& frames,
+                      const std::vector<std::pair<double, std::string>>& solids = {});
 
 /// File name of frame `index` in a format ("vtk" -> frame_000012.vtu, "ply", "csv").
 std::string frameFileName(const std::string& format, std::uint64_t index);
+/// File name of the solids' frame `index` (solids_000012.vtu).
+std::string solidFrameFileName(std::uint64_t index);
 
 /// Writes the frames of a run into one folder: frame_NNNNNN.{vtu,ply,csv} and <name>.pvd.
 class FrameWriter {
@@ -59,7 +71,9 @@ class FrameWriter {
   FrameWriter(std::filesystem::path folder, std::vector<std::string> formats, std::string sceneName, double fps);
   /// Writes frame `index` (the .pvd then lists frames 0..index at time index / fps, or the
   /// frame's own time when fps is 0).
-  void write(std::uint64_t index, const FrameData& frame);
+  /// With `solids` (a scene with solids), the vtk format also writes solids_NNNNNN.vtu, part 1
+  /// of the series.
+  void write(std::uint64_t index, const FrameData& frame, const FrameData* solids = nullptr);
   const std::filesystem::path& folder() const { return folder_; }
   bool enabled() const { return !formats_.empty(); }
   std::uint64_t framesWritten() const { return written_; }
@@ -69,7 +83,7 @@ class FrameWriter {
   std::vector<std::string> formats_;
   std::string name_;
   double fps_;
-  std::vector<std::pair<double, std::string>> pvd_;
+  std::vector<std::pair<double, std::string>> pvd_, pvdSolids_;
   std::uint64_t written_ = 0;
 };
 
