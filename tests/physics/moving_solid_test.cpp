@@ -94,6 +94,47 @@ TEST(MovingSolidTest, ContainerCarriesItsWaterAlongAtRest) {
   setNumThreads(0);
 }
 
+// A square container turning at 1 rad/s about its centre, full of water without gravity, the water
+// started in the same rigid rotation: rigid rotation is then a steady solution (p = rho0 w^2 r^2 /
+// 2), which only the turning walls can keep (a corner sweeps the water along), so after two
+// seconds (a third of a turn) the water's angular momentum about the centre is still I w.
+// Measured: 0.26017 against I w = 0.26624 (-2.3 %: the artificial viscosity and the wall model);
+// the same water in the square standing still (c0 about the same, 1.5 m/s) falls to 0.15472
+// (-42 %). 5 %.
+TEST(MovingSolidTest, TurningSquareContainerKeepsItsWaterInRigidRotation) {
+  setNumThreads(1);
+  auto s = test::simulationOf<2>(
+      R"({"name": "turning", "dimension": 2, "domain": {"min": [0, 0], "max": [0.4, 0.4]}, "gravity": [0, 0],
+    "particle_spacing": 0.01, "fluids": [{"min": [0, 0], "max": [0.4, 0.4]}],
+    "solids": [{"shape": "box", "min": [0.1, 0.1], "max": [0.3, 0.3], "inside": "fluid",
+                "motion": {"rotation": {"type": "constant", "angular_velocity": 57.29577951308232}}}],
+    "time": {"end": 2}, "output": {"fps": 10, "formats": []}})");
+  auto& P = s->particles();
+  const double w = 1, cx = 0.2, cy = 0.2;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    P.velocity[i] =
+        Vec<2>(static_cast<Real>(-w * (P.position[i][1] - cy)), static_cast<Real>(w * (P.position[i][0] - cx)));
+  auto angular = [&](double& L, double& I) {
+    L = 0, I = 0;
+    for (std::size_t i = 0; i < P.size(); ++i) {
+      const double rx = P.position[i][0] - cx, ry = P.position[i][1] - cy;
+      L += double(P.mass[i]) * (rx * P.velocity[i][1] - ry * P.velocity[i][0]);
+      I += double(P.mass[i]) * (rx * rx + ry * ry);
+    }
+  };
+  double L0, I0, L1, I1;
+  angular(L0, I0);
+  ASSERT_EQ(P.size(), 400u);
+  s->run();
+  angular(L1, I1);
+  const auto& solver = dynamic_cast<const SolverBase<2>&>(s->solver());
+  std::printf("[ measured ] turning square: angular momentum %.5g -> %.5g (I w %.5g -> %.5g), %llu pushbacks\n", L0, L1,
+              I0 * w, I1 * w, static_cast<unsigned long long>(solver.solidPushbacks()));
+  EXPECT_NEAR(L1, I1 * w, 0.05 * I1 * w);
+  EXPECT_EQ(solver.solidPushbacks(), 0u);
+  setNumThreads(0);
+}
+
 // The wave maker of scenes/wave_maker_2d.json at dx = 0.02: a piston of stroke S = 0.06 m and
 // period 1 s in water 0.3 deep. The wave front travels at the group velocity (0.93 m/s) and
 // reaches the gauge at 1 m after about 1.1 s; the reflection from the far wall comes back at
