@@ -57,7 +57,7 @@ void SolidWalls<D>::moveTo(double t) {
     if (s < motions_.size()) poses_[s] = motions_[s].pose(t);
   for (std::size_t w = 0; w < position.size(); ++w) {
     const std::size_t s = owner[w];
-    if (s >= motions_.size() || !motions_[s].moves()) continue;
+    if (!movesAt(s)) continue;
     const auto& p = poses_[s];
     position[w] = Motion<D>::place(p, restPosition_[w]);
     normal[w] = Motion<D>::turn(p, restNormal_[w]);
@@ -70,7 +70,7 @@ void SolidWalls<D>::moveTo(double t) {
 template <int D>
 Vec<D> SolidWalls<D>::referencePoint(std::size_t s) const {
   const Vec<D> c = solids_[s].referencePoint();
-  return s < motions_.size() && motions_[s].moves() ? Motion<D>::place(poses_[s], c) : c;
+  return movesAt(s) ? Motion<D>::place(poses_[s], c) : c;
 }
 
 template <int D>

@@ -69,16 +69,22 @@ template std::vector<std::string> exportableFields<3>(const ParticleSet<3>&);
 
 namespace {
 
+/// D-component vectors as three components each (z = 0 in 2D), the layout of FrameData.
+template <int D>
+std::vector<Real> threeComponents(const std::vector<Vec<D>>& v) {
+  std::vector<Real> out(3 * v.size(), 0);
+  for (std::size_t i = 0; i < v.size(); ++i)
+    for (int k = 0; k < D; ++k) out[3 * i + static_cast<std::size_t>(k)] = v[i][k];
+  return out;
+}
+
 template <int D>
 FrameData::Extra extraOf(const ParticleSet<D>& P, const std::string& name) {
   FrameData::Extra e;
   e.name = name;
-  const std::size_t n = P.size();
   auto vector = [&](const std::vector<Vec<D>>& v) {
     e.components = 3;
-    e.values.assign(3 * n, 0);
-    for (std::size_t i = 0; i < n; ++i)
-      for (int k = 0; k < D; ++k) e.values[3 * i + static_cast<std::size_t>(k)] = v[i][k];
+    e.values = threeComponents<D>(v);
   };
   if (name == "acceleration") {
     vector(P.acceleration);
@@ -110,14 +116,8 @@ FrameData frameOf(const ParticleSet<D>& P, double time, const std::vector<std::s
   FrameData f;
   f.dimension = D;
   f.time = time;
-  const std::size_t n = P.size();
-  f.position.assign(3 * n, 0);
-  f.velocity.assign(3 * n, 0);
-  for (std::size_t i = 0; i < n; ++i)
-    for (int k = 0; k < D; ++k) {
-      f.position[3 * i + static_cast<std::size_t>(k)] = P.position[i][k];
-      f.velocity[3 * i + static_cast<std::size_t>(k)] = P.velocity[i][k];
-    }
+  f.position = threeComponents<D>(P.position);
+  f.velocity = threeComponents<D>(P.velocity);
   f.density = P.density;
   f.pressure = P.pressure;
   f.id = P.id;
@@ -133,14 +133,10 @@ FrameData solidFrameOf(const SolidWalls<D>& W, double time) {
   f.dimension = D;
   f.time = time;
   const std::size_t n = W.size();
-  f.position.assign(3 * n, 0);
-  f.velocity.assign(3 * n, 0);
+  f.position = threeComponents<D>(W.position);
+  f.velocity = threeComponents<D>(W.wallVelocity);
   FrameData::Extra solid{"solid", 1, std::vector<Real>(n)};
   for (std::size_t w = 0; w < n; ++w) {
-    for (int k = 0; k < D; ++k) {
-      f.position[3 * w + static_cast<std::size_t>(k)] = W.position[w][k];
-      f.velocity[3 * w + static_cast<std::size_t>(k)] = W.wallVelocity[w][k];
-    }
     f.id.push_back(w);
     solid.values[w] = static_cast<Real>(W.owner[w]);
   }

@@ -11,7 +11,7 @@
 // floor). Clipped at the domain itself, the particles along the side walls of a 3D plane floor
 // in mirror walls sank onto it (28,860 safety-net pushbacks in 1 s; the floor carried 86 % of
 // the weight: solid_force_test.cpp, PlaneFloor...). Each carries the solid's normal at its
-// position. They never move; their
+// position. They move only with a solid's prescribed motion (moveTo, geometry/motion.hpp); their
 // pressure, density and velocity are extrapolated from the fluid every step by the solver
 // (what they are depends on its equation of state; for WCSPH: Adami, Hu & Adams 2012,
 // wcsph_solver.cpp), so this class only holds the geometry, a neighbour grid over the boundary
@@ -76,13 +76,13 @@ class SolidWalls {
 
   /// The safety net: if x is inside a solid's material (distance < 0), moves it to the surface
   /// along the normal, x - d n, and reverses its inward normal velocity scaled by `restitution`.
-  /// Returns true if it pushed x back.
-  /// A moving solid at its current pose, its normal velocity relative to the solid's material.
+  /// Returns true if it pushed x back. A moving solid is met at its pose of the last moveTo(),
+  /// and the normal velocity reversed is the one relative to its material.
   bool enforce(Vec<D>& x, Vec<D>& v, Real restitution) const {
     bool hit = false;
     for (std::size_t i = 0; i < solids_.size(); ++i) {
       const auto& s = solids_[i];
-      const bool moves = i < motions_.size() && motions_[i].moves();
+      const bool moves = movesAt(i);
       const Vec<D> x0 = moves ? Motion<D>::unplace(poses_[i], x) : x;
       const Real d = s.distance(x0);
       if (!(d < 0)) continue;
@@ -94,11 +94,6 @@ class SolidWalls {
       hit = true;
     }
     return hit;
-  }
-  /// The solid's signed distance at x at its current pose.
-  Real distance(std::size_t s, const Vec<D>& x) const {
-    const bool moves = s < motions_.size() && motions_[s].moves();
-    return solids_[s].distance(moves ? Motion<D>::unplace(poses_[s], x) : x);
   }
 
   // The boundary particles: fixed geometry ...
@@ -115,6 +110,9 @@ class SolidWalls {
   std::vector<Vec<D>> wallAcceleration;  ///< m/s^2
 
  private:
+  /// Solid s has a prescribed motion.
+  bool movesAt(std::size_t s) const { return s < motions_.size() && motions_[s].moves(); }
+
   std::vector<Solid<D>> solids_;
   std::vector<std::size_t> perSolid_;
   Real dx_ = 0, h_ = 0;

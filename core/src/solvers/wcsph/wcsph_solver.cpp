@@ -358,7 +358,7 @@ void WcsphSolver<D>::solidWallPass(const K& Wk) {
     Real p = pb;
     Vec<D> vt(0);
     if (sumW > 0) {
-      p = (sumPW + dot<D>(moving ? g - Wl.wallAcceleration[w] : g, sumRhoRW)) / sumW;
+      p = (sumPW + dot<D>(g - Wl.wallAcceleration[w], sumRhoRW)) / sumW;
       vt = sumVW / sumW;
     }
     if (clamp) p = std::max(p, Real(0));
@@ -428,8 +428,8 @@ void WcsphSolver<D>::densityRatePass(const K& Wk, const W& walls) {
         if (nb.distance <= 0) return;
         const auto w = static_cast<std::size_t>(nb.particleIndex);
         const auto& Wl = this->solidWalls_;
-        rate += Wl.density[w] * wallVolume_ *
-                dot<D>(Wl.moving() ? vi - Wl.wallVelocity[w] : vi, Wk.gradient(nb.radiusVector, nb.distance));
+        rate +=
+            Wl.density[w] * wallVolume_ * dot<D>(vi - Wl.wallVelocity[w], Wk.gradient(nb.radiusVector, nb.distance));
       });
     densityRate_[i] = rate + diffusion * diff;
   });
