@@ -184,6 +184,45 @@ TEST(ViewerWindow, TwoDimensionalSceneUsesAnOrthographicCameraAndDiscs) {
   EXPECT_GT(left.meanY, kH / 2.0) << "the column is in the lower half";
 }
 
+// A scene's solids are drawn as their boundary particles, semi-transparent grey over the
+// background: a disc obstacle's shell (one support radius thick) shows the blend of kSolidColor
+// at kSolidAlpha where a boundary particle sits, its hollow middle and the space around it stay
+// background, and B hides them (one draw call fewer).
+TEST(ViewerWindow, SolidsAreDrawnSemiTransparentAndBHidesThem) {
+  SPH_REQUIRE_DISPLAY();
+  ViewerApp app(sceneTextView(R"({"dimension": 2, "domain": {"min": [0, 0], "max": [1, 1]},
+      "particle_spacing": 0.02, "fluids": [{"min": [0, 0], "max": [0.3, 0.3]}],
+      "solids": [{"shape": "sphere", "center": [0.7, 0.5], "radius": 0.1}], "output": {"fps": 0, "formats": []}})",
+                              "disc"),
+                testConfig());
+  app.render();
+  EXPECT_EQ(app.renderer().lastDrawCalls(), 3) << "fluid, solids, box outline";
+  const Image img = app.readPixels();
+  if (const char* dump = std::getenv("SPH_VIEWER_TEST_DUMP")) writePng(std::string(dump) + "/solids.png", img);
+  auto pixelAt = [&](const Image& im, float x, float y) {
+    const Rect r = projectBox(app, glm::vec3(x, y, 0), glm::vec3(x, y, 0));
+    return im.at(r.x0, r.y0);
+  };
+  // a boundary particle of the disc's shell: on the lattice (0.01 + 0.02 k), 0.029 m inside the rim
+  const std::uint8_t* shell = pixelAt(img, 0.77f, 0.51f);
+  const int bg[3] = {test::kBgR, test::kBgG, test::kBgB};
+  for (int c = 0; c < 3; ++c) {
+    const double grey = static_cast<double>((kSolidColor >> (8 * c)) & 0xffu);
+    const double blend = kSolidAlpha * grey + (1 - kSolidAlpha) * bg[c];
+    EXPECT_NEAR(shell[c], blend, 3) << "channel " << c;
+  }
+  for (const auto& [x, y] : {std::pair{0.7f, 0.5f}, std::pair{0.85f, 0.5f}}) {
+    const std::uint8_t* p = pixelAt(img, x, y);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(p[c], bg[c], 2) << "at " << x << ", " << y;
+  }
+  app.onKey(GLFW_KEY_B, GLFW_PRESS, 0);
+  app.render();
+  EXPECT_EQ(app.renderer().lastDrawCalls(), 2);
+  const Image hidden = app.readPixels();
+  const std::uint8_t* gone = pixelAt(hidden, 0.77f, 0.51f);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(gone[c], bg[c], 2);
+}
+
 TEST(ViewerWindow, BrokenShaderIsAnErrorNamingTheFile) {
   SPH_REQUIRE_DISPLAY();
   const auto dir = std::filesystem::temp_directory_path() / ("sphkit_shader_test_" + std::to_string(::getpid()));

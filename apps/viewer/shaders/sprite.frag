@@ -7,6 +7,8 @@ uniform float uRadius;        // m
 uniform int uLit;             // 1: shade as a sphere (3D), 0: flat disc (2D)
 uniform vec3 uLightDirView;   // towards the light, view space
 
+uniform float uAlpha;     // 1: opaque (the fluid); below: the solids, blended
+
 out vec4 fragColor;
 
 void main() {
@@ -20,5 +22,5 @@ void main() {
   // The depth of the sphere's surface, so overlapping particles cut each other correctly.
   vec4 clip = uProjection * vec4(vCenterView + n * uRadius, 1.0);
   gl_FragDepth = 0.5 * (clip.z / clip.w) + 0.5;
-  fragColor = vec4(vColor * shade, 1.0);
+  fragColor = vec4(vColor * shade, uAlpha);
 }

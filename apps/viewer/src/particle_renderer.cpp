@@ -11,42 +11,11 @@ ParticleRenderer::ParticleRenderer(const std::filesystem::path& shaderDir, int d
       particleShader_(shaderDir / "particle.vert", shaderDir / "particle.frag"),
       spriteShader_(shaderDir / "sprite.vert", shaderDir / "sprite.frag"),
       lineShader_(shaderDir / "line.vert", shaderDir / "line.frag") {
-  glGenVertexArrays(1, &vao_);
   glGenBuffers(1, &vbo_);
   glGenBuffers(1, &ebo_);
-  glGenBuffers(1, &instanceVbo_);
-  glBindVertexArray(vao_);
-  // Mesh attributes: position (0) and colour (1), the seed's vertex structure.
-  glBindBuffer(GL_ARRAY_BUFFER, vbo_);
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<void*>(offsetof(Vertex, position)));
-  glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<void*>(offsetof(Vertex, color)));
-  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ebo_);
-  // Per-instance attributes: centre (2) and RGBA8 colour (3), advanced once per instance.
-  glBindBuffer(GL_ARRAY_BUFFER, instanceVbo_);
-  glEnableVertexAttribArray(2);
-  glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, sizeof(Instance),
-                        reinterpret_cast<void*>(offsetof(Instance, position)));
-  glVertexAttribDivisor(2, 1);
-  glEnableVertexAttribArray(3);
-  glVertexAttribPointer(3, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(Instance),
-                        reinterpret_cast<void*>(offsetof(Instance, color)));
-  glVertexAttribDivisor(3, 1);
-  glBindVertexArray(0);
+  createSet(fluid_);
+  createSet(solids_);
   buildMesh();
-
-  // Sprites read the same instance buffer, one vertex per particle.
-  glGenVertexArrays(1, &spriteVao_);
-  glBindVertexArray(spriteVao_);
-  glBindBuffer(GL_ARRAY_BUFFER, instanceVbo_);
-  glEnableVertexAttribArray(2);
-  glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, sizeof(Instance),
-                        reinterpret_cast<void*>(offsetof(Instance, position)));
-  glEnableVertexAttribArray(3);
-  glVertexAttribPointer(3, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(Instance),
-                        reinterpret_cast<void*>(offsetof(Instance, color)));
-  glBindVertexArray(0);
 
   glGenVertexArrays(1, &boxVao_);
   glGenBuffers(1, &boxVbo_);
@@ -62,15 +31,46 @@ ParticleRenderer::ParticleRenderer(const std::filesystem::path& shaderDir, int d
 }
 
 ParticleRenderer::~ParticleRenderer() {
-  const GLuint buffers[] = {vbo_, ebo_, instanceVbo_, boxVbo_, boxEbo_};
-  glDeleteBuffers(5, buffers);
-  const GLuint arrays[] = {vao_, spriteVao_, boxVao_};
-  glDeleteVertexArrays(3, arrays);
+  const GLuint buffers[] = {vbo_, ebo_, fluid_.vbo, solids_.vbo, boxVbo_, boxEbo_};
+  glDeleteBuffers(6, buffers);
+  const GLuint arrays[] = {fluid_.meshVao, fluid_.spriteVao, solids_.meshVao, solids_.spriteVao, boxVao_};
+  glDeleteVertexArrays(5, arrays);
+}
+
+void ParticleRenderer::createSet(InstanceSet& set) {
+  glGenBuffers(1, &set.vbo);
+  glGenVertexArrays(1, &set.meshVao);
+  glBindVertexArray(set.meshVao);
+  // Mesh attributes: position (0) and colour (1), the seed's vertex structure.
+  glBindBuffer(GL_ARRAY_BUFFER, vbo_);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<void*>(offsetof(Vertex, position)));
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<void*>(offsetof(Vertex, color)));
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ebo_);
+  // Per-instance attributes: centre (2) and RGBA8 colour (3), advanced once per instance.
+  auto instanceAttributes = [&](bool perInstance) {
+    glBindBuffer(GL_ARRAY_BUFFER, set.vbo);
+    glEnableVertexAttribArray(2);
+    glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, sizeof(Instance),
+                          reinterpret_cast<void*>(offsetof(Instance, position)));
+    glEnableVertexAttribArray(3);
+    glVertexAttribPointer(3, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(Instance),
+                          reinterpret_cast<void*>(offsetof(Instance, color)));
+    if (perInstance) glVertexAttribDivisor(2, 1), glVertexAttribDivisor(3, 1);
+  };
+  instanceAttributes(true);
+  glBindVertexArray(0);
+  // Sprites read the same instance buffer, one vertex per particle.
+  glGenVertexArrays(1, &set.spriteVao);
+  glBindVertexArray(set.spriteVao);
+  instanceAttributes(false);
+  glBindVertexArray(0);
 }
 
 void ParticleRenderer::buildMesh() {
   const Mesh mesh = dimension_ == 2 ? makeDisc(1.0f, sectors_) : makeSphere(1.0f, sectors_, stacks_);
-  glBindVertexArray(vao_);
+  glBindVertexArray(fluid_.meshVao);
   glBindBuffer(GL_ARRAY_BUFFER, vbo_);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.vertices.size() * sizeof(Vertex)), mesh.vertices.data(),
                GL_STATIC_DRAW);
@@ -87,13 +87,21 @@ void ParticleRenderer::setSphereDetail(int sectors, int stacks) {
   buildMesh();
 }
 
-void ParticleRenderer::upload(const std::vector<Instance>& instances) {
-  glBindBuffer(GL_ARRAY_BUFFER, instanceVbo_);
+void ParticleRenderer::fill(InstanceSet& set, const std::vector<Instance>& instances) {
+  glBindBuffer(GL_ARRAY_BUFFER, set.vbo);
   const auto bytes = static_cast<GLsizeiptr>(instances.size() * sizeof(Instance));
   glBufferData(GL_ARRAY_BUFFER, bytes, nullptr, GL_STREAM_DRAW);  // orphan the old storage
   if (bytes) glBufferSubData(GL_ARRAY_BUFFER, 0, bytes, instances.data());
   glBindBuffer(GL_ARRAY_BUFFER, 0);
-  instanceCount_ = static_cast<GLsizei>(instances.size());
+  set.count = static_cast<GLsizei>(instances.size());
+}
+
+void ParticleRenderer::upload(const std::vector<Instance>& instances) {
+  fill(fluid_, instances);
+}
+
+void ParticleRenderer::uploadSolids(const std::vector<Instance>& instances) {
+  fill(solids_, instances);
 }
 
 void ParticleRenderer::setBox(const glm::vec3& lo, const glm::vec3& hi, const glm::vec3& color) {
@@ -108,11 +116,11 @@ void ParticleRenderer::setBox(const glm::vec3& lo, const glm::vec3& hi, const gl
   boxIndexCount_ = static_cast<GLsizei>(box.indices.size());
 }
 
-void ParticleRenderer::draw(const glm::mat4& view, const glm::mat4& projection, float radius, int viewportHeight,
-                            bool orthographic) const {
-  drawCalls_ = 0;
+void ParticleRenderer::drawSet(const InstanceSet& set, const glm::mat4& view, const glm::mat4& projection, float radius,
+                               int viewportHeight, bool orthographic, float alpha) const {
+  if (set.count == 0) return;
   const glm::vec3 lightWorld(0.35f, -0.5f, 0.8f);
-  if (instanceCount_ > 0 && style_ == ParticleStyle::Sprites) {
+  if (style_ == ParticleStyle::Sprites) {
     spriteShader_.use();
     spriteShader_.set("uView", view);
     spriteShader_.set("uProjection", projection);
@@ -121,20 +129,36 @@ void ParticleRenderer::draw(const glm::mat4& view, const glm::mat4& projection, 
     spriteShader_.set("uOrtho", orthographic ? 1 : 0);
     spriteShader_.set("uLit", dimension_ == 3 ? 1 : 0);
     spriteShader_.set("uLightDirView", glm::mat3(view) * lightWorld);
+    spriteShader_.set("uAlpha", alpha);
     glEnable(GL_PROGRAM_POINT_SIZE);
-    glBindVertexArray(spriteVao_);
-    glDrawArrays(GL_POINTS, 0, instanceCount_);
-    ++drawCalls_;
-  } else if (instanceCount_ > 0) {
+    glBindVertexArray(set.spriteVao);
+    glDrawArrays(GL_POINTS, 0, set.count);
+  } else {
     particleShader_.use();
     particleShader_.set("uView", view);
     particleShader_.set("uProjection", projection);
     particleShader_.set("uRadius", radius);
     particleShader_.set("uLit", dimension_ == 3 ? 1 : 0);
     particleShader_.set("uLightDir", lightWorld);
-    glBindVertexArray(vao_);
-    glDrawElementsInstanced(GL_TRIANGLES, indexCount_, GL_UNSIGNED_INT, nullptr, instanceCount_);
-    ++drawCalls_;
+    particleShader_.set("uAlpha", alpha);
+    glBindVertexArray(set.meshVao);
+    glDrawElementsInstanced(GL_TRIANGLES, indexCount_, GL_UNSIGNED_INT, nullptr, set.count);
+  }
+  ++drawCalls_;
+}
+
+void ParticleRenderer::draw(const glm::mat4& view, const glm::mat4& projection, float radius, int viewportHeight,
+                            bool orthographic) const {
+  drawCalls_ = 0;
+  drawSet(fluid_, view, projection, radius, viewportHeight, orthographic, 1.0f);
+  if (solids_.count > 0) {
+    // over the fluid, blended, depth tested but not written
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+    drawSet(solids_, view, projection, radius, viewportHeight, orthographic, kSolidAlpha);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
   }
   if (boxIndexCount_ > 0) {
     lineShader_.use();

@@ -4,10 +4,12 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
 
 #include "sph/scene/builtin_scenes.hpp"
 #include "sph/scene/fluid_block.hpp"
 #include "sph/scene/scene_loader.hpp"
+#include "sph/solvers/solver_base.hpp"
 
 namespace sph::viewer {
 
@@ -60,6 +62,19 @@ float SimulationView::restDensity() const {
 }
 const StageTimer& SimulationView::timings() const {
   return withDimension(*sim_, [](auto& s) -> const StageTimer& { return s.solver().timings(); });
+}
+
+void SimulationView::gatherSolids(std::vector<glm::vec3>& positions, std::vector<std::uint32_t>& owner) const {
+  positions.clear();
+  owner.clear();
+  withDimension(*sim_, [&](auto& s) {
+    constexpr int D = std::decay_t<decltype(s)>::kDimension;
+    const auto* base = dynamic_cast<const SolverBase<D>*>(&s.solver());
+    if (!base) return;
+    const auto& W = base->solidWalls();
+    for (std::size_t w = 0; w < W.size(); ++w) positions.push_back(to3(W.position[w]));
+    owner.assign(W.owner.begin(), W.owner.end());
+  });
 }
 
 void SimulationView::gather(ColorField field, std::vector<glm::vec3>& positions, std::vector<float>& values) const {

@@ -42,6 +42,9 @@ class SimulationView {
   float restDensity() const;
   /// Positions (2D: z = 0) and the chosen field, one entry per particle.
   void gather(ColorField field, std::vector<glm::vec3>& positions, std::vector<float>& values) const;
+  /// The solids' boundary particles where the solids are now (2D: z = 0), and the solid each
+  /// belongs to; empty without solids (or for a solver without a wall model for them).
+  void gatherSolids(std::vector<glm::vec3>& positions, std::vector<std::uint32_t>& owner) const;
   /// The solver's parameters that may change between steps (ParamInfo::live).
   std::vector<ParamRef> liveParams();
   /// Sets component c of the live parameter `key` to v (checked against its range and the

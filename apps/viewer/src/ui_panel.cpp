@@ -150,6 +150,7 @@ void ViewerApp::buildUi() {
       int map = static_cast<int>(state_.colorMap);
       if (ImGui::Combo("map", &map, "viridis\0turbo\0coolwarm\0")) state_.colorMap = static_cast<ColorMapKind>(map);
       ImGui::Checkbox("auto range", &state_.autoRange);
+      ImGui::Checkbox("solids (B)", &state_.showSolids);
       if (!state_.autoRange) {
         ImGui::InputFloat("min", &state_.rangeLo, 0, 0, "%.4g");
         ImGui::InputFloat("max", &state_.rangeHi, 0, 0, "%.4g");
@@ -178,7 +179,7 @@ void ViewerApp::buildUi() {
     if (!state_.message.empty()) ImGui::TextWrapped("%s", state_.message.c_str());
     ImGui::TextWrapped(
         "WASD/QE move (Shift: faster), drag look, scroll zoom, click add fluid, X remove, Space pause, "
-        "N step, R reset, C colour, F reframe, H panel, P screenshot");
+        "N step, R reset, C colour, F reframe, H panel, B solids, P screenshot");
     ImGui::PopItemWidth();
     ImGui::End();
   }

@@ -267,6 +267,17 @@ void ViewerApp::render() {
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   buildInstances();
   renderer_->upload(instances_);
+  // the solids where they are now (moving ones move), one shade of grey per solid
+  solidInstances_.clear();
+  if (state_.showSolids) {
+    sim_->gatherSolids(solidPositions_, solidOwners_);
+    for (std::size_t w = 0; w < solidPositions_.size(); ++w) {
+      const std::uint32_t shade = 0x28u * (solidOwners_[w] % 3);  // neighbouring solids told apart
+      const std::uint32_t c = kSolidColor - (shade | shade << 8 | shade << 16);
+      solidInstances_.push_back({solidPositions_[w], c});
+    }
+  }
+  renderer_->uploadSolids(solidInstances_);
   const float aspect = static_cast<float>(std::max(fbWidth_, 1)) / static_cast<float>(std::max(fbHeight_, 1));
   renderer_->draw(camera_.view(), camera_.projection(aspect), 0.5f * sim_->spacing(), fbHeight_, camera_.orthographic);
   if (imguiReady_) drawUi();
@@ -309,6 +320,9 @@ void ViewerApp::onKey(int key, int action, int mods) {
       break;
     case GLFW_KEY_H:
       state_.showPanel = !state_.showPanel;
+      break;
+    case GLFW_KEY_B:
+      state_.showSolids = !state_.showSolids;
       break;
     case GLFW_KEY_P: {  // screenshot of the next frame's picture, into the working folder
       render();

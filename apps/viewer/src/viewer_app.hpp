@@ -58,7 +58,8 @@ struct ViewState {
   float removeRadius = 0;          ///< m, radius of the region the X key clears
   int addPerSide = 6;              ///< particles per side of a clicked-in block
   bool showPanel = true;
-  std::string message;  ///< last event or error, shown in the panel
+  bool showSolids = true;  ///< the solids' boundary particles, semi-transparent (key B)
+  std::string message;     ///< last event or error, shown in the panel
 };
 
 struct FrameStats {
@@ -143,7 +144,9 @@ class ViewerApp {
 
   std::vector<glm::vec3> positions_;
   std::vector<float> values_;
-  std::vector<Instance> instances_;
+  std::vector<Instance> instances_, solidInstances_;
+  std::vector<glm::vec3> solidPositions_;
+  std::vector<std::uint32_t> solidOwners_;
 };
 
 }  // namespace sph::viewer
