@@ -77,8 +77,10 @@ class SolidWalls {
   /// The safety net: if x is inside a solid's material (distance < 0), moves it to the surface
   /// along the normal, x - d n, and reverses its inward normal velocity scaled by `restitution`.
   /// Returns true if it pushed x back. A moving solid is met at its pose of the last moveTo(),
-  /// and the normal velocity reversed is the one relative to its material.
-  bool enforce(Vec<D>& x, Vec<D>& v, Real restitution) const {
+  /// and the normal velocity reversed is the one relative to its material. `margin` > 0 puts x
+  /// that far outside instead of on the surface (a point put exactly on it may read a distance of
+  /// -1e-8 from rounding, and be found inside again).
+  bool enforce(Vec<D>& x, Vec<D>& v, Real restitution, Real margin = 0) const {
     bool hit = false;
     for (std::size_t i = 0; i < solids_.size(); ++i) {
       const auto& s = solids_[i];
@@ -87,7 +89,7 @@ class SolidWalls {
       const Real d = s.distance(x0);
       if (!(d < 0)) continue;
       const Vec<D> n = moves ? Motion<D>::turn(poses_[i], s.normal(x0)) : s.normal(x0);
-      x -= d * n;
+      x -= (d - margin) * n;
       const Vec<D> vw = moves ? Motion<D>::velocityAt(poses_[i], x) : Vec<D>(0);
       const Real vn = dot<D>(v - vw, n);
       if (vn < 0) v -= (1 + restitution) * vn * n;

@@ -6,8 +6,10 @@
 // implement step() from these plus their own stages (a step context in the sense of Box2D's
 // b2StepContext: one object that every stage reads).
 #include <cstdint>
+#include <cstring>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "sph/boundary/solid_walls.hpp"
@@ -139,12 +141,35 @@ class SolverBase : public Solver<D> {
     }
     throwIfProblems(problems);
   }
-  /// For a solver without a wall model for static solids (DFSPH, PBF so far): throws SetupError
+  /// The solids' part of a solver's saved state: the safety net's counter (nothing without solids,
+  /// so the state of a scene without them is as before).
+  std::string saveSolidState() const {
+    if (solidWalls_.empty()) return {};
+    const std::uint64_t n = solidPushbacks_;
+    return std::string(reinterpret_cast<const char*>(&n), sizeof n);
+  }
+  std::size_t solidStateSize() const { return solidWalls_.empty() ? 0 : sizeof(std::uint64_t); }
+  /// Restores what saveSolidState() wrote (`data` of solidStateSize() bytes, checked by the caller).
+  void restoreSolidState(std::string_view data) {
+    if (solidWalls_.empty()) return;
+    std::uint64_t n = 0;
+    std::memcpy(&n, data.data(), sizeof n);
+    solidPushbacks_ = n;
+  }
+  /// The solids' diagnostics of a solver with a wall model for them (nothing without solids).
+  void appendSolidDiagnostics(std::vector<Diagnostic>& d) const {
+    if (solidWalls_.empty()) return;
+    d.push_back({"boundary_particles", static_cast<double>(solidWalls_.size()), "",
+                 "boundary particles of the solids (their shells, one support radius thick)"});
+    d.push_back({"solid_pushbacks", static_cast<double>(solidPushbacks_), "",
+                 "times a particle was found inside a solid and pushed back to its surface (0 in a good run)"});
+  }
+  /// For a solver without a wall model for solids (DFSPH so far): throws SetupError
   /// at /solids when the scene has solids, rather than letting the fluid run through them.
   void refuseSolids() const {
     if (!solidWalls_.empty())
       throw SetupError("/solids", "the " + std::string(this->name()) +
-                                      " solver has no wall model for solids yet (the wcsph solver has one)");
+                                      " solver has no wall model for solids yet (the wcsph and pbf solvers have one)");
   }
   /// Applies changed common and wall parameters (after describeParams).
   void commonChanged();

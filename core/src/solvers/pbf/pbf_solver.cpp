@@ -80,7 +80,6 @@ template <int D>
 requires SupportedDim<D>
 void PbfSolver<D>::initialize() {
   this->throwIfSetupProblems(params_);
-  this->refuseSolids();
   const Real dx = this->spacing_, h = this->common_.supportRadius, rho0 = this->common_.restDensity;
   const Real latticeMass = rho0 * cellVolume<D>(dx) / latticeDensitySum<D>(this->common_.kernel, h, dx);
   // the walls as static boundary particles of the fluid's lattice (with mirror walls; reflecting
@@ -89,6 +88,8 @@ void PbfSolver<D>::initialize() {
     boundary_.sampleBox(this->domain(), dx, h, latticeMass);
   else
     boundary_ = BoundaryParticles<D>();
+  latticeMass_ = latticeMass;
+  solidMasses();
   periodic_ = this->domain().anyPeriodic();
   // sum_k |grad_k C_i|^2 at a site of a full lattice: the scale of epsilon and s_corr (the sum of
   // the gradients vanishes there by symmetry, only the neighbours' squares remain)
@@ -117,6 +118,30 @@ void PbfSolver<D>::initialize() {
 }
 
 template <int D>
+requires SupportedDim<D>
+void PbfSolver<D>::solidMasses() {
+  // The solids' boundary particles (SolidWalls: the shell one support radius thick, on the
+  // fluid's lattice) are static samples of a lattice fluid particle's mass: a particle next to a
+  // solid's wall sums to rest density with its fluid neighbours, as next to the box's samples.
+  // (Akinci's Psi_b = rho0 / sum_b' W_bb' is for a single layer of samples; in a full shell it
+  // would make the inner layer's samples heavier than fluid.) Beyond a walled face of the domain
+  // the box's own samples are the wall: a solid's samples there (its shell reaches h beyond the
+  // domain, for the WCSPH solver's mirror walls) would count the wall twice, and get mass 0. (With
+  // them, a paddle standing on the floor doubled the floor's density under its foot and flung
+  // the water next to it up to the domain's top within 0.1 s.)
+  const auto& Wl = this->solidWalls_;
+  const Domain<D>& dom = this->domain();
+  const bool boxSamples = boundary_.size() > 0;
+  solidMass_.resize(Wl.size());
+  for (std::size_t w = 0; w < Wl.size(); ++w) {
+    bool outside = false;
+    for (int k = 0; k < D; ++k)
+      outside = outside || (!dom.periodic[k] && (Wl.position[w][k] < dom.min[k] || Wl.position[w][k] > dom.max[k]));
+    solidMass_[w] = boxSamples && outside ? Real(0) : latticeMass_;
+  }
+}
+
+template <int D>
 requires SupportedDim<D> Real PbfSolver<D>::speedLimit()
 const {
   // a particle this fast would need a step below min_dt: flung out by a blow-up
@@ -135,16 +160,17 @@ const {
   const SavedState s{scale_.scale, lastDt_, iterations_, solves_, unconverged_};
   std::string out(sizeof s, '\0');
   std::memcpy(out.data(), &s, sizeof s);
-  return out;
+  return out + this->saveSolidState();
 }
 
 template <int D>
 requires SupportedDim<D>
 void PbfSolver<D>::restoreState(std::string_view data) {
   SavedState s;
-  if (data.size() != sizeof s)
-    throw std::invalid_argument("pbf state: expected " + std::to_string(sizeof s) + " bytes");
+  if (data.size() != sizeof s + this->solidStateSize())
+    throw std::invalid_argument("pbf state: expected " + std::to_string(sizeof s + this->solidStateSize()) + " bytes");
   std::memcpy(&s, data.data(), sizeof s);
+  this->restoreSolidState(data.substr(sizeof s));
   if (!(std::isfinite(s.scale) && s.scale > 0 && std::isfinite(s.lastDt) && s.lastDt >= 0))
     throw std::invalid_argument("pbf state: not finite");
   scale_.scale = s.scale;
@@ -156,13 +182,16 @@ void PbfSolver<D>::restoreState(std::string_view data) {
 template <int D>
 requires SupportedDim<D> std::vector<Diagnostic> PbfSolver<D>::diagnostics()
 const {
-  return {{"mean_iterations", meanIterations(), "", "constraint iterations per step, mean over the run"},
-          {"last_iterations", static_cast<double>(lastIterations_), "", "constraint iterations of the last step"},
-          {"unconverged_steps", static_cast<double>(unconverged_), "",
-           "steps whose iterations stopped at max_iterations above max_density_error"},
-          {"solve_density_error_pct", 100.0 * lastSolveError_, "%",
-           "mean corrected compression at the end of the last step's iterations"},
-          {"time_step", lastDt_, "s", "the last step"}};
+  std::vector<Diagnostic> d = {
+      {"mean_iterations", meanIterations(), "", "constraint iterations per step, mean over the run"},
+      {"last_iterations", static_cast<double>(lastIterations_), "", "constraint iterations of the last step"},
+      {"unconverged_steps", static_cast<double>(unconverged_), "",
+       "steps whose iterations stopped at max_iterations above max_density_error"},
+      {"solve_density_error_pct", 100.0 * lastSolveError_, "%",
+       "mean corrected compression at the end of the last step's iterations"},
+      {"time_step", lastDt_, "s", "the last step"}};
+  this->appendSolidDiagnostics(d);
+  return d;
 }
 
 // --- the passes ------------------------------------------------------------------------------
@@ -185,10 +214,23 @@ void PbfSolver<D>::forEachFluidNeighbor(const W& walls, std::size_t i, F&& f) co
 
 template <int D>
 requires SupportedDim<D>
-void PbfSolver<D>::clampToDomain(Vec<D>& x) const {
+void PbfSolver<D>::collide(Vec<D>& x) const {
   const Domain<D>& dom = this->domain();
   for (int k = 0; k < D; ++k)
     if (!dom.periodic[k]) x[k] = std::clamp(x[k], dom.min[k], dom.max[k]);
+  // the solids as collision constraints (Macklin & Mueller 2013, algorithm 1, line 10): a
+  // position inside a solid's material goes to its surface. The samples hold the fluid off the
+  // walls only where it is compressed; at the free surface a particle on a sloping wall has less
+  // than rest density and gravity alone would carry it into the wall (117 safety-net pushbacks in
+  // 1 s of the diamond container's column without this, 0 with it: pbf_test.cpp).
+  if (this->solidWalls_.empty()) return;
+  // (a thousandth of the spacing outside, so that rounding does not leave it inside; twice, for
+  // a point pushed out of one solid into another or by the box back into the first)
+  Vec<D> v(0);
+  const Real margin = Real(1e-3) * this->spacing_;
+  for (int pass = 0; pass < 2 && this->solidWalls_.enforce(x, v, 0, margin); ++pass)
+    for (int k = 0; k < D; ++k)
+      if (!dom.periodic[k]) x[k] = std::clamp(x[k], dom.min[k], dom.max[k]);
 }
 
 template <int D>
@@ -233,6 +275,12 @@ void PbfSolver<D>::densityPass(const K& Wk, const W& walls) {
       rho += mb * Wk.value(d);
       if (d > 0) gradI += (mb * Wk.derivative(d) / d) * r;
     });
+    // the solids' samples, the same way (empty without solids)
+    this->solidWalls_.forEachNeighbor(P.position[i], [&](const NeighborInfo<D>& nb) {
+      const Real ms = solidMass_[static_cast<std::size_t>(nb.particleIndex)];
+      rho += ms * Wk.value(nb.distance);
+      if (nb.distance > 0) gradI += (ms * Wk.derivative(nb.distance) / nb.distance) * nb.radiusVector;
+    });
     P.density[i] = rho;
     // eq. 1 and 11 of Macklin & Mueller (2013), only compression corrected; a step shortened by
     // the caller corrects only its share of the compression it started with (see step())
@@ -249,7 +297,7 @@ void PbfSolver<D>::positionCorrection() {
   auto& P = this->particles_;
   parallelFor(P.size(), [&](std::size_t i) {
     P.position[i] += correction_[i];
-    clampToDomain(P.position[i]);
+    collide(P.position[i]);
     lambdaSum_[i] += lambda_[i];
   });
   this->checkFinite(kStageNames[kCorrection], "position", nullptr, &P.position);
@@ -285,7 +333,31 @@ void PbfSolver<D>::correctionPass(const K& Wk, const W& walls) {
     boundary_.forEachNeighbor(walls, P.position[i], h, [&](const Vec<D>& r, Real d) {
       if (d > 0) dx += (li * mb * Wk.derivative(d) / d) * r;
     });
+    this->solidWalls_.forEachNeighbor(P.position[i], [&](const NeighborInfo<D>& nb) {
+      const Real ms = solidMass_[static_cast<std::size_t>(nb.particleIndex)];
+      if (nb.distance > 0) dx += (li * ms * Wk.derivative(nb.distance) / nb.distance) * nb.radiusVector;
+    });
     correction_[i] = dx * invRho0;
+  });
+  if (this->solidWalls_.empty()) return;
+  // What the fluid exerts on each solid's sample w: the reaction to the displacements w gives the
+  // fluid particles f within h of it in this iteration, m_f dx_{f <- w} / dt^2, a gather over the
+  // fluid around w at the positions the pass above saw; summed over the iterations here and
+  // divided by dt^2 in step() (the neighbour grid is the predicted positions': a particle that
+  // crosses into a cell beyond the sample's stencil within the iterations is missed, as pairs
+  // that meet within them are missed by the fluid's neighbour list)
+  auto& Wl = this->solidWalls_;
+  const std::span<const Vec<D>> x = P.position;
+  parallelFor(Wl.size(), [&](std::size_t w) {
+    Vec<D> F(0);
+    const Real ms = solidMass_[w];
+    this->grid_.forEachNeighbor(Wl.position[w], x, [&](const NeighborInfo<D>& nb) {
+      if (!(nb.distance > 0)) return;
+      const auto f = static_cast<std::size_t>(nb.particleIndex);
+      // nb.radiusVector = x_w - x_f; the displacement of f is along x_f - x_w
+      F += (P.mass[f] * lambda_[f] * ms * invRho0 * Wk.derivative(nb.distance) / nb.distance) * nb.radiusVector;
+    });
+    Wl.force[w] += F;
   });
 }
 
@@ -358,6 +430,7 @@ void PbfSolver<D>::viscosityPass(const K& Wk, const W& walls, Real dt) {
   const bool viscous = params_.viscosity > 0;
   const bool noSlip = this->wallParams_.slip == WallSlip::NoSlip;
   const Real mb = boundary_.mass();
+  const auto& Wl = this->solidWalls_;
   parallelFor(P.size(), [&](std::size_t i) {
     const Vec<D> vi = P.velocity[i];
     const Real rhoi = P.density[i], invRhoi = Real(1) / rhoi;
@@ -380,9 +453,46 @@ void PbfSolver<D>::viscosityPass(const K& Wk, const W& walls, Real dt) {
         const Real dW = Wk.derivative(d);
         acc += terms.viscosity(vi, rhoi, invRhoi, mb, rhoi, invRhoi, r, d * d, Vec<D>(0), r * (dW / d), dW * d);
       });
+    // the solids' samples likewise, moving with their material (0 for static solids)
+    if (viscous && noSlip)
+      Wl.forEachNeighbor(P.position[i], [&](const NeighborInfo<D>& nb) {
+        if (!(nb.distance > 0)) return;
+        const Real d = nb.distance, dW = Wk.derivative(d);
+        const Vec<D>& r = nb.radiusVector;
+        const Real ms = solidMass_[static_cast<std::size_t>(nb.particleIndex)];
+        acc += terms.viscosity(vi, rhoi, invRhoi, ms, rhoi, invRhoi, r, d * d,
+                               Wl.wallVelocity[static_cast<std::size_t>(nb.particleIndex)], r * (dW / d), dW * d);
+      });
     velocityBuffer_[i] = vi + c * smooth + dt * acc;
   });
+  if (viscous && noSlip && !Wl.empty()) solidViscousReaction(Wk, terms);
   std::copy(velocityBuffer_.begin(), velocityBuffer_.end(), P.velocity.begin());
+}
+
+template <int D>
+requires SupportedDim<D>
+template <class K, class T>
+void PbfSolver<D>::solidViscousReaction(const K& Wk, const T& terms) {
+  // the reaction on the solids' samples to the viscous terms above (the viscous part of their
+  // load, N), a gather over the fluid around w with the velocities the pass read
+  const auto& P = this->particles_;
+  const auto& Wl = this->solidWalls_;
+  const std::span<const Vec<D>> x = P.position;
+  solidViscousForce_.resize(Wl.size());
+  parallelFor(Wl.size(), [&](std::size_t w) {
+    Vec<D> F(0);
+    const Real ms = solidMass_[w];
+    this->grid_.forEachNeighbor(Wl.position[w], x, [&](const NeighborInfo<D>& nb) {
+      if (!(nb.distance > 0)) return;
+      const auto f = static_cast<std::size_t>(nb.particleIndex);
+      const Real d = nb.distance, dW = Wk.derivative(d);
+      const Vec<D> r = -nb.radiusVector;  // x_f - x_w
+      const Real rhof = P.density[f], invRhof = Real(1) / rhof;
+      F -= P.mass[f] * terms.viscosity(P.velocity[f], rhof, invRhof, ms, rhof, invRhof, r, d * d, Wl.wallVelocity[w],
+                                       r * (dW / d), dW * d);
+    });
+    solidViscousForce_[w] = F;
+  });
 }
 
 // --- the step --------------------------------------------------------------------------------
@@ -393,7 +503,10 @@ const {
   if (this->common_.fixedTimeStep > 0) return std::min(this->common_.fixedTimeStep, dtCap);
   const auto& P = this->particles_;
   const std::size_t n = P.size();
-  const Real vmax = std::sqrt(parallelMax<Real>(n, 0, [&](std::size_t i) { return lengthSquared<D>(P.velocity[i]); }));
+  // the moving solids' samples count as particles: a paddle sets the pace before the fluid moves
+  const Real vmax =
+      std::max(std::sqrt(parallelMax<Real>(n, 0, [&](std::size_t i) { return lengthSquared<D>(P.velocity[i]); })),
+               this->solidWalls_.maxWallSpeed());
   const Real dx = this->spacing_;
   Real dt = cflTimeStep(this->common_.cflFactor, dx, vmax, params_.step.minTimeStep, this->common_.maxTimeStep) *
             scale_.scale;
@@ -418,7 +531,7 @@ void PbfSolver<D>::predictPositions(Real dt) {
     Vec<D> v = P.velocity[i] + dt * P.acceleration[i];
     Vec<D> x = P.position[i] + dt * v;
     const Vec<D> free = x;
-    clampToDomain(x);
+    collide(x);
     if (x != free) v = (x - P.position[i]) / dt;
     P.velocity[i] = v;
     P.position[i] = x;
@@ -457,6 +570,12 @@ requires SupportedDim<D> StepInfo PbfSolver<D>::step(Real dtCap) {
   const Real nominal = timeStep(std::numeric_limits<Real>::infinity());
   const Real dt = std::min(nominal, dtCap);
   errorShare_ = dt / nominal;
+  // moving solids to the pose of the step's end: the predicted positions collide with them there,
+  // the constraints hold the fluid off them there (and the safety net meets them there)
+  auto& Wl = this->solidWalls_;
+  if (Wl.moving()) Wl.moveTo(this->time_ + dt), solidMasses();
+  Wl.force.assign(Wl.size(), Vec<D>(0));
+  solidViscousForce_.assign(Wl.size(), Vec<D>(0));
   predictPositions(dt);
   clock.lap(stageIds_[kPredict]);
   this->gridSearch();  // on the predicted positions; every State field follows a reordering
@@ -489,6 +608,12 @@ requires SupportedDim<D> StepInfo PbfSolver<D>::step(Real dtCap) {
   clock.lap(stageIds_[kVorticity]);
   viscosity(dt);
   clock.lap(stageIds_[kViscosity]);
+  if (!Wl.empty()) {
+    // the constraint's reaction summed over the iterations was m dx / dt^0: a force over dt^2
+    const Real invDt2 = Real(1) / (dt * dt);
+    for (std::size_t w = 0; w < Wl.size(); ++w) Wl.force[w] = invDt2 * Wl.force[w] + solidViscousForce_[w];
+    this->solidLoads_ = Wl.loads();
+  }
   this->checkBoundary();
   clock.lap(stageIds_[kBoundary]);
   iterations_ += static_cast<std::uint64_t>(it);

@@ -186,26 +186,17 @@ const {
   // the resolved stiffness: an automatic choice depends on the state it was made in
   std::string s(sizeof(Real), '\0');
   std::memcpy(s.data(), &stiffness_, sizeof(Real));
-  // with solids, the safety net's counter too (without, the state is as before)
-  if (!this->solidWalls_.empty()) {
-    const std::uint64_t n = this->solidPushbacks_;
-    s.append(reinterpret_cast<const char*>(&n), sizeof n);
-  }
-  return s;
+  return s + this->saveSolidState();
 }
 
 template <int D>
 requires SupportedDim<D>
 void WcsphSolver<D>::restoreState(std::string_view data) {
   Real k = 0;
-  const std::size_t want = sizeof(Real) + (this->solidWalls_.empty() ? 0 : sizeof(std::uint64_t));
+  const std::size_t want = sizeof(Real) + this->solidStateSize();
   if (data.size() != want) throw std::invalid_argument("wcsph state: expected " + std::to_string(want) + " bytes");
   std::memcpy(&k, data.data(), sizeof(Real));
-  if (!this->solidWalls_.empty()) {
-    std::uint64_t n = 0;
-    std::memcpy(&n, data.data() + sizeof(Real), sizeof n);
-    this->solidPushbacks_ = n;
-  }
+  this->restoreSolidState(data.substr(sizeof(Real)));
   if (!(std::isfinite(k) && k >= 0)) throw std::invalid_argument("wcsph state: stiffness not finite");
   stiffness_ = k;
   initialized_ = false;
@@ -217,12 +208,7 @@ const {
   std::vector<Diagnostic> d = {
       {"sound_speed", soundSpeed_, "m/s", "c0 = sqrt(k), the numerical speed of sound"},
       {"stiffness", stiffness_, "m²/s²", std::string("k in use") + (params_.stiffness > 0 ? "" : " (automatic)")}};
-  if (!this->solidWalls_.empty()) {
-    d.push_back({"boundary_particles", static_cast<double>(this->solidWalls_.size()), "",
-                 "boundary particles of the solids (their shells, one support radius thick)"});
-    d.push_back({"solid_pushbacks", static_cast<double>(this->solidPushbacks_), "",
-                 "times a particle was found inside a solid and pushed back to its surface (0 in a good run)"});
-  }
+  this->appendSolidDiagnostics(d);
   return d;
 }
 

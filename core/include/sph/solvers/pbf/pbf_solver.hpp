@@ -21,7 +21,14 @@
 // masses m_j enter where Macklin & Mueller take unit masses. The pressure written to the frames is
 // the one whose symmetric SPH gradient would make the same displacement within the step,
 // p_i = -rho0 sum_iterations lambda_i / dt^2 (compare dx_i above with -dt^2 grad p_i / rho0).
-// Every pass writes only particle i, so results are bitwise the same for any thread count.
+// Solids (issue 12): their boundary particles (SolidWalls' shell) are samples b like the box's,
+// of a lattice particle's mass (0 beyond a walled face of the domain, where the box's samples
+// are the wall), moved to the pose of the step's end before the prediction when the solid
+// moves; collide() keeps the predicted and corrected positions out of the solids' material, and
+// the load on a solid is the reaction to its samples' share of the corrections, m_i dx_i / dt^2
+// (summed over the iterations), plus the no-slip viscous terms' reaction.
+// Every pass writes only particle i (or boundary particle w), so results are bitwise the same for
+// any thread count.
 #include <string>
 #include <vector>
 
@@ -96,21 +103,30 @@ class PbfSolver final : public SolverBase<D> {
   void vorticityPass(const K& kernel, const W& walls, Real dt);
   template <class K, class W>
   void viscosityPass(const K& kernel, const W& walls, Real dt);
-  /// Keeps x inside the walled axes of the domain (the periodic axes wrap at checkBoundary).
-  void clampToDomain(Vec<D>& x) const;
+  /// The solids' samples' share of the viscous terms' reaction, into solidViscousForce_.
+  template <class K, class T>
+  void solidViscousReaction(const K& kernel, const T& terms);
+  /// The masses of the solids' boundary particles where they are now, into solidMass_.
+  void solidMasses();
+  /// Keeps x inside the walled axes of the domain (the periodic axes wrap at checkBoundary) and
+  /// out of the solids (moved to the surface of one it is inside).
+  void collide(Vec<D>& x) const;
 
   Params params_;
   // per-particle arrays registered in the particle set (scratch: recomputed every step, after
   // the grid search's reordering)
-  std::vector<Real>& lambda_;            // lambda_i of the current iteration, m^2
-  std::vector<Real>& lambdaSum_;         // sum of lambda_i over the step's iterations, m^2
-  std::vector<Real>& residual_;          // max(rho/rho0 - 1, 0) at the start of the step (see step())
-  std::vector<Vec<D>>& predicted_;       // x*_i as predicted, before the corrections, m
-  std::vector<Vec<D>>& correction_;      // dx_i of the current iteration, m
-  std::vector<Vec<D>>& vorticity_;       // omega_i (2D: its z component in [0]), 1/s
-  std::vector<Vec<D>>& velocityBuffer_;  // the smoothed velocities before they replace v, m/s
-  std::vector<Real> selectBuffer_;       // the percentile's selection buffer (not per-particle data)
-  BoundaryParticles<D> boundary_;        // the walls, sampled at initialize()
+  std::vector<Real>& lambda_;              // lambda_i of the current iteration, m^2
+  std::vector<Real>& lambdaSum_;           // sum of lambda_i over the step's iterations, m^2
+  std::vector<Real>& residual_;            // max(rho/rho0 - 1, 0) at the start of the step (see step())
+  std::vector<Vec<D>>& predicted_;         // x*_i as predicted, before the corrections, m
+  std::vector<Vec<D>>& correction_;        // dx_i of the current iteration, m
+  std::vector<Vec<D>>& vorticity_;         // omega_i (2D: its z component in [0]), 1/s
+  std::vector<Vec<D>>& velocityBuffer_;    // the smoothed velocities before they replace v, m/s
+  std::vector<Real> selectBuffer_;         // the percentile's selection buffer (not per-particle data)
+  BoundaryParticles<D> boundary_;          // the walls, sampled at initialize()
+  Real latticeMass_ = 0;                   // mass of a lattice fluid particle, kg
+  std::vector<Real> solidMass_;            // per solid boundary particle, kg (solidMasses())
+  std::vector<Vec<D>> solidViscousForce_;  // per solid boundary particle: the viscous reaction of the step, N
   bool initialized_ = false;
   bool periodic_ = false;
   Real latticeDenominator_ = 0;  // sum_k |grad_k C_i|^2 inside a full lattice, 1/m^2
