@@ -191,6 +191,36 @@ def plot_lobovsky(case, indir, outdir):
     return "lobovsky.png"
 
 
+def plot_spheric_test2(case, indir, outdir):
+    e = load_csv(os.path.join(DATA, "spheric_test2_kleefsman2005_exp_full.csv"))
+    fig, ax = plt.subplots(2, 4, figsize=(18, 7.5))
+    ax = ax.ravel()
+    runs = [(r, load_csv(os.path.join(indir, "spheric_test2", r["csv"][0]))) for r in case["runs"]]
+    for k, (col, sim, title) in enumerate([("P1_Pa", "P1", "P1 (box face, z = 0.021 m)"),
+                                           ("P3_Pa", "P3", "P3 (box face, z = 0.101 m)"),
+                                           ("P5_Pa", "P5", "P5 (box top, x = 0.8035 m)"),
+                                           ("P7_Pa", "P7", "P7 (box top, x = 0.7235 m)")]):
+        ax[k].plot(e["time_s"], e[col] / 1000, color="0.5", lw=0.6, label="Kleefsman et al. 2005")
+        for r, d in runs:
+            ax[k].plot(d["t"], d[sim] / 1000, lw=0.9, label=f"sphkit {r['label']}")
+        ax[k].set(xlabel="t (s)", ylabel="p (kPa)", title="pressure " + title, xlim=(0, 6))
+    gauges = [("H1_x0496_m", "H1", "H1 (x = 0.496 m)"), ("H2_x0992_m", "H2", "H2 (x = 0.992 m)"),
+              ("H3_x1488_m", "H3", "H3 (x = 1.488 m)"), ("H4_x2638_m", "H4", "H4 (x = 2.638 m)")]
+    for k, (col, sim, title) in enumerate(gauges):
+        a = ax[4 + k]
+        a.plot(e["time_s"], e[col], color="0.5", lw=0.8, label="Kleefsman et al. 2005")
+        for r, d in runs:
+            a.plot(d["t"], d[sim], lw=0.9, label=f"sphkit {r['label']}")
+        a.set(xlabel="t (s)", ylabel="h (m)", title="water height, gauge " + title, xlim=(0, 6))
+    for a in ax:
+        a.grid(alpha=0.3)
+        a.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(outdir, "spheric_test2.png"), dpi=110)
+    plt.close(fig)
+    return "spheric_test2.png"
+
+
 def poiseuille_series(eta, s, terms=200):
     """u/u_max of the start-up series (the header of analytic_poiseuille_startup_morris1997.csv)."""
     u = 4 * eta * (1 - eta)
@@ -308,6 +338,17 @@ rows of height dx; each row's mean vx is compared with the series solution (the 
 `validation/data/analytic_poiseuille_startup_morris1997.csv`, 200 terms, evaluated at the row's mean
 height) at the table's times, and the end state (s = 1) with the steady profile 4η(1 − η). Metric:
 the L2 error ‖u − u_exact‖/‖u_exact‖ over the rows.""",
+    "spheric_test2": """SPHERIC Test 2 (Kleefsman et al. 2005, the MARIN experiment; `validation/scenes/spheric_test2_3d.json`,
+the same as `scenes/spheric_test2_3d.json`): a tank 3.22 × 1 × 1 m, water 1.228 m long, 1 m wide and 0.55 m deep at
+the far end, released at t = 0 onto a box 0.161 × 0.403 × 0.161 m standing on the floor (a solid of shape box: its
+shell of boundary particles, the wall model of Adami et al. 2012; the tank is the domain's mirror walls). Pressure is
+the Shepard-interpolated SPH pressure of the fluid within h of each sensor point (P1-P4 on the box face towards the
+water, P5-P8 on its top, y = 0.471 m), water heights come from the colour-function gauges on the centre line
+(H1-H4), all sampled every 2 ms; the experiment's file is recorded at about 1 kHz. Metrics: the first impact on the
+box (first t with P1 ≥ 1 kPa; goal: within 0.02 s), the mean pressure over 0.5 ≤ t ≤ 1.5 s after the impact (goal
+for P1: within 20 %), and the RMS deviation of each water height over the run divided by that gauge's largest
+measured height (goal: within 10 %). Runs labelled "pbf" use the position-based solver (its pressure is the
+constraint's multiplier, not a pressure field: compare its heights only).""",
     "taylor_green": """Taylor–Green vortex, periodic [0, 1]², U = L = ρ0 = 1, ν = 0.01 (Re = 100), c0 = 10 U
 (`validation/scenes/taylor_green_2d.json`: continuity density with δ-SPH diffusion δ = 0.1, Wendland C2
 kernel, α = 0, no background pressure, negative pressures kept, the default particle shifting). The runner sets the analytic velocity
@@ -337,9 +378,11 @@ def git_commit():
 
 
 # The order of the sections in the report; cases not listed here follow in the order they come.
-CASE_ORDER = ["dam_break", "hydrostatic_2d", "hydrostatic_3d", "lobovsky", "poiseuille", "taylor_green"]
+CASE_ORDER = ["dam_break", "hydrostatic_2d", "hydrostatic_3d", "lobovsky", "spheric_test2", "poiseuille",
+              "taylor_green"]
 PLOTTERS = {"dam_break": plot_dam_break, "hydrostatic_2d": plot_hydrostatic, "hydrostatic_3d": plot_hydrostatic,
-            "lobovsky": plot_lobovsky, "poiseuille": plot_poiseuille, "taylor_green": plot_taylor_green}
+            "lobovsky": plot_lobovsky, "spheric_test2": plot_spheric_test2, "poiseuille": plot_poiseuille,
+            "taylor_green": plot_taylor_green}
 
 
 def headline(c):
@@ -371,6 +414,11 @@ def run_headline(c, r):
     if c["name"] == "lobovsky":
         return (f"sensor 1 arrival {fmt(m['p1_arrival_T']['value'])} (dev {fmt(m['p1_arrival_dev']['value'])}), "
                 f"post-impact level dev {fmt(m['p1_post_dev']['value'], '%')}")
+    if c["name"] == "spheric_test2":
+        return (f"P1 first impact {fmt(m['p1_arrival_t']['value'], 's')} (dev {fmt(m['p1_arrival_dev']['value'], 's')}), "
+                f"post-impact level dev {fmt(m['p1_post_dev']['value'], '%')}; water heights RMS "
+                + ", ".join(f"H{k} {fmt(m[f'h{k}_rms_pct']['value'], '%')}" for k in range(1, 5))
+                + f"; {fmt(m['solid_pushbacks']['value'])} pushbacks")
     if c["name"] == "poiseuille":
         return (f"profile L2 error at the reference times up to {fmt(m['l2_max']['value'], '%')}, at steady state "
                 f"{fmt(m['l2_steady']['value'], '%')}")

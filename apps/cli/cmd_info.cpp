@@ -77,6 +77,18 @@ int info(const InfoOptions& o) {
                 d.file.empty() ? "" : " ", d.file.c_str(),
                 container ? "container (fluid inside)" : "obstacle (fluid outside)", D == 2 ? "area" : "volume",
                 enclosed, D == 2 ? "²" : "³");
+    {
+      // the surface's bounding box (a plane's is unbounded)
+      auto bounds = [&]<int DD>(const sph::Solid<DD>& solid) {
+        const auto bb = solid.surfaceBounds();
+        if (!bb.bounded()) return std::string("unbounded (a plane)");
+        std::string lo, hi;
+        for (int k = 0; k < DD; ++k)
+          lo += (k ? ", " : "") + sph::formatNumber(bb.min[k]), hi += (k ? ", " : "") + sph::formatNumber(bb.max[k]);
+        return "[" + lo + "] .. [" + hi + "] m";
+      };
+      std::printf("  bounds              %s\n", (D == 2 ? bounds(*d.solid2) : bounds(*d.solid3)).c_str());
+    }
     if (d.moves()) {
       auto kind = [](const sph::Signal& g) {
         using K = sph::Signal::Kind;

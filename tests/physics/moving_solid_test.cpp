@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <memory>
@@ -167,6 +168,38 @@ TEST(MovingSolidTest, PistonWaveMakerMakesBieselsWaveHeight) {
   EXPECT_NEAR(hi - lo, H, 0.10 * H);
   EXPECT_EQ(solver.solidPushbacks(), 0u);
   setNumThreads(0);
+}
+
+// A moving solid keeps the stages' gathers: moveTo is serial, the wall passes write only their
+// own boundary particle, the loads are summed in boundary-particle order. A sloshing column in a
+// square container rocking by 10 degrees: 1 and 2 threads give the same bits (particles and the
+// load on the container).
+TEST(MovingSolidTest, OneAndTwoThreadsGiveTheSameBits) {
+  const std::string json = R"({"name": "rocking", "dimension": 2, "domain": {"min": [0, 0], "max": [0.5, 0.5]},
+    "particle_spacing": 0.01,
+    "fluids": [{"min": [0.1, 0.1], "max": [0.4, 0.25]}],
+    "solids": [{"shape": "box", "min": [0.1, 0.1], "max": [0.4, 0.4], "inside": "fluid",
+                "motion": {"rotation": {"type": "sinusoid", "amplitude": 10, "period": 0.5}}}],
+    "time": {"end": 1}, "output": {"fps": 0, "formats": []}})";
+  auto run = [&](int threads) {
+    setNumThreads(threads);
+    auto s = test::simulationOf<2>(json);
+    for (int n = 0; n < 200; ++n) s->step();
+    setNumThreads(0);
+    return s;
+  };
+  const auto a = run(1), b = run(2);
+  const auto& A = a->particles();
+  const auto& B = b->particles();
+  ASSERT_EQ(A.size(), B.size());
+  EXPECT_GT(a->time(), 0.0);
+  EXPECT_EQ(0, std::memcmp(A.position.data(), B.position.data(), A.size() * sizeof(Vec<2>)));
+  EXPECT_EQ(0, std::memcmp(A.velocity.data(), B.velocity.data(), A.size() * sizeof(Vec<2>)));
+  EXPECT_EQ(0, std::memcmp(A.density.data(), B.density.data(), A.size() * sizeof(Real)));
+  const auto la = a->solver().solidLoads(), lb = b->solver().solidLoads();
+  ASSERT_EQ(la.size(), 1u);
+  ASSERT_EQ(lb.size(), 1u);
+  EXPECT_EQ(0, std::memcmp(&la[0], &lb[0], sizeof la[0]));
 }
 
 }  // namespace

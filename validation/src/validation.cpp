@@ -16,6 +16,7 @@
 #include "sph/scene/probes.hpp"
 #include "sph/scene/scene_loader.hpp"
 #include "sph/scene/simulation.hpp"
+#include "sph/solvers/solver_base.hpp"
 
 namespace fs = std::filesystem;
 
@@ -595,6 +596,108 @@ RunResult runLobovsky(const Options& o, int layers, double endT, Scheme scheme) 
 }
 
 // ----------------------------------------------------------------------------------------------
+// Case 6: SPHERIC Test 2 (Kleefsman et al. 2005)
+
+RunResult runSphericTest2(const Options& o, double dx, double endTime, const std::string& solver) {
+  std::vector<std::string> ov = resolutionOverrides(o, dx, endTime);
+  if (solver != "wcsph") ov.insert(ov.end(), {"solver=" + solver, "wcsph=null"});
+  auto sim = load<3>(o, "spheric_test2_3d.json", ov);
+  RunResult r;
+  const double depth = 0.55;
+  const std::string tag = fmt(100 * dx, "%g") + "cm" + (solver == "wcsph" ? "" : "_" + solver);
+  r.label = "dx = " + fmt(100 * dx, "%g") + " cm" + (solver == "wcsph" ? "" : ", " + solver);
+  r.resolution = depth / dx;
+  r.spacing = dx;
+  const Real h = static_cast<Real>(o.supportRatio * dx);
+  // the sensors (the data file's header): P1-P4 on the box's face x = 0.8245, P5-P8 on its top
+  // z = 0.161, at y = 0.471; the gauges on the centre line
+  const double px[] = {0.8245, 0.8245, 0.8245, 0.8245, 0.8035, 0.7635, 0.7235, 0.6835};
+  const double pz[] = {0.021, 0.061, 0.101, 0.141, 0.161, 0.161, 0.161, 0.161};
+  const double gx[] = {0.496, 0.992, 1.488, 2.638};
+  std::vector<double> t;
+  std::vector<std::vector<double>> p(8), g(4);
+  CsvWriter csv({"t", "P1", "P2", "P3", "P4", "P5", "P6", "P7", "P8", "H1", "H2", "H3", "H4"});
+  csv.comment("SPHERIC Test 2 (Kleefsman et al. 2005), sphkit " + solver + ", dx = " + fmt(dx) + " m");
+  csv.comment(
+      "PK = pressure at sensor K, Pa (the Shepard-interpolated SPH pressure of the fluid within h; P1-P4 on the box "
+      "face "
+      "x = 0.8245 at z = 0.021, 0.061, 0.101, 0.141, P5-P8 on its top z = 0.161 at x = 0.8035, 0.7635, 0.7235, 0.6835; "
+      "y = 0.471); HK = water height at gauge K (x = 0.496, 0.992, 1.488, 2.638 m, y = 0.5), m");
+  runSampled(*sim, 0.002, r, [&] {
+    const auto& P = sim->solver().particles();
+    std::vector<double> row{sim->time()};
+    t.push_back(sim->time());
+    for (int k = 0; k < 8; ++k) {
+      p[k].push_back(probePressure<3>(P, Vec<3>(static_cast<Real>(px[k]), Real(0.471), static_cast<Real>(pz[k])), h));
+      row.push_back(p[k].back());
+    }
+    for (int k = 0; k < 4; ++k) {
+      g[k].push_back(probeWaterHeight<3>(P, Vec<3>(static_cast<Real>(gx[k]), Real(0.5), 0), h, static_cast<Real>(dx)));
+      row.push_back(g[k].back());
+    }
+    csv.row(row);
+  });
+  csv.save(caseDir(o, "spheric_test2"), "probes_" + tag + ".csv", r.csv);
+
+  const fs::path dir = o.validationDir.empty() ? defaultValidationDir() : o.validationDir;
+  const Table e = readTable(dir / "data" / "spheric_test2_kleefsman2005_exp_full.csv");
+  const auto& te = e.column("time_s");
+  // First impact: the first time P1 reaches 1 kPa (the same rule for both; the measured rise
+  // from 0.5 to 2 kPa takes 2 ms, at 0.393 - 0.395 s).
+  auto arrival = [](const std::vector<double>& tt, const std::vector<double>& v) {
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (v[i] >= 1000) return tt[i];
+    return kNaN;
+  };
+  auto meanOver = [](const std::vector<double>& tt, const std::vector<double>& v, double lo, double hi) {
+    double s = 0;
+    int n = 0;
+    for (std::size_t i = 0; i < tt.size(); ++i)
+      if (tt[i] >= lo && tt[i] <= hi && !std::isnan(v[i])) s += v[i], ++n;
+    return n ? s / n : kNaN;
+  };
+  const double arrSim = arrival(t, p[0]), arrExp = arrival(te, e.column("P1_Pa"));
+  addMetric(r, "p1_arrival_t", arrSim, "s",
+            "first impact on the box: first t with P1 >= 1 kPa (measured: " + fmt(arrExp, "%.3f") + " s)");
+  addMetric(r, "p1_arrival_dev", arrSim - arrExp, "s", "simulated - measured first impact");
+  const double lo = 0.5, hi = std::min(1.5, t.back());
+  for (int k = 0; k < 8; ++k) {
+    const std::string name = "P" + std::to_string(k + 1);
+    const double sm = meanOver(t, p[k], lo, hi), ex = meanOver(te, e.column(name + "_Pa"), lo, hi);
+    if (k == 0)
+      addMetric(r, "p1_post_level", sm / 1000, "kPa",
+                "mean P1 over " + fmt(lo) + " <= t <= " + fmt(hi) +
+                    " s, after the impact (measured: " + fmt(ex / 1000, "%.3f") + " kPa)");
+    addMetric(r, "p" + std::to_string(k + 1) + "_post_dev", 100 * (sm - ex) / ex, "%",
+              "relative deviation of the mean " + name + " over " + fmt(lo) + " <= t <= " + fmt(hi) + " s (measured " +
+                  fmt(ex / 1000, "%.3f") + " kPa)");
+  }
+  addMetric(r, "p1_peak", *std::max_element(p[0].begin(), p[0].end()) / 1000, "kPa",
+            "largest P1 (measured: 11.24 kPa at 0.415 s; an impact peak, sampled every 2 ms here)");
+  const char* gaugeCols[] = {"H1_x0496_m", "H2_x0992_m", "H3_x1488_m", "H4_x2638_m"};
+  for (int k = 0; k < 4; ++k) {
+    const auto& he = e.column(gaugeCols[k]);
+    double peak = 0;
+    for (std::size_t i = 0; i < te.size(); ++i)
+      if (te[i] <= t.back()) peak = std::max(peak, he[i]);
+    const Deviation d = deviation(t, g[k], te, he, 0, t.back());
+    addMetric(r, "h" + std::to_string(k + 1) + "_rms_pct", 100 * d.rms / peak, "%",
+              std::string("RMS of the water height - measured at gauge H") + std::to_string(k + 1) +
+                  " (x = " + fmt(gx[k]) + " m), t <= " + fmt(t.back(), "%.1f") +
+                  " s, over the gauge's largest measured height " + fmt(peak, "%.3f") + " m");
+  }
+  const auto* base = dynamic_cast<const SolverBase<3>*>(&sim->solver());
+  addMetric(r, "solid_pushbacks", base ? static_cast<double>(base->solidPushbacks()) : kNaN, "",
+            "times a particle was found inside the box and put back on its surface (0 in a good run)");
+  addMetric(r, "max_compression", 100 * sim->counters().maxCompression, "%",
+            "largest (rho - rho0)/rho0 during the run");
+  logLine(o, "  spheric_test2 " + r.label + ": " + std::to_string(r.particles) + " particles, " +
+                 std::to_string(r.steps) + " steps, " + fmt(r.wallSeconds, "%.1f") + " s; P1 first impact " +
+                 fmt(arrSim, "%.3f") + " s (measured " + fmt(arrExp, "%.3f") + ")");
+  return r;
+}
+
+// ----------------------------------------------------------------------------------------------
 // Case 3: Poiseuille start-up (Morris, Fox & Zhu 1997)
 
 double poiseuilleSeries(double eta, double s) {
@@ -918,6 +1021,16 @@ const std::vector<CaseInfo>& cases() {
          for (int n : pick(o, {20}, {20, 40})) c.runs.push_back(runLobovsky(o, n, 8.0));
          if (o.schemeRuns)
            for (int n : pick(o, {20}, {40})) c.runs.push_back(runLobovsky(o, n, 8.0, Scheme::Summation));
+         return c;
+       }},
+      {"spheric_test2", "SPHERIC Test 2: 3D dam break onto a box (Kleefsman et al. 2005)",
+       [](const Options& o) {
+         CaseResult c{"spheric_test2", "SPHERIC Test 2: 3D dam break onto a box (Kleefsman et al. 2005)", {}, {}};
+         // dx = 4 cm (9,750 particles, about 3 min on 2 cores) and 2.5 cm (40,000, about 15 min)
+         for (double dx :
+              o.resolution == Resolution::Low ? std::vector<double>{0.04} : std::vector<double>{0.04, 0.025})
+           c.runs.push_back(runSphericTest2(o, dx, 6.0));
+         if (o.resolution == Resolution::High && o.schemeRuns) c.runs.push_back(runSphericTest2(o, 0.04, 6.0, "pbf"));
          return c;
        }},
       {"poiseuille", "Poiseuille start-up 2D (Morris, Fox & Zhu 1997)",

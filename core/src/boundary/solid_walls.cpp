@@ -1,6 +1,7 @@
 #include "sph/boundary/solid_walls.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace sph {
@@ -8,7 +9,7 @@ namespace sph {
 template <int D>
 SolidWalls<D>::SolidWalls(std::vector<Solid<D>> solids, Real dx, Real h, const Domain<D>& domain,
                           std::vector<Motion<D>> motions)
-    : solids_(std::move(solids)), dx_(dx), h_(h), motions_(std::move(motions)) {
+    : solids_(std::move(solids)), dx_(dx), h_(h), motions_(std::move(motions)), domain_(domain) {
   for (const auto& m : motions_) moving_ = moving_ || m.moves();
   poses_.resize(solids_.size());
   if (solids_.empty()) return;
@@ -22,7 +23,10 @@ SolidWalls<D>::SolidWalls(std::vector<Solid<D>> solids, Real dx, Real h, const D
       position.push_back(x);
       normal.push_back(solids_[s].normal(x));
       owner.push_back(static_cast<std::uint32_t>(s));
+      mirror_.push_back({});
+      image_.push_back(x);
     }
+    addMirrorImages(s, lattice, region);
   }
   pressure.assign(position.size(), 0);
   density.assign(position.size(), 0);
@@ -30,8 +34,15 @@ SolidWalls<D>::SolidWalls(std::vector<Solid<D>> solids, Real dx, Real h, const D
   force.assign(position.size(), Vec<D>(0));
   wallVelocity.assign(position.size(), Vec<D>(0));
   wallAcceleration.assign(position.size(), Vec<D>(0));
-  if (moving_) restPosition_ = position, restNormal_ = normal;
+  if (moving_) {
+    // an image moves as the mirror image of the point it images (moveTo)
+    restPosition_ = image_, restNormal_ = normal;
+    for (std::size_t w = 0; w < position.size(); ++w) restNormal_[w] = reflectVector(w, normal[w]);
+  }
+  image_.clear();
+  image_.shrink_to_fit();
   if (!position.empty()) grid_.build(position, h, 1);
+  updateReach();
 }
 
 template <int D>
@@ -50,6 +61,138 @@ Real SolidWalls<D>::maxWallSpeed() const {
 }
 
 template <int D>
+void SolidWalls<D>::slideOut(std::size_t s, Vec<D>& x, Vec<D>& n, Real margin) const {
+  const Solid<D>& solid = solids_[s];
+  const bool moves = movesAt(s);
+  auto distanceAt = [&](const Vec<D>& y) { return solid.distance(moves ? Motion<D>::unplace(poses_[s], y) : y); };
+  // the axes along which the plain push would leave the domain are the walls' normals
+  const Vec<D> plain = x - distanceAt(x) * n;
+  const Real tol = Real(1e-3) * dx_;
+  bool across[D];
+  for (int k = 0; k < D; ++k)
+    across[k] = !domain_.periodic[k] && (plain[k] < domain_.min[k] + tol || plain[k] > domain_.max[k] - tol);
+  Real best = std::numeric_limits<Real>::infinity();
+  Vec<D> exit = x;
+  for (int j = 0; j < D; ++j) {
+    if (across[j]) continue;
+    for (const Real sign : {Real(1), Real(-1)}) {
+      // steps of at least dx/4 (near the face on the wall the distance is that to it, tiny),
+      // up to 4 h, then bisection back to the surface
+      Vec<D> y = x, prev = x;
+      Real d = distanceAt(y);
+      const Real step = Real(0.25) * dx_;
+      for (int it = 0; !(d > 0) && std::abs(y[j] - x[j]) < 4 * h_ && it < 1024; ++it) {
+        prev = y;
+        y[j] += sign * std::max(-d, step);
+        d = distanceAt(y);
+      }
+      if (!(d > 0)) continue;
+      for (int it = 0; it < 30 && std::abs(y[j] - prev[j]) > Real(1e-4) * dx_; ++it) {
+        Vec<D> mid = prev;
+        mid[j] = Real(0.5) * (prev[j] + y[j]);
+        (distanceAt(mid) > 0 ? y : prev) = mid;
+      }
+      y[j] += sign * margin;
+      const Real travel = std::abs(y[j] - x[j]);
+      bool inDomain = true;
+      for (int k = 0; k < D; ++k)
+        inDomain = inDomain && (domain_.periodic[k] || (y[k] >= domain_.min[k] && y[k] <= domain_.max[k]));
+      if (travel < best && inDomain) best = travel, exit = y;
+    }
+  }
+  if (!std::isfinite(best)) {
+    x = plain + margin * n;  // no exit along the walls: the push along n, as before
+    return;
+  }
+  x = exit;
+  const Vec<D> xl = moves ? Motion<D>::unplace(poses_[s], x) : x;
+  n = moves ? Motion<D>::turn(poses_[s], solid.normal(xl)) : solid.normal(xl);
+}
+
+template <int D>
+void SolidWalls<D>::addMirrorImages(std::size_t s, const Lattice<D>& lattice, const Aabb<D>& region) {
+  const Solid<D>& solid = solids_[s];
+  if (solid.interior() != Interior::Solid || !solid.bounded()) return;
+  const double dx = lattice.spacing;
+  // lattice index range of the region, per axis, and of the domain's inside
+  std::array<std::int64_t, D> lo{}, hi{}, inLo{}, inHi{};
+  for (int k = 0; k < D; ++k) {
+    lo[k] = static_cast<std::int64_t>(std::ceil((double(region.min[k]) - lattice.origin[k]) / dx - 0.5));
+    hi[k] = static_cast<std::int64_t>(std::floor((double(region.max[k]) - lattice.origin[k]) / dx - 0.5));
+    inLo[k] = static_cast<std::int64_t>(std::ceil((double(domain_.min[k]) - lattice.origin[k]) / dx - 0.5));
+    inHi[k] = static_cast<std::int64_t>(std::floor((double(domain_.max[k]) - lattice.origin[k]) / dx - 0.5));
+  }
+  // the image of a point beyond walled faces: reflected across each of them
+  auto reflect = [&](Vec<D> x) {
+    for (int k = 0; k < D; ++k) {
+      if (domain_.periodic[k]) continue;
+      if (x[k] < domain_.min[k]) x[k] = 2 * domain_.min[k] - x[k];
+      if (x[k] > domain_.max[k]) x[k] = 2 * domain_.max[k] - x[k];
+    }
+    return x;
+  };
+  const Aabb<D> near = solid.bounds();
+  std::size_t added = 0;
+  // the slabs beyond each walled face; a point beyond several faces is visited in the slab of
+  // the first axis it is beyond
+  for (int k = 0; k < D; ++k) {
+    if (domain_.periodic[k]) continue;
+    for (int side = 0; side < 2; ++side) {
+      std::array<std::int64_t, D> a = lo, b = hi;
+      if (side == 0)
+        b[k] = inLo[k] - 1;
+      else
+        a[k] = inHi[k] + 1;
+      if (b[k] < a[k]) continue;
+      for (int j = 0; j < k; ++j)
+        if (!domain_.periodic[j]) a[j] = std::max(a[j], inLo[j]), b[j] = std::min(b[j], inHi[j]);
+      std::array<std::int64_t, D> c = a;
+      bool empty = false;
+      for (int j = 0; j < D; ++j) empty = empty || b[j] < a[j];
+      if (empty) continue;
+      while (true) {
+        Vec<D> x;
+        for (int j = 0; j < D; ++j) x[j] = static_cast<Real>(lattice.origin[j] + (double(c[j]) + 0.5) * dx);
+        const Vec<D> m = reflect(x);
+        bool close = true;  // the image within h of the solid's bounds (the only ones that can be in its shell)
+        for (int j = 0; j < D; ++j) close = close && m[j] >= near.min[j] - h_ && m[j] <= near.max[j] + h_;
+        if (close) {
+          const Real dOwn = solid.distance(x), dImage = solid.distance(m);
+          const bool own = dOwn >= -h_ && dOwn < 0;  // sampled already, as the solid's own shell
+          if (!own && dImage >= -h_ && dImage < 0) {
+            // the image's normal, reflected back
+            Vec<D> n = solid.normal(m);
+            for (int j = 0; j < D; ++j)
+              if (!domain_.periodic[j] && (x[j] < domain_.min[j] || x[j] > domain_.max[j])) n[j] = -n[j];
+            std::array<std::int8_t, D> across{};
+            for (int j = 0; j < D; ++j)
+              if (!domain_.periodic[j]) across[j] = x[j] < domain_.min[j] ? -1 : x[j] > domain_.max[j] ? 1 : 0;
+            position.push_back(x);
+            normal.push_back(n);
+            owner.push_back(static_cast<std::uint32_t>(s));
+            mirror_.push_back(across);
+            image_.push_back(m);
+            ++added;
+          }
+        }
+        int j = 0;
+        while (j < D && ++c[j] > b[j]) c[j] = a[j], ++j;
+        if (j == D) break;
+      }
+    }
+  }
+  perSolid_[s] += added;
+}
+
+template <int D>
+void SolidWalls<D>::updateReach() {
+  reachLo_ = Vec<D>(std::numeric_limits<Real>::infinity());
+  reachHi_ = Vec<D>(-std::numeric_limits<Real>::infinity());
+  for (const auto& x : position) reachLo_ = glm::min(reachLo_, x), reachHi_ = glm::max(reachHi_, x);
+  reachLo_ -= Vec<D>(h_), reachHi_ += Vec<D>(h_);
+}
+
+template <int D>
 void SolidWalls<D>::moveTo(double t) {
   posedAt_ = t;
   if (!moving_) return;
@@ -59,12 +202,15 @@ void SolidWalls<D>::moveTo(double t) {
     const std::size_t s = owner[w];
     if (!movesAt(s)) continue;
     const auto& p = poses_[s];
-    position[w] = Motion<D>::place(p, restPosition_[w]);
-    normal[w] = Motion<D>::turn(p, restNormal_[w]);
-    wallVelocity[w] = Motion<D>::velocityAt(p, position[w]);
-    wallAcceleration[w] = Motion<D>::accelerationAt(p, position[w]);
+    // an image across the domain's walls: the mirror image of its point's pose
+    const Vec<D> m = Motion<D>::place(p, restPosition_[w]);
+    position[w] = reflectPoint(w, m);
+    normal[w] = reflectVector(w, Motion<D>::turn(p, restNormal_[w]));
+    wallVelocity[w] = reflectVector(w, Motion<D>::velocityAt(p, m));
+    wallAcceleration[w] = reflectVector(w, Motion<D>::accelerationAt(p, m));
   }
   if (!position.empty()) grid_.build(position, h_, 1);
+  updateReach();
 }
 
 template <int D>
@@ -79,6 +225,7 @@ std::vector<SolidLoad> SolidWalls<D>::loads() const {
   std::vector<Vec<D>> ref(solids_.size());
   for (std::size_t s = 0; s < solids_.size(); ++s) ref[s] = referencePoint(s);
   for (std::size_t w = 0; w < position.size(); ++w) {
+    if (isImage(w)) continue;  // the wall's continuation beyond the domain, not the solid
     SolidLoad& L = out[owner[w]];
     const Vec<D> f = force[w];
     const Vec<D> r = position[w] - ref[owner[w]];

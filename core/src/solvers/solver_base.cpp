@@ -82,9 +82,11 @@ void SolverBase<D>::checkBoundary() {
   if (solidWalls_.empty()) return;
   // the safety net (solid_walls.hpp); each iteration writes only particle i, the count is a
   // fixed-order sum, then the box again in case a push left it
-  const Real e = wallParams_.restitution;
+  // (a thousandth of the spacing outside: a point put exactly on the surface would be found on
+  // it, distance 0, at the next check)
+  const Real e = wallParams_.restitution, margin = Real(1e-3) * spacing_;
   const auto pushed = parallelSum<std::uint64_t>(ownedCount(), [&](std::size_t i) -> std::uint64_t {
-    if (!solidWalls_.enforce(P.position[i], P.velocity[i], e)) return 0;
+    if (!solidWalls_.enforce(P.position[i], P.velocity[i], e, margin)) return 0;
     withWalls<D>(walls_, [&](const auto& w) { w.enforce(P.position[i], P.velocity[i]); });
     return 1;
   });

@@ -19,6 +19,8 @@
 //
 // The domain's box walls keep their own model (wall_model.hpp: mirror ghosts or reflection);
 // solids come on top of it. With no solids everything here is empty and no stage looks at it.
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -61,9 +63,15 @@ class SolidWalls {
   Real spacing() const { return dx_; }
 
   /// Calls f(NeighborInfo) for every boundary particle w with |x - x_w| < h (radiusVector = x - x_w).
+  /// A point farther than h from the boundary particles' bounding box has none within h: it
+  /// returns before the grid's cells are looked up (most of the fluid in a scene with a small
+  /// obstacle: the lookups cost 45 % of a 3D step there, SPHERIC Test 2 at dx = 4 cm).
   template <class F>
   void forEachNeighbor(const Vec<D>& x, F&& f) const {
-    if (!position.empty()) grid_.forEachNeighbor(x, position, std::forward<F>(f));
+    if (position.empty()) return;
+    for (int k = 0; k < D; ++k)
+      if (x[k] < reachLo_[k] || x[k] > reachHi_[k]) return;
+    grid_.forEachNeighbor(x, position, std::forward<F>(f));
   }
 
   /// The point solid s's torque is taken about: the centre of its surface's bounding box (a
@@ -74,7 +82,9 @@ class SolidWalls {
   /// referencePoint, added in boundary-particle order (the same for any thread count).
   std::vector<SolidLoad> loads() const;
 
-  /// The safety net: if x is inside a solid's material (distance < 0), moves it to the surface
+  /// The safety net: if x is inside a solid's material or on its surface (distance <= 0: a
+  /// particle the domain's floor clamped to exactly z = 0 lies on the bottom face of a box
+  /// standing there, and would slide under it), moves it to the surface
   /// along the normal, x - d n, and reverses its inward normal velocity scaled by `restitution`.
   /// Returns true if it pushed x back. A moving solid is met at its pose of the last moveTo(),
   /// and the normal velocity reversed is the one relative to its material. `margin` > 0 puts x
@@ -87,9 +97,16 @@ class SolidWalls {
       const bool moves = movesAt(i);
       const Vec<D> x0 = moves ? Motion<D>::unplace(poses_[i], x) : x;
       const Real d = s.distance(x0);
-      if (!(d < 0)) continue;
-      const Vec<D> n = moves ? Motion<D>::turn(poses_[i], s.normal(x0)) : s.normal(x0);
-      x -= (d - margin) * n;
+      if (d > 0 || std::isnan(d)) continue;
+      Vec<D> n = moves ? Motion<D>::turn(poses_[i], s.normal(x0)) : s.normal(x0);
+      const Vec<D> out = x - (d - margin) * n;
+      if (!beyondWall(out)) {
+        x = out;
+      } else {
+        // the nearest face lies on a wall of the domain (a box standing on the floor): out
+        // through the nearest face that is not (slideOut)
+        slideOut(i, x, n, margin);
+      }
       const Vec<D> vw = moves ? Motion<D>::velocityAt(poses_[i], x) : Vec<D>(0);
       const Real vn = dot<D>(v - vw, n);
       if (vn < 0) v -= (1 + restitution) * vn * n;
@@ -114,6 +131,52 @@ class SolidWalls {
  private:
   /// Solid s has a prescribed motion.
   bool movesAt(std::size_t s) const { return s < motions_.size() && motions_[s].moves(); }
+  /// Adds, for an obstacle, the lattice points beyond the domain's walled faces (within
+  /// the region, the domain grown by h) whose mirror image across those faces lies in its shell
+  /// and which are not in its own shell: the mirror walls mirror the fluid, and with these the
+  /// solid too, so that a box standing on the floor has its image below the floor (a moving
+  /// one's image moves as the mirror image of its point, moveTo). Images carry no load (loads()).
+  /// (Without
+  /// them, fluid at the foot of the box saw boundary particles only above the floor: particles
+  /// pressed into the corner between the floor and the box's face were pushed back 5,537 times
+  /// in 2 s of SPHERIC Test 2 at dx = 4 cm.)
+  void addMirrorImages(std::size_t s, const Lattice<D>& lattice, const Aabb<D>& region);
+  /// Boundary particle w is a mirror image (addMirrorImages).
+  bool isImage(std::size_t w) const {
+    for (int k = 0; k < D; ++k)
+      if (mirror_[w][k] != 0) return true;
+    return false;
+  }
+  /// y reflected across the domain faces that boundary particle w is an image across.
+  Vec<D> reflectPoint(std::size_t w, Vec<D> y) const {
+    for (int k = 0; k < D; ++k) {
+      if (mirror_[w][k] < 0) y[k] = 2 * domain_.min[k] - y[k];
+      if (mirror_[w][k] > 0) y[k] = 2 * domain_.max[k] - y[k];
+    }
+    return y;
+  }
+  Vec<D> reflectVector(std::size_t w, Vec<D> v) const {
+    for (int k = 0; k < D; ++k)
+      if (mirror_[w][k] != 0) v[k] = -v[k];
+    return v;
+  }
+  /// The boundary particles' bounding box grown by h, into reachLo_, reachHi_.
+  void updateReach();
+  /// A point pushed out of a solid that lands on or beyond a walled face of the domain (within
+  /// 1e-3 dx of it) went out through a face lying on that wall.
+  bool beyondWall(const Vec<D>& y) const {
+    const Real tol = Real(1e-3) * dx_;
+    for (int k = 0; k < D; ++k)
+      if (!domain_.periodic[k] && (y[k] < domain_.min[k] + tol || y[k] > domain_.max[k] - tol)) return true;
+    return false;
+  }
+  /// Moves x (inside solid s) out along the axis directions parallel to the walls it would have
+  /// been pushed through, to the nearest exit within 4 h (marching by max(|distance|, dx/4),
+  /// then bisecting to the surface), `margin` beyond it; n becomes the normal there. Falls back to the
+  /// push along n when no such exit lies inside the domain. (Trapped otherwise: a particle that
+  /// got into a box standing on the floor near its foot was put on the floor under the box and
+  /// found inside again every step, 15,760 pushbacks in SPHERIC Test 2 at dx = 4 cm.)
+  void slideOut(std::size_t s, Vec<D>& x, Vec<D>& n, Real margin) const;
 
   std::vector<Solid<D>> solids_;
   std::vector<std::size_t> perSolid_;
@@ -122,6 +185,11 @@ class SolidWalls {
   std::vector<Motion<D>> motions_;                 ///< one per solid, or none
   std::vector<typename Motion<D>::Pose> poses_;    ///< of moveTo's time, per solid
   std::vector<Vec<D>> restPosition_, restNormal_;  ///< as sampled on the placed solids
+  Vec<D> reachLo_{0}, reachHi_{0};                 ///< updateReach()
+  Domain<D> domain_;
+  /// per boundary particle and axis: 0, or -1 / +1 for an image across the domain's min / max face
+  std::vector<std::array<std::int8_t, D>> mirror_;
+  std::vector<Vec<D>> image_;  ///< during construction: the point each boundary particle images (itself if none)
   bool moving_ = false;
   double posedAt_ = std::numeric_limits<double>::quiet_NaN();
 };

@@ -100,6 +100,13 @@ RunResult runHydrostatic(const Options& o, int dimension, int layers, double end
 /// p1_post_level, p1_post_dev (mean p/(rho g H) over 3 <= T <= 5), gauge_rms_H2..H4.
 RunResult runLobovsky(const Options& o, int layers, double endT, Scheme scheme = Scheme::Default);
 
+/// Case 6: SPHERIC Test 2 (Kleefsman et al. 2005), the 3D dam break onto a box, at spacing dx to
+/// endTime s with `solver` (wcsph, pbf). Metrics: p1_arrival_t, p1_arrival_dev (first t with
+/// P1 >= 1 kPa, simulated - measured), p1_post_level (kPa) and pK_post_dev (%, K = 1..8: the
+/// mean pressure over 0.5 <= t <= 1.5 s against the experiment's), p1_peak, hK_rms_pct (RMS of
+/// the water height - measured over the run / the gauge's largest measured height, %),
+/// solid_pushbacks, max_compression.
+RunResult runSphericTest2(const Options& o, double dx, double endTime, const std::string& solver = "wcsph");
 /// Case 3: start-up of plane Poiseuille flow (Morris, Fox & Zhu 1997), 2D, plates at y = 0 and
 /// y = L (no-slip), periodic along x, body force F along x from rest, L / dx = layers, run to
 /// s = nu t / L^2 = endS. The velocity is compared layer by layer (rows of height dx, mean vx
