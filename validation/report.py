@@ -347,8 +347,18 @@ water, P5-P8 on its top, y = 0.471 m), water heights come from the colour-functi
 (H1-H4), all sampled every 2 ms; the experiment's file is recorded at about 1 kHz. Metrics: the first impact on the
 box (first t with P1 ≥ 1 kPa; goal: within 0.02 s), the mean pressure over 0.5 ≤ t ≤ 1.5 s after the impact (goal
 for P1: within 20 %), and the RMS deviation of each water height over the run divided by that gauge's largest
-measured height (goal: within 10 %). Runs labelled "pbf" use the position-based solver (its pressure is the
-constraint's multiplier, not a pressure field: compare its heights only).""",
+measured height (goal: within 10 %).
+
+Findings (the runs of this section): the water heights follow the experiment (H2-H4 within 10 % at both
+resolutions; H1 12-13 %, the run-up reaching the first gauge about 0.1 s late), the first impact on P1 comes 6 ms late
+and its post-impact level reads +11 % / +16 %: the goals are met except H1. The impact spike (100-120 kPa against the
+measured 11 kPa) is acoustic (c0 = 32 m/s), caught by the 2 ms sampling. P4 (z = 0.141 m, 0.5-0.8 dx below the top
+edge) reads 70 % low: its support reaches over the edge into the air above. P5-P8 on the top read the fluid within h
+of the top face, at 4 cm down the lee face too. At 2.5 cm the safety net fires 225,000 times on the top: the top face
+(z = 0.161 m) lies 0.94 dx above the last row of boundary particles (z = 0.1375 m on the 2.5 cm lattice), so water
+resting on the box sits at the surface and its fluctuations take it inside; those pushbacks make the spikes of P5-P8.
+A shell whose outermost row lies half a spacing inside every face (a lattice per solid) would remove them. At 4 cm
+13,145 pushbacks: splashes onto the lee face (73 %) and the top (27 %).""",
     "taylor_green": """Taylor–Green vortex, periodic [0, 1]², U = L = ρ0 = 1, ν = 0.01 (Re = 100), c0 = 10 U
 (`validation/scenes/taylor_green_2d.json`: continuity density with δ-SPH diffusion δ = 0.1, Wendland C2
 kernel, α = 0, no background pressure, negative pressures kept, the default particle shifting). The runner sets the analytic velocity

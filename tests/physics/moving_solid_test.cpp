@@ -6,7 +6,8 @@
 //    hydrostatic pressure, and presses on it with its weight;
 //  - a piston wave maker makes waves of the height of linear wave-maker theory (Biesel 1951; Dean &
 //    Dalrymple, Water Wave Mechanics, eq. 6.20): H / S = 2 (cosh 2kh - 1) / (sinh 2kh + 2kh),
-//    S the stroke, k from the dispersion relation w^2 = g k tanh(kh).
+//    S the stroke, k from the dispersion relation w^2 = g k tanh(kh); and a flap hinged at the
+//    floor, turning, the height of Biesel's flap transfer function.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -140,14 +141,15 @@ TEST(MovingSolidTest, TurningSquareContainerKeepsItsWaterInRigidRotation) {
 // period 1 s in water 0.3 deep. The wave front travels at the group velocity (0.93 m/s) and
 // reaches the gauge at 1 m after about 1.1 s; the reflection from the far wall comes back at
 // about 3.2 s; between 1.6 and 2.6 s the gauge sees the maker's own waves. Their height from
-// Biesel's transfer function is 0.0779 m; measured 0.0738 (-5.3 %), at dx = 0.01 0.0723 over
-// 1.0 - 2.0 s. 10 %: linear theory for waves of steepness H / L = 0.057, and the numerical
-// damping over 1 m.
-TEST(MovingSolidTest, PistonWaveMakerMakesBieselsWaveHeight) {
-  setNumThreads(1);
-  std::ifstream f(std::string(SPH_SCENES_DIR) + "/wave_maker_2d.json");
+// Biesel's transfer function is 0.0779 m; measured 0.0737 (-5.4 %; 0.0738 before the solids' mirror images), at dx =
+// 0.01 0.0723 over 1.0 - 2.0 s. 10 %: linear theory for waves of steepness H / L = 0.057, and the numerical damping
+// over 1 m.
+/// The wave maker scene `file` (scenes/) at dx = 0.02, run to 2.6 s: the wave height (crest to
+/// trough) its gauge at 1 m saw over 1.6 - 2.6 s, and the run.
+std::pair<double, std::unique_ptr<Simulation<2>>> waveMakerRun(const std::string& file) {
+  std::ifstream f(std::string(SPH_SCENES_DIR) + "/" + file);
   const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  ASSERT_FALSE(text.empty());
+  EXPECT_FALSE(text.empty()) << file;
   auto s = test::simulationOf<2>(text, {"particle_spacing=0.02", "kernel.support_radius=0.04", "fluids.0.spacing=0.02",
                                         "time.end=2.6", "output.formats=[]"});
   s->run();
@@ -155,17 +157,50 @@ TEST(MovingSolidTest, PistonWaveMakerMakesBieselsWaveHeight) {
   double lo = INFINITY, hi = -INFINITY;
   for (const auto& r : rows)
     if (r[0] >= 1.6 && r[0] <= 2.6) lo = std::min(lo, r[1]), hi = std::max(hi, r[1]);
-  const double g = 9.81, h = 0.3, w = 2 * M_PI / 1.0, S = 0.06;
-  double k = w * w / g;  // Newton on g k tanh(kh) = w^2
+  return {hi - lo, std::move(s)};
+}
+
+/// k of the linear dispersion relation w^2 = g k tanh(kh) (Newton from the deep-water k).
+double waveNumber(double w, double h, double g = 9.81) {
+  double k = w * w / g;
   for (int it = 0; it < 50; ++it)
     k -= (g * k * std::tanh(k * h) - w * w) / (g * std::tanh(k * h) + g * k * h / std::pow(std::cosh(k * h), 2));
+  return k;
+}
+
+TEST(MovingSolidTest, PistonWaveMakerMakesBieselsWaveHeight) {
+  setNumThreads(1);
+  auto [height, s] = waveMakerRun("wave_maker_2d.json");
+  const double h = 0.3, S = 0.06, k = waveNumber(2 * M_PI / 1.0, h);
   const double H = S * 2 * (std::cosh(2 * k * h) - 1) / (std::sinh(2 * k * h) + 2 * k * h);
   const auto& solver = dynamic_cast<const SolverBase<2>&>(s->solver());
   std::printf(
       "[ measured ] piston wave maker: wave height at 1 m %.4f m over 1.6-2.6 s, Biesel %.4f m (kh = %.3f); "
       "%llu pushbacks\n",
-      hi - lo, H, k * h, static_cast<unsigned long long>(solver.solidPushbacks()));
-  EXPECT_NEAR(hi - lo, H, 0.10 * H);
+      height, H, k * h, static_cast<unsigned long long>(solver.solidPushbacks()));
+  EXPECT_NEAR(height, H, 0.10 * H);
+  EXPECT_EQ(solver.solidPushbacks(), 0u);
+  setNumThreads(0);
+}
+
+// The flap of scenes/wave_paddle_2d.json at dx = 0.02 (the rotating paddle of the issue): hinged
+// at the floor, 5.71 degrees either way with a period of 1 s, a stroke S = 2 h tan(5.71 deg) =
+// 0.06 m at the still water line of h = 0.3 m. Biesel's flap transfer function (Biesel 1951;
+// Dean & Dalrymple, Water Wave Mechanics, ch. 6, the flap-type wave maker):
+// H / S = 4 (sinh kh / kh) (kh sinh kh - cosh kh + 1) / (sinh 2kh + 2kh).
+// Over the same window as the piston's: measured 0.0434 m against 0.0441 (-1.6 %). 10 %, as there.
+TEST(MovingSolidTest, FlapWaveMakerMakesBieselsWaveHeight) {
+  setNumThreads(1);
+  auto [height, s] = waveMakerRun("wave_paddle_2d.json");
+  const double h = 0.3, S = 2 * h * std::tan(5.71 * M_PI / 180), k = waveNumber(2 * M_PI / 1.0, h), kh = k * h;
+  const double H =
+      S * 4 * (std::sinh(kh) / kh) * (kh * std::sinh(kh) - std::cosh(kh) + 1) / (std::sinh(2 * kh) + 2 * kh);
+  const auto& solver = dynamic_cast<const SolverBase<2>&>(s->solver());
+  std::printf(
+      "[ measured ] flap wave maker: wave height at 1 m %.4f m over 1.6-2.6 s, Biesel (flap) %.4f m (kh = %.3f); "
+      "%llu pushbacks\n",
+      height, H, kh, static_cast<unsigned long long>(solver.solidPushbacks()));
+  EXPECT_NEAR(height, H, 0.10 * H);
   EXPECT_EQ(solver.solidPushbacks(), 0u);
   setNumThreads(0);
 }
@@ -175,12 +210,7 @@ TEST(MovingSolidTest, PistonWaveMakerMakesBieselsWaveHeight) {
 // square container rocking by 10 degrees: 1 and 2 threads give the same bits (particles and the
 // load on the container).
 TEST(MovingSolidTest, OneAndTwoThreadsGiveTheSameBits) {
-  const std::string json = R"({"name": "rocking", "dimension": 2, "domain": {"min": [0, 0], "max": [0.5, 0.5]},
-    "particle_spacing": 0.01,
-    "fluids": [{"min": [0.1, 0.1], "max": [0.4, 0.25]}],
-    "solids": [{"shape": "box", "min": [0.1, 0.1], "max": [0.4, 0.4], "inside": "fluid",
-                "motion": {"rotation": {"type": "sinusoid", "amplitude": 10, "period": 0.5}}}],
-    "time": {"end": 1}, "output": {"fps": 0, "formats": []}})";
+  const std::string json = test::rockingContainerJson();
   auto run = [&](int threads) {
     setNumThreads(threads);
     auto s = test::simulationOf<2>(json);

@@ -45,6 +45,17 @@ inline std::string diamondContainerJson() {
     "initial_pressure": "hydrostatic", "time": {"end": 1000}, "output": {"fps": 0, "formats": []}})";
 }
 
+/// A square container (fluid inside) rocking by 10 degrees with a period of 0.5 s about its
+/// centre, a third full of water: a moving solid for the thread and resume bitwise tests.
+inline std::string rockingContainerJson() {
+  return R"({"name": "rocking", "dimension": 2, "domain": {"min": [0, 0], "max": [0.5, 0.5]},
+    "particle_spacing": 0.01,
+    "fluids": [{"min": [0.1, 0.1], "max": [0.4, 0.25]}],
+    "solids": [{"shape": "box", "min": [0.1, 0.1], "max": [0.4, 0.4], "inside": "fluid",
+                "motion": {"rotation": {"type": "sinusoid", "amplitude": 10, "period": 0.5}}}],
+    "time": {"end": 1}, "output": {"fps": 0, "formats": []}})";
+}
+
 /// Builds a scene text in dimension D.
 template <int D>
 std::unique_ptr<Simulation<D>> simulationOf(const std::string& json, const std::vector<std::string>& overrides = {}) {

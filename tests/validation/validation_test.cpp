@@ -175,6 +175,23 @@ TEST(Lobovsky, SurgeArrivesAtTheWallSensorWhenMeasured) {
   EXPECT_LT(std::abs(r.metric("p1_arrival_dev")), 0.1);
 }
 
+// SPHERIC Test 2 (Kleefsman et al. 2005) at dx = 4 cm to t = 1 s: the surge reaches the box when
+// the experiment's P1 says (first P1 >= 1 kPa at 0.394 s) within 0.02 s, and the pressure on the
+// box's face after the impact (mean P1 over 0.5 - 1 s, measured 4.09 kPa) within 20 % (the issue's
+// goals; the 6 s runs of docs/validation/report.md for the water heights). Simulated: 0.4006 s
+// (+0.0066 s), 4.29 kPa (+4.9 %), 0 pushbacks before t = 1 s.
+TEST(SphericTest2, FirstImpactAndPostImpactPressureOnTheBox) {
+  const RunResult r = runSphericTest2({}, 0.04, 1.0);
+  record(r);
+  std::printf(
+      "[ measured ] SPHERIC Test 2, dx = 4 cm: P1 first impact %.4f s (dev %.4f s), mean P1 over 0.5-1 s %.3f kPa "
+      "(dev %.1f %%), %g pushbacks\n",
+      r.metric("p1_arrival_t"), r.metric("p1_arrival_dev"), r.metric("p1_post_level"), r.metric("p1_post_dev"),
+      r.metric("solid_pushbacks"));
+  EXPECT_LT(std::abs(r.metric("p1_arrival_dev")), 0.02);
+  EXPECT_LT(std::abs(r.metric("p1_post_dev")), 20.0);
+}
+
 // Poiseuille start-up (Morris, Fox & Zhu 1997): the analytic reference first. The series the
 // runner compares with reproduces the published-style table (validation/data/, 6 decimals).
 TEST(Poiseuille, SeriesReproducesTheReferenceTable) {

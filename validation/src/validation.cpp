@@ -161,6 +161,22 @@ double fitSlope(const std::vector<double>& x, const std::vector<double>& y, doub
   return fitLine(x, y, lo, hi).slope;
 }
 
+/// The first t[i] with v[i] >= threshold (NaN if none).
+double firstAtLeast(const std::vector<double>& t, const std::vector<double>& v, double threshold) {
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (v[i] >= threshold) return t[i];
+  return kNaN;
+}
+
+/// The mean of v[i] over lo <= t[i] <= hi, NaN values left out (NaN if none).
+double meanOver(const std::vector<double>& t, const std::vector<double>& v, double lo, double hi) {
+  double s = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (t[i] >= lo && t[i] <= hi && !std::isnan(v[i])) s += v[i], ++n;
+  return n ? s / n : kNaN;
+}
+
 struct Deviation {
   double rms = kNaN, maxAbs = kNaN, maxRel = kNaN, rmsRel = kNaN;
   int points = 0;
@@ -555,19 +571,7 @@ RunResult runLobovsky(const Options& o, int layers, double endT, Scheme scheme) 
   const Table we = readTable(dir / "data" / "lobovsky2014_H300_water_levels.csv");
   // Arrival: the first time p/(rho g H) reaches 0.3 (the same rule for both; the measured rise
   // from 0.1 to 0.5 takes 0.001 in T).
-  auto arrival = [](const std::vector<double>& t, const std::vector<double>& v) {
-    for (std::size_t i = 0; i < v.size(); ++i)
-      if (v[i] >= 0.3) return t[i];
-    return kNaN;
-  };
-  auto meanOver = [](const std::vector<double>& t, const std::vector<double>& v, double lo, double hi) {
-    double s = 0;
-    int n = 0;
-    for (std::size_t i = 0; i < t.size(); ++i)
-      if (t[i] >= lo && t[i] <= hi && !std::isnan(v[i])) s += v[i], ++n;
-    return n ? s / n : kNaN;
-  };
-  const double arrSim = arrival(T, p[0]), arrExp = arrival(pe.column("T"), pe.column("p_sensor1"));
+  const double arrSim = firstAtLeast(T, p[0], 0.3), arrExp = firstAtLeast(pe.column("T"), pe.column("p_sensor1"), 0.3);
   addMetric(r, "p1_arrival_T", arrSim, "",
             "arrival of the surge at sensor 1 (y = 3 mm): first T with p/(rho g H) >= 0.3 (measured: " +
                 fmt(arrExp, "%.3f") + ")");
@@ -644,19 +648,7 @@ RunResult runSphericTest2(const Options& o, double dx, double endTime, const std
   const auto& te = e.column("time_s");
   // First impact: the first time P1 reaches 1 kPa (the same rule for both; the measured rise
   // from 0.5 to 2 kPa takes 2 ms, at 0.393 - 0.395 s).
-  auto arrival = [](const std::vector<double>& tt, const std::vector<double>& v) {
-    for (std::size_t i = 0; i < v.size(); ++i)
-      if (v[i] >= 1000) return tt[i];
-    return kNaN;
-  };
-  auto meanOver = [](const std::vector<double>& tt, const std::vector<double>& v, double lo, double hi) {
-    double s = 0;
-    int n = 0;
-    for (std::size_t i = 0; i < tt.size(); ++i)
-      if (tt[i] >= lo && tt[i] <= hi && !std::isnan(v[i])) s += v[i], ++n;
-    return n ? s / n : kNaN;
-  };
-  const double arrSim = arrival(t, p[0]), arrExp = arrival(te, e.column("P1_Pa"));
+  const double arrSim = firstAtLeast(t, p[0], 1000), arrExp = firstAtLeast(te, e.column("P1_Pa"), 1000);
   addMetric(r, "p1_arrival_t", arrSim, "s",
             "first impact on the box: first t with P1 >= 1 kPa (measured: " + fmt(arrExp, "%.3f") + " s)");
   addMetric(r, "p1_arrival_dev", arrSim - arrExp, "s", "simulated - measured first impact");
@@ -1030,7 +1022,6 @@ const std::vector<CaseInfo>& cases() {
          for (double dx :
               o.resolution == Resolution::Low ? std::vector<double>{0.04} : std::vector<double>{0.04, 0.025})
            c.runs.push_back(runSphericTest2(o, dx, 6.0));
-         if (o.resolution == Resolution::High && o.schemeRuns) c.runs.push_back(runSphericTest2(o, 0.04, 6.0, "pbf"));
          return c;
        }},
       {"poiseuille", "Poiseuille start-up 2D (Morris, Fox & Zhu 1997)",

@@ -118,23 +118,14 @@ TEST(PbfSolids, MovingContainerCarriesItsWaterAlong) {
   setNumThreads(0);
 }
 
-// A sloshing column in the turning square container of moving_solid_test.cpp's scene family
-// (a moving solid, so the samples move, collide and load every step): 1 and 2 threads give the
-// same bits, and a run resumed from a checkpoint continues bitwise (the safety net's counter is
-// in the solver's state).
-std::string turningSquareJson() {
-  return R"({"name": "turning", "dimension": 2, "domain": {"min": [0, 0], "max": [0.5, 0.5]},
-    "particle_spacing": 0.01,
-    "fluids": [{"min": [0.1, 0.1], "max": [0.4, 0.25]}],
-    "solids": [{"shape": "box", "min": [0.1, 0.1], "max": [0.4, 0.4], "inside": "fluid",
-                "motion": {"rotation": {"type": "sinusoid", "amplitude": 10, "period": 0.5}}}],
-    "time": {"end": 1}, "output": {"fps": 0, "formats": []}})";
-}
+// A sloshing column in the rocking container of physics_util.hpp (a moving solid, so the samples
+// move, collide and load every step): 1 and 2 threads give the same bits, and a run resumed from
+// a checkpoint continues bitwise (the safety net's counter is in the solver's state).
 
 TEST(PbfSolids, OneAndTwoThreadsAndAResumeGiveTheSameBits) {
   auto run = [&](int threads) {
     setNumThreads(threads);
-    auto s = test::simulationOf<2>(turningSquareJson(), kPbf);
+    auto s = test::simulationOf<2>(test::rockingContainerJson(), kPbf);
     for (int n = 0; n < 60; ++n) s->step();
     setNumThreads(0);
     return s;
@@ -149,7 +140,7 @@ TEST(PbfSolids, OneAndTwoThreadsAndAResumeGiveTheSameBits) {
   ASSERT_EQ(la.size(), 1u);
   ASSERT_EQ(lb.size(), 1u);
   EXPECT_EQ(0, std::memcmp(&la[0], &lb[0], sizeof la[0]));
-  const auto [ref, res] = test::resumedRun<2>(turningSquareJson(), kPbf, "pbf_solid", 30);
+  const auto [ref, res] = test::resumedRun<2>(test::rockingContainerJson(), kPbf, "pbf_solid", 30);
   const auto& R = ref->particles();
   const auto& S = res->particles();
   ASSERT_EQ(R.size(), S.size());
