@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <span>
 #include <string>
+#include <type_traits>
 #include "commands.hpp"
 #include "scene_input.hpp"
 
@@ -14,6 +15,7 @@
 #include "sph/scene/param_docs.hpp"
 #include "sph/scene/scene_loader.hpp"
 #include "sph/scene/simulation.hpp"
+#include "sph/solvers/solver_base.hpp"
 
 namespace sphkit {
 
@@ -194,6 +196,12 @@ int info(const InfoOptions& o) {
         std::replace(label.begin(), label.end(), '_', ' ');
         std::printf("%-21s %.4g %s (%s)\n", label.c_str(), d.value, d.unit.c_str(), d.doc.c_str());
       }
+      // each solid's share of the boundary particles (its shell, and its mirror image beyond the
+      // domain's walls where it is within h of one)
+      constexpr int Dim = std::decay_t<decltype(run)>::kDimension;
+      if (const auto* base = dynamic_cast<const sph::SolverBase<Dim>*>(&solver))
+        for (std::size_t k = 0; k < base->solidWalls().countPerSolid().size(); ++k)
+          std::printf("solid %-3zu boundary    %zu particles\n", k, base->solidWalls().countPerSolid()[k]);
       const double dt = solver.nextTimeStep();
       const bool fixed = s.common.fixedTimeStep > 0;
       std::printf("time step             %.4g s%s, about %.0f steps to t = %g s\n", dt,

@@ -471,6 +471,12 @@ def test_solid_forces(tmp):
     pvd = ET.parse(tmp / "wv" / "wave_maker_2d.pvd").getroot()
     parts = [(d.get("part"), d.get("file")) for d in pvd.iter("DataSet")]
     check(("1", "solids_000002.vtu") in parts and ("0", "frame_000002.vtu") in parts, f"pvd parts: {parts}")
+    # info lists each solid's boundary particles; one solid: all of them
+    out, _ = run_ok("info", SCENES / "dam_break_obstacle_2d.json")
+    total = [l for l in out.splitlines() if l.startswith("boundary particles")]
+    per = [l for l in out.splitlines() if l.startswith("solid 0   boundary")]
+    check(len(total) == 1 and len(per) == 1 and total[0].split()[2] == per[0].split()[3],
+          f"info's boundary particles: {total} {per}")
     # --format none writes nothing, solids or not
     out, _ = run_ok("run", SCENES / "dam_break_obstacle_2d.json", "--max-steps", 3, "--format", "none", "--json",
                     "--quiet", cwd=tmp)
