@@ -24,7 +24,6 @@ SolidWalls<D>::SolidWalls(std::vector<Solid<D>> solids, Real dx, Real h, const D
       normal.push_back(solids_[s].normal(x));
       owner.push_back(static_cast<std::uint32_t>(s));
       mirror_.push_back({});
-      image_.push_back(x);
     }
     addMirrorImages(s, lattice, region);
   }
@@ -35,12 +34,14 @@ SolidWalls<D>::SolidWalls(std::vector<Solid<D>> solids, Real dx, Real h, const D
   wallVelocity.assign(position.size(), Vec<D>(0));
   wallAcceleration.assign(position.size(), Vec<D>(0));
   if (moving_) {
-    // an image moves as the mirror image of the point it images (moveTo)
-    restPosition_ = image_, restNormal_ = normal;
-    for (std::size_t w = 0; w < position.size(); ++w) restNormal_[w] = reflectVector(w, normal[w]);
+    // an image moves as the mirror image of the point it images (moveTo): the rest pose of that
+    // point (its own position for the shell)
+    restPosition_.resize(position.size()), restNormal_.resize(position.size());
+    for (std::size_t w = 0; w < position.size(); ++w) {
+      restPosition_[w] = reflectPoint(mirror_[w], position[w]);
+      restNormal_[w] = reflectVector(mirror_[w], normal[w]);
+    }
   }
-  image_.clear();
-  image_.shrink_to_fit();
   if (!position.empty()) grid_.build(position, h, 1);
   updateReach();
 }
@@ -67,14 +68,10 @@ void SolidWalls<D>::slideOut(std::size_t s, Vec<D>& x, Vec<D>& n, Real margin) c
   auto distanceAt = [&](const Vec<D>& y) { return solid.distance(moves ? Motion<D>::unplace(poses_[s], y) : y); };
   // the axes along which the plain push would leave the domain are the walls' normals
   const Vec<D> plain = x - distanceAt(x) * n;
-  const Real tol = Real(1e-3) * dx_;
-  bool across[D];
-  for (int k = 0; k < D; ++k)
-    across[k] = !domain_.periodic[k] && (plain[k] < domain_.min[k] + tol || plain[k] > domain_.max[k] - tol);
   Real best = std::numeric_limits<Real>::infinity();
   Vec<D> exit = x;
   for (int j = 0; j < D; ++j) {
-    if (across[j]) continue;
+    if (beyondWall(plain, j)) continue;
     for (const Real sign : {Real(1), Real(-1)}) {
       // steps of at least dx/4 (near the face on the wall the distance is that to it, tiny),
       // up to 4 h, then bisection back to the surface
@@ -94,10 +91,7 @@ void SolidWalls<D>::slideOut(std::size_t s, Vec<D>& x, Vec<D>& n, Real margin) c
       }
       y[j] += sign * margin;
       const Real travel = std::abs(y[j] - x[j]);
-      bool inDomain = true;
-      for (int k = 0; k < D; ++k)
-        inDomain = inDomain && (domain_.periodic[k] || (y[k] >= domain_.min[k] && y[k] <= domain_.max[k]));
-      if (travel < best && inDomain) best = travel, exit = y;
+      if (travel < best && domain_.withinWalls(y)) best = travel, exit = y;
     }
   }
   if (!std::isfinite(best)) {
@@ -122,15 +116,6 @@ void SolidWalls<D>::addMirrorImages(std::size_t s, const Lattice<D>& lattice, co
     inLo[k] = static_cast<std::int64_t>(std::ceil((double(domain_.min[k]) - lattice.origin[k]) / dx - 0.5));
     inHi[k] = static_cast<std::int64_t>(std::floor((double(domain_.max[k]) - lattice.origin[k]) / dx - 0.5));
   }
-  // the image of a point beyond walled faces: reflected across each of them
-  auto reflect = [&](Vec<D> x) {
-    for (int k = 0; k < D; ++k) {
-      if (domain_.periodic[k]) continue;
-      if (x[k] < domain_.min[k]) x[k] = 2 * domain_.min[k] - x[k];
-      if (x[k] > domain_.max[k]) x[k] = 2 * domain_.max[k] - x[k];
-    }
-    return x;
-  };
   const Aabb<D> near = solid.bounds();
   std::size_t added = 0;
   // the slabs beyond each walled face; a point beyond several faces is visited in the slab of
@@ -153,25 +138,19 @@ void SolidWalls<D>::addMirrorImages(std::size_t s, const Lattice<D>& lattice, co
       while (true) {
         Vec<D> x;
         for (int j = 0; j < D; ++j) x[j] = static_cast<Real>(lattice.origin[j] + (double(c[j]) + 0.5) * dx);
-        const Vec<D> m = reflect(x);
+        // its image: reflected across each walled face it lies beyond
+        const Faces across = facesBeyond(x);
+        const Vec<D> m = reflectPoint(across, x);
         bool close = true;  // the image within h of the solid's bounds (the only ones that can be in its shell)
         for (int j = 0; j < D; ++j) close = close && m[j] >= near.min[j] - h_ && m[j] <= near.max[j] + h_;
         if (close) {
           const Real dOwn = solid.distance(x), dImage = solid.distance(m);
           const bool own = dOwn >= -h_ && dOwn < 0;  // sampled already, as the solid's own shell
           if (!own && dImage >= -h_ && dImage < 0) {
-            // the image's normal, reflected back
-            Vec<D> n = solid.normal(m);
-            for (int j = 0; j < D; ++j)
-              if (!domain_.periodic[j] && (x[j] < domain_.min[j] || x[j] > domain_.max[j])) n[j] = -n[j];
-            std::array<std::int8_t, D> across{};
-            for (int j = 0; j < D; ++j)
-              if (!domain_.periodic[j]) across[j] = x[j] < domain_.min[j] ? -1 : x[j] > domain_.max[j] ? 1 : 0;
             position.push_back(x);
-            normal.push_back(n);
+            normal.push_back(reflectVector(across, solid.normal(m)));  // the image's normal, reflected back
             owner.push_back(static_cast<std::uint32_t>(s));
             mirror_.push_back(across);
-            image_.push_back(m);
             ++added;
           }
         }
@@ -203,11 +182,12 @@ void SolidWalls<D>::moveTo(double t) {
     if (!movesAt(s)) continue;
     const auto& p = poses_[s];
     // an image across the domain's walls: the mirror image of its point's pose
+    const Faces& f = mirror_[w];
     const Vec<D> m = Motion<D>::place(p, restPosition_[w]);
-    position[w] = reflectPoint(w, m);
-    normal[w] = reflectVector(w, Motion<D>::turn(p, restNormal_[w]));
-    wallVelocity[w] = reflectVector(w, Motion<D>::velocityAt(p, m));
-    wallAcceleration[w] = reflectVector(w, Motion<D>::accelerationAt(p, m));
+    position[w] = reflectPoint(f, m);
+    normal[w] = reflectVector(f, Motion<D>::turn(p, restNormal_[w]));
+    wallVelocity[w] = reflectVector(f, Motion<D>::velocityAt(p, m));
+    wallAcceleration[w] = reflectVector(f, Motion<D>::accelerationAt(p, m));
   }
   if (!position.empty()) grid_.build(position, h_, 1);
   updateReach();

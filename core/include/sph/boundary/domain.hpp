@@ -2,6 +2,7 @@
 // The simulation domain: an axis-aligned box, some of whose axes may be periodic. It serves
 // the neighbour grid, the periodic wrap and (later) the decomposition over processes; what the
 // faces of a non-periodic axis do to the fluid is the wall model's business (wall_model.hpp).
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string>
@@ -28,6 +29,18 @@ struct Domain {
     for (int k = 0; k < D; ++k)
       if (!(x[k] >= min[k] && x[k] <= max[k])) return false;
     return true;
+  }
+
+  /// x lies within [min, max] on every walled (non-periodic) axis.
+  bool withinWalls(const Vec<D>& x) const {
+    for (int k = 0; k < D; ++k)
+      if (!periodic[k] && !(x[k] >= min[k] && x[k] <= max[k])) return false;
+    return true;
+  }
+  /// Clamps x into [min, max] on every walled axis (the periodic axes are left alone).
+  void clampToWalls(Vec<D>& x) const {
+    for (int k = 0; k < D; ++k)
+      if (!periodic[k]) x[k] = std::clamp(x[k], min[k], max[k]);
   }
 
   /// Moves x into [min, max) along periodic axes (the other axes are left alone).

@@ -141,23 +141,32 @@ class SolidWalls {
   /// pressed into the corner between the floor and the box's face were pushed back 5,537 times
   /// in 2 s of SPHERIC Test 2 at dx = 4 cm.)
   void addMirrorImages(std::size_t s, const Lattice<D>& lattice, const Aabb<D>& region);
+  /// Per axis: 0, or -1 / +1 for across the domain's min / max face.
+  using Faces = std::array<std::int8_t, D>;
+  /// The walled faces of the domain that x lies beyond.
+  Faces facesBeyond(const Vec<D>& x) const {
+    Faces f{};
+    for (int k = 0; k < D; ++k)
+      if (!domain_.periodic[k]) f[k] = x[k] < domain_.min[k] ? -1 : x[k] > domain_.max[k] ? 1 : 0;
+    return f;
+  }
   /// Boundary particle w is a mirror image (addMirrorImages).
   bool isImage(std::size_t w) const {
     for (int k = 0; k < D; ++k)
       if (mirror_[w][k] != 0) return true;
     return false;
   }
-  /// y reflected across the domain faces that boundary particle w is an image across.
-  Vec<D> reflectPoint(std::size_t w, Vec<D> y) const {
+  /// y reflected across the faces f of the domain.
+  Vec<D> reflectPoint(const Faces& f, Vec<D> y) const {
     for (int k = 0; k < D; ++k) {
-      if (mirror_[w][k] < 0) y[k] = 2 * domain_.min[k] - y[k];
-      if (mirror_[w][k] > 0) y[k] = 2 * domain_.max[k] - y[k];
+      if (f[k] < 0) y[k] = 2 * domain_.min[k] - y[k];
+      if (f[k] > 0) y[k] = 2 * domain_.max[k] - y[k];
     }
     return y;
   }
-  Vec<D> reflectVector(std::size_t w, Vec<D> v) const {
+  static Vec<D> reflectVector(const Faces& f, Vec<D> v) {
     for (int k = 0; k < D; ++k)
-      if (mirror_[w][k] != 0) v[k] = -v[k];
+      if (f[k] != 0) v[k] = -v[k];
     return v;
   }
   /// The boundary particles' bounding box grown by h, into reachLo_, reachHi_.
@@ -165,10 +174,14 @@ class SolidWalls {
   /// A point pushed out of a solid that lands on or beyond a walled face of the domain (within
   /// 1e-3 dx of it) went out through a face lying on that wall.
   bool beyondWall(const Vec<D>& y) const {
-    const Real tol = Real(1e-3) * dx_;
     for (int k = 0; k < D; ++k)
-      if (!domain_.periodic[k] && (y[k] < domain_.min[k] + tol || y[k] > domain_.max[k] - tol)) return true;
+      if (beyondWall(y, k)) return true;
     return false;
+  }
+  /// The same along axis k alone.
+  bool beyondWall(const Vec<D>& y, int k) const {
+    const Real tol = Real(1e-3) * dx_;
+    return !domain_.periodic[k] && (y[k] < domain_.min[k] + tol || y[k] > domain_.max[k] - tol);
   }
   /// Moves x (inside solid s) out along the axis directions parallel to the walls it would have
   /// been pushed through, to the nearest exit within 4 h (marching by max(|distance|, dx/4),
@@ -187,9 +200,8 @@ class SolidWalls {
   std::vector<Vec<D>> restPosition_, restNormal_;  ///< as sampled on the placed solids
   Vec<D> reachLo_{0}, reachHi_{0};                 ///< updateReach()
   Domain<D> domain_;
-  /// per boundary particle and axis: 0, or -1 / +1 for an image across the domain's min / max face
-  std::vector<std::array<std::int8_t, D>> mirror_;
-  std::vector<Vec<D>> image_;  ///< during construction: the point each boundary particle images (itself if none)
+  /// per boundary particle: the faces of the domain it is an image across (none for its own shell)
+  std::vector<Faces> mirror_;
   bool moving_ = false;
   double posedAt_ = std::numeric_limits<double>::quiet_NaN();
 };

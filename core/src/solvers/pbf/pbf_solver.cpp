@@ -133,12 +133,8 @@ void PbfSolver<D>::solidMasses() {
   const Domain<D>& dom = this->domain();
   const bool boxSamples = boundary_.size() > 0;
   solidMass_.resize(Wl.size());
-  for (std::size_t w = 0; w < Wl.size(); ++w) {
-    bool outside = false;
-    for (int k = 0; k < D; ++k)
-      outside = outside || (!dom.periodic[k] && (Wl.position[w][k] < dom.min[k] || Wl.position[w][k] > dom.max[k]));
-    solidMass_[w] = boxSamples && outside ? Real(0) : latticeMass_;
-  }
+  for (std::size_t w = 0; w < Wl.size(); ++w)
+    solidMass_[w] = boxSamples && !dom.withinWalls(Wl.position[w]) ? Real(0) : latticeMass_;
 }
 
 template <int D>
@@ -216,8 +212,7 @@ template <int D>
 requires SupportedDim<D>
 void PbfSolver<D>::collide(Vec<D>& x) const {
   const Domain<D>& dom = this->domain();
-  for (int k = 0; k < D; ++k)
-    if (!dom.periodic[k]) x[k] = std::clamp(x[k], dom.min[k], dom.max[k]);
+  dom.clampToWalls(x);
   // the solids as collision constraints (Macklin & Mueller 2013, algorithm 1, line 10): a
   // position inside a solid's material goes to its surface. The samples hold the fluid off the
   // walls only where it is compressed; at the free surface a particle on a sloping wall has less
@@ -228,9 +223,7 @@ void PbfSolver<D>::collide(Vec<D>& x) const {
   // a point pushed out of one solid into another or by the box back into the first)
   Vec<D> v(0);
   const Real margin = Real(1e-3) * this->spacing_;
-  for (int pass = 0; pass < 2 && this->solidWalls_.enforce(x, v, 0, margin); ++pass)
-    for (int k = 0; k < D; ++k)
-      if (!dom.periodic[k]) x[k] = std::clamp(x[k], dom.min[k], dom.max[k]);
+  for (int pass = 0; pass < 2 && this->solidWalls_.enforce(x, v, 0, margin); ++pass) dom.clampToWalls(x);
 }
 
 template <int D>
@@ -609,7 +602,7 @@ requires SupportedDim<D> StepInfo PbfSolver<D>::step(Real dtCap) {
   viscosity(dt);
   clock.lap(stageIds_[kViscosity]);
   if (!Wl.empty()) {
-    // the constraint's reaction summed over the iterations was m dx / dt^0: a force over dt^2
+    // the constraint's reaction summed over the iterations is m dx; as a force, over dt^2
     const Real invDt2 = Real(1) / (dt * dt);
     for (std::size_t w = 0; w < Wl.size(); ++w) Wl.force[w] = invDt2 * Wl.force[w] + solidViscousForce_[w];
     this->solidLoads_ = Wl.loads();
