@@ -141,6 +141,17 @@ class SolverBase : public Solver<D> {
     }
     throwIfProblems(problems);
   }
+  /// Calls f(j, nb) for every fluid particle j within h of x at a distance > 0 (nb.radiusVector =
+  /// x - x_j): the gather over the fluid around a solid's boundary particle, from the grid of the
+  /// last gridSearch().
+  template <class F>
+  void forEachFluidAround(const Vec<D>& x, F&& f) const {
+    const std::span<const Vec<D>> pos = particles_.position;
+    grid_.forEachNeighbor(x, pos, [&](const NeighborInfo<D>& nb) {
+      if (!(nb.distance > 0)) return;
+      f(static_cast<std::size_t>(nb.particleIndex), nb);
+    });
+  }
   /// The solids' part of a solver's saved state: the safety net's counter (nothing without solids,
   /// so the state of a scene without them is as before).
   std::string saveSolidState() const {

@@ -340,13 +340,10 @@ void PbfSolver<D>::correctionPass(const K& Wk, const W& walls) {
   // crosses into a cell beyond the sample's stencil within the iterations is missed, as pairs
   // that meet within them are missed by the fluid's neighbour list)
   auto& Wl = this->solidWalls_;
-  const std::span<const Vec<D>> x = P.position;
   parallelFor(Wl.size(), [&](std::size_t w) {
     Vec<D> F(0);
     const Real ms = solidMass_[w];
-    this->grid_.forEachNeighbor(Wl.position[w], x, [&](const NeighborInfo<D>& nb) {
-      if (!(nb.distance > 0)) return;
-      const auto f = static_cast<std::size_t>(nb.particleIndex);
+    this->forEachFluidAround(Wl.position[w], [&](std::size_t f, const NeighborInfo<D>& nb) {
       // nb.radiusVector = x_w - x_f; the displacement of f is along x_f - x_w
       F += (P.mass[f] * lambda_[f] * ms * invRho0 * Wk.derivative(nb.distance) / nb.distance) * nb.radiusVector;
     });
@@ -470,14 +467,11 @@ void PbfSolver<D>::solidViscousReaction(const K& Wk, const T& terms) {
   // load, N), a gather over the fluid around w with the velocities the pass read
   const auto& P = this->particles_;
   const auto& Wl = this->solidWalls_;
-  const std::span<const Vec<D>> x = P.position;
   solidViscousForce_.resize(Wl.size());
   parallelFor(Wl.size(), [&](std::size_t w) {
     Vec<D> F(0);
     const Real ms = solidMass_[w];
-    this->grid_.forEachNeighbor(Wl.position[w], x, [&](const NeighborInfo<D>& nb) {
-      if (!(nb.distance > 0)) return;
-      const auto f = static_cast<std::size_t>(nb.particleIndex);
+    this->forEachFluidAround(Wl.position[w], [&](std::size_t f, const NeighborInfo<D>& nb) {
       const Real d = nb.distance, dW = Wk.derivative(d);
       const Vec<D> r = -nb.radiusVector;  // x_f - x_w
       const Real rhof = P.density[f], invRhof = Real(1) / rhof;

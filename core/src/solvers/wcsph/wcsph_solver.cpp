@@ -533,14 +533,11 @@ void WcsphSolver<D>::solidLoadPass(const K& Wk) {
   // a gather over the fluid around w; SolidWalls::loads() adds them up per solid.
   auto& Wl = this->solidWalls_;
   const auto& P = this->particles_;
-  const std::span<const Vec<D>> x = P.position;
   const auto terms = PairForces<D>::make(this->common_.supportRadius, params_.viscosity, params_.alpha, params_.beta,
                                          params_.epsilon, soundSpeed_);
   parallelFor(Wl.size(), [&](std::size_t w) {
     Vec<D> F(0);
-    this->grid_.forEachNeighbor(Wl.position[w], x, [&](const NeighborInfo<D>& nb) {
-      if (nb.distance <= 0) return;
-      const auto f = static_cast<std::size_t>(nb.particleIndex);
+    this->forEachFluidAround(Wl.position[w], [&](std::size_t f, const NeighborInfo<D>& nb) {
       NeighborInfo<D> fw = nb;  // seen from f: radiusVector = x_f - x_w
       fw.particleIndex = static_cast<int>(w);
       fw.radiusVector = -nb.radiusVector;
