@@ -21,6 +21,14 @@ namespace sphkit {
 
 namespace {
 
+/// "a, b[, c]": the n components get(0), get(1), ... as formatNumber writes them.
+template <class Get>
+std::string components(int n, Get&& get) {
+  std::string s;
+  for (int k = 0; k < n; ++k) s += (k ? ", " : "") + sph::formatNumber(get(k));
+  return s;
+}
+
 struct InfoOptions {
   std::string scene;
   std::vector<std::string> sets;
@@ -84,10 +92,8 @@ int info(const InfoOptions& o) {
       auto bounds = [&]<int DD>(const sph::Solid<DD>& solid) {
         const auto bb = solid.surfaceBounds();
         if (!bb.bounded()) return std::string("unbounded (a plane)");
-        std::string lo, hi;
-        for (int k = 0; k < DD; ++k)
-          lo += (k ? ", " : "") + sph::formatNumber(bb.min[k]), hi += (k ? ", " : "") + sph::formatNumber(bb.max[k]);
-        return "[" + lo + "] .. [" + hi + "] m";
+        return "[" + components(DD, [&](int k) { return bb.min[k]; }) + "] .. [" +
+               components(DD, [&](int k) { return bb.max[k]; }) + "] m";
       };
       std::printf("  bounds              %s\n", (D == 2 ? bounds(*d.solid2) : bounds(*d.solid3)).c_str());
     }
@@ -112,8 +118,7 @@ int info(const InfoOptions& o) {
           }
           r = std::max(r, std::sqrt(r2));
         }
-        std::string c;
-        for (int k = 0; k < DD; ++k) c += (k ? ", " : "") + sph::formatNumber(m.center[static_cast<std::size_t>(k)]);
+        const std::string c = components(DD, [&](int k) { return m.center[static_cast<std::size_t>(k)]; });
         std::printf("  motion              %s about [%s], wall speed up to %.4g m/s\n", what.c_str(), c.c_str(),
                     std::isfinite(r) ? m.maxSpeed(r) : m.maxSpeed(0));
       };

@@ -210,15 +210,7 @@ TEST(MovingSolidTest, FlapWaveMakerMakesBieselsWaveHeight) {
 // square container rocking by 10 degrees: 1 and 2 threads give the same bits (particles and the
 // load on the container).
 TEST(MovingSolidTest, OneAndTwoThreadsGiveTheSameBits) {
-  const std::string json = test::rockingContainerJson();
-  auto run = [&](int threads) {
-    setNumThreads(threads);
-    auto s = test::simulationOf<2>(json);
-    for (int n = 0; n < 200; ++n) s->step();
-    setNumThreads(0);
-    return s;
-  };
-  const auto a = run(1), b = run(2);
+  const auto a = test::rockingContainerRun(1, 200), b = test::rockingContainerRun(2, 200);
   const auto& A = a->particles();
   const auto& B = b->particles();
   ASSERT_EQ(A.size(), B.size());

@@ -64,6 +64,17 @@ std::unique_ptr<Simulation<D>> simulationOf(const std::string& json, const std::
   return std::unique_ptr<Simulation<D>>(static_cast<Simulation<D>*>(any.release()));
 }
 
+/// The rocking container (with `overrides`) after `steps` steps on `threads` threads (the thread
+/// count restored to the default after).
+inline std::unique_ptr<Simulation<2>> rockingContainerRun(int threads, int steps,
+                                                          const std::vector<std::string>& overrides = {}) {
+  setNumThreads(threads);
+  auto s = simulationOf<2>(rockingContainerJson(), overrides);
+  for (int n = 0; n < steps; ++n) s->step();
+  setNumThreads(0);
+  return s;
+}
+
 template <int D>
 std::unique_ptr<Simulation<D>> hydrostaticColumn(float width, float height, float spacing,
                                                  const std::vector<std::string>& overrides = {}) {

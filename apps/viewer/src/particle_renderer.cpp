@@ -4,6 +4,20 @@
 
 namespace sph::viewer {
 
+namespace {
+
+/// The mesh attributes of the bound vertex array, position (0) and colour (1), the seed's vertex
+/// structure, read from `vbo`.
+void vertexAttributes(GLuint vbo) {
+  glBindBuffer(GL_ARRAY_BUFFER, vbo);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<void*>(offsetof(Vertex, position)));
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<void*>(offsetof(Vertex, color)));
+}
+
+}  // namespace
+
 ParticleRenderer::ParticleRenderer(const std::filesystem::path& shaderDir, int dimension, int sectors, int stacks)
     : dimension_(dimension),
       sectors_(sectors),
@@ -21,11 +35,7 @@ ParticleRenderer::ParticleRenderer(const std::filesystem::path& shaderDir, int d
   glGenBuffers(1, &boxVbo_);
   glGenBuffers(1, &boxEbo_);
   glBindVertexArray(boxVao_);
-  glBindBuffer(GL_ARRAY_BUFFER, boxVbo_);
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<void*>(offsetof(Vertex, position)));
-  glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<void*>(offsetof(Vertex, color)));
+  vertexAttributes(boxVbo_);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, boxEbo_);
   glBindVertexArray(0);
 }
@@ -41,12 +51,7 @@ void ParticleRenderer::createSet(InstanceSet& set) {
   glGenBuffers(1, &set.vbo);
   glGenVertexArrays(1, &set.meshVao);
   glBindVertexArray(set.meshVao);
-  // Mesh attributes: position (0) and colour (1), the seed's vertex structure.
-  glBindBuffer(GL_ARRAY_BUFFER, vbo_);
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<void*>(offsetof(Vertex, position)));
-  glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<void*>(offsetof(Vertex, color)));
+  vertexAttributes(vbo_);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ebo_);
   // Per-instance attributes: centre (2) and RGBA8 colour (3), advanced once per instance.
   auto instanceAttributes = [&](bool perInstance) {

@@ -121,16 +121,8 @@ TEST(PbfSolids, MovingContainerCarriesItsWaterAlong) {
 // A sloshing column in the rocking container of physics_util.hpp (a moving solid, so the samples
 // move, collide and load every step): 1 and 2 threads give the same bits, and a run resumed from
 // a checkpoint continues bitwise (the safety net's counter is in the solver's state).
-
 TEST(PbfSolids, OneAndTwoThreadsAndAResumeGiveTheSameBits) {
-  auto run = [&](int threads) {
-    setNumThreads(threads);
-    auto s = test::simulationOf<2>(test::rockingContainerJson(), kPbf);
-    for (int n = 0; n < 60; ++n) s->step();
-    setNumThreads(0);
-    return s;
-  };
-  const auto a = run(1), b = run(2);
+  const auto a = test::rockingContainerRun(1, 60, kPbf), b = test::rockingContainerRun(2, 60, kPbf);
   const auto& A = a->particles();
   const auto& B = b->particles();
   ASSERT_EQ(A.size(), B.size());
