@@ -36,7 +36,7 @@ sph_add_gtest(physics_tests physics
   solvers/wcsph/shifting_test.cpp
   solvers/dfsph/dfsph_test.cpp
   solvers/pbf/pbf_test.cpp
-  solvers/pbf/pbf_solid_test.cpp
+  solvers/incompressible_solid_test.cpp
   physics/hydrostatic_test.cpp
   physics/dam_break_test.cpp
   physics/solid_wall_test.cpp

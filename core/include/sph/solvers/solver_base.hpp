@@ -152,6 +152,42 @@ class SolverBase : public Solver<D> {
       f(static_cast<std::size_t>(nb.particleIndex), nb);
     });
   }
+  /// acc += the no-slip viscous terms of fluid particle i (at x, velocity v, density rho) from the
+  /// solids' samples within h, each of mass mass(w) and i's density, moving with its material (0
+  /// for static solids): `terms` is PairForces' Morris viscosity, Wk the kernel. Added into acc in
+  /// the samples' grid order, so a solver's sum stays in one order.
+  template <class K, class T, class M>
+  void addSolidViscosity(const K& Wk, const T& terms, const Vec<D>& x, const Vec<D>& v, Real rho, Real invRho, M&& mass,
+                         Vec<D>& acc) const {
+    solidWalls_.forEachNeighbor(x, [&](const NeighborInfo<D>& nb) {
+      if (!(nb.distance > 0)) return;
+      const auto w = static_cast<std::size_t>(nb.particleIndex);
+      const Real d = nb.distance, dW = Wk.derivative(d);
+      const Vec<D>& r = nb.radiusVector;
+      acc += terms.viscosity(v, rho, invRho, mass(w), rho, invRho, r, d * d, solidWalls_.wallVelocity[w], r * (dW / d),
+                             dW * d);
+    });
+  }
+  /// The reaction on each solid sample w to the terms of addSolidViscosity (N, into out[w]): a
+  /// gather over the fluid around w with the fluid's current velocities and densities.
+  template <class K, class T, class M>
+  void solidViscousReaction(const K& Wk, const T& terms, M&& mass, std::vector<Vec<D>>& out) const {
+    const auto& P = particles_;
+    const auto& Wl = solidWalls_;
+    out.resize(Wl.size());
+    parallelFor(Wl.size(), [&](std::size_t w) {
+      Vec<D> F(0);
+      const Real ms = mass(w);
+      forEachFluidAround(Wl.position[w], [&](std::size_t f, const NeighborInfo<D>& nb) {
+        const Real d = nb.distance, dW = Wk.derivative(d);
+        const Vec<D> r = -nb.radiusVector;  // x_f - x_w
+        const Real rhof = P.density[f], invRhof = Real(1) / rhof;
+        F -= P.mass[f] * terms.viscosity(P.velocity[f], rhof, invRhof, ms, rhof, invRhof, r, d * d, Wl.wallVelocity[w],
+                                         r * (dW / d), dW * d);
+      });
+      out[w] = F;
+    });
+  }
   /// The solids' part of a solver's saved state: the safety net's counter (nothing without solids,
   /// so the state of a scene without them is as before).
   std::string saveSolidState() const {
@@ -175,12 +211,11 @@ class SolverBase : public Solver<D> {
     d.push_back({"solid_pushbacks", static_cast<double>(solidPushbacks_), "",
                  "times a particle was found inside a solid and pushed back to its surface (0 in a good run)"});
   }
-  /// For a solver without a wall model for solids (DFSPH so far): throws SetupError
-  /// at /solids when the scene has solids, rather than letting the fluid run through them.
-  void refuseSolids() const {
-    if (!solidWalls_.empty())
-      throw SetupError("/solids", "the " + std::string(this->name()) +
-                                      " solver has no wall model for solids yet (the wcsph and pbf solvers have one)");
+  /// The mass of a fluid particle on the scene's lattice that sums to rest density there,
+  /// rho0 dx^D / sum_j W(x_j) (kg): a solid's boundary particle's in the PBF and DFSPH solvers.
+  Real latticeParticleMass() const {
+    return common_.restDensity * cellVolume<D>(spacing_) /
+           latticeDensitySum<D>(common_.kernel, common_.supportRadius, spacing_);
   }
   /// Applies changed common and wall parameters (after describeParams).
   void commonChanged();

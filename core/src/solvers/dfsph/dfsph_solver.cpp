@@ -85,8 +85,8 @@ template <int D>
 requires SupportedDim<D>
 void DfsphSolver<D>::initialize() {
   this->throwIfSetupProblems(params_);
-  this->refuseSolids();
   const Real dx = this->spacing_, h = this->common_.supportRadius;
+  sampleMass_ = this->latticeParticleMass();
   // A particle with far fewer neighbours than one inside the fluid (a splash, the free surface)
   // gets no divergence correction: its velocity divergence is a sampling artefact.
   const int reach = static_cast<int>(std::ceil(h / dx));
@@ -137,16 +137,18 @@ const {
                      rejectedSteps_};
   std::string out(sizeof s, '\0');
   std::memcpy(out.data(), &s, sizeof s);
-  return out;
+  return out + this->saveSolidState();
 }
 
 template <int D>
 requires SupportedDim<D>
 void DfsphSolver<D>::restoreState(std::string_view data) {
   SavedState s{};
-  if (data.size() != sizeof s && data.size() != kSavedStateV1)
-    throw std::invalid_argument("dfsph state: expected " + std::to_string(sizeof s) + " bytes");
-  std::memcpy(&s, data.data(), data.size());
+  const std::size_t solid = this->solidStateSize();
+  if (data.size() != sizeof s + solid && !(solid == 0 && data.size() == kSavedStateV1))
+    throw std::invalid_argument("dfsph state: expected " + std::to_string(sizeof s + solid) + " bytes");
+  std::memcpy(&s, data.data(), data.size() - solid);
+  this->restoreSolidState(data.substr(data.size() - solid));
   if (!(std::isfinite(s.lastDt) && s.lastDt >= 0 && std::isfinite(s.scale) && s.scale > 0))
     throw std::invalid_argument("dfsph state: not finite");
   lastDt_ = s.lastDt;
@@ -163,19 +165,21 @@ template <int D>
 requires SupportedDim<D> std::vector<Diagnostic> DfsphSolver<D>::diagnostics()
 const {
   const double n = solves_ ? static_cast<double>(solves_) : 1.0;
-  return {{"mean_density_iterations", static_cast<double>(densityIterations_) / n, "",
-           "density-solve iterations per step, mean over the run"},
-          {"mean_divergence_iterations", static_cast<double>(divergenceIterations_) / n, "",
-           "divergence-solve iterations per step, mean over the run"},
-          {"unconverged_density_steps", static_cast<double>(unconvergedDensity_), "",
-           "steps whose density solve stopped at max_iterations"},
-          {"unconverged_divergence_steps", static_cast<double>(unconvergedDivergence_), "",
-           "steps whose divergence solve stopped at max_divergence_iterations"},
-          {"rejected_steps", static_cast<double>(rejectedSteps_), "",
-           "steps taken again, shorter, because their solve made the fluid too fast for them"},
-          {"predicted_density_error_pct", 100.0 * lastPredictedError_, "%",
-           "mean predicted compression at the end of the last density solve"},
-          {"time_step", lastDt_, "s", "the last step"}};
+  std::vector<Diagnostic> d = {{"mean_density_iterations", static_cast<double>(densityIterations_) / n, "",
+                                "density-solve iterations per step, mean over the run"},
+                               {"mean_divergence_iterations", static_cast<double>(divergenceIterations_) / n, "",
+                                "divergence-solve iterations per step, mean over the run"},
+                               {"unconverged_density_steps", static_cast<double>(unconvergedDensity_), "",
+                                "steps whose density solve stopped at max_iterations"},
+                               {"unconverged_divergence_steps", static_cast<double>(unconvergedDivergence_), "",
+                                "steps whose divergence solve stopped at max_divergence_iterations"},
+                               {"rejected_steps", static_cast<double>(rejectedSteps_), "",
+                                "steps taken again, shorter, because their solve made the fluid too fast for them"},
+                               {"predicted_density_error_pct", 100.0 * lastPredictedError_, "%",
+                                "mean predicted compression at the end of the last density solve"},
+                               {"time_step", lastDt_, "s", "the last step"}};
+  this->appendSolidDiagnostics(d);
+  return d;
 }
 
 // --- the passes ------------------------------------------------------------------------------
@@ -231,6 +235,9 @@ void DfsphSolver<D>::wallFactors(const K& Wk) {
       S += ghostPairs_[k].g;
       if (ghostPairs_[k].source == i) own += ghostPairs_[k].g;
     }
+    // a solid's sample: in i's sum, and in i's own term with the share of kappa_i in its kappa_b
+    for (std::uint32_t k = sampleBegin_[i]; k < sampleBegin_[i + 1]; ++k)
+      S += samplePairs_[k].g, own += samplePairs_[k].share * samplePairs_[k].g;
     const Vec<D> ci = S + own;
     a += dot<D>(S, ci);
     // T_si, the g of s's ghosts that image i, from i's own list: the ghost of i that s sees is the
@@ -264,6 +271,7 @@ requires SupportedDim<D>
 void DfsphSolver<D>::densityAndFactors() {
   withKernelAndWalls([&](const auto& k, const auto& w) {
     countGhosts(w);
+    if (!this->solidWalls_.empty()) sampleWeightPass(k);
     densityPass(k, w);
     wallFactors(k);
   });
@@ -275,20 +283,67 @@ void DfsphSolver<D>::densityAndFactors() {
 
 template <int D>
 requires SupportedDim<D>
+template <class K>
+void DfsphSolver<D>::sampleWeightPass(const K& Wk) {
+  // Adami et al. (2012), eq. 27 over kappa = p / rho (the fluid's density taken as the wall's):
+  // kappa_w = sum_f kappa_f W_wf / sum_f W_wf + (g - a_w).sum_f (x_w - x_f) W_wf / sum_f W_wf.
+  // The first sum changes with every iteration (sampleKappaPass); its weights and the second, a
+  // fixed part, are found here, once a step. The hydrostatic part is taken where it is positive
+  // (below the fluid; a sample above it, at a free surface along a wall or under a ceiling, keeps
+  // the fluid's kappa, so that no wall pulls).
+  const auto& Wl = this->solidWalls_;
+  sampleShepard_.resize(Wl.size());
+  sampleHydrostatic_.resize(Wl.size());
+  sampleKappa_.resize(Wl.size());
+  parallelFor(Wl.size(), [&](std::size_t w) {
+    Real sumW = 0;
+    Vec<D> sumRW(0);
+    this->forEachFluidAround(Wl.position[w], [&](std::size_t, const NeighborInfo<D>& nb) {
+      const Real W = Wk.value(nb.distance);
+      sumW += W;
+      sumRW += W * nb.radiusVector;
+    });
+    sampleShepard_[w] = sumW > 0 ? Real(1) / sumW : Real(0);
+    sampleHydrostatic_[w] =
+        sumW > 0 ? std::max(dot<D>(this->gravity_ - Wl.wallAcceleration[w], sumRW) / sumW, Real(0)) : Real(0);
+  });
+}
+
+template <int D>
+requires SupportedDim<D>
+template <class K>
+void DfsphSolver<D>::sampleKappaPass(const K& Wk, const std::vector<Real>& kappa) {
+  // the fluid's part of each sample's kappa_w (sampleWeightPass), from the kappa being applied
+  const auto& Wl = this->solidWalls_;
+  parallelFor(Wl.size(), [&](std::size_t w) {
+    Real sum = 0;
+    this->forEachFluidAround(
+        Wl.position[w], [&](std::size_t f, const NeighborInfo<D>& nb) { sum += kappa[f] * Wk.value(nb.distance); });
+    sampleKappa_[w] = sum * sampleShepard_[w];
+  });
+}
+
+template <int D>
+requires SupportedDim<D>
 template <class W>
 void DfsphSolver<D>::countGhosts(const W& walls) {
   auto& P = this->particles_;
   const std::size_t n = P.size();
   const std::span<const Vec<D>> x = P.position;
   ghostBegin_.assign(n + 1, 0);
+  sampleBegin_.assign(n + 1, 0);
+  const auto& Wl = this->solidWalls_;
   parallelFor(n, [&](std::size_t i) {
-    std::uint32_t c = 0;
+    std::uint32_t c = 0, b = 0;
     this->forEachGhost(walls, x[i],
                        [&](const BoundaryImage<D>&, std::size_t, const NeighborInfo<D>& nb) { c += nb.distance > 0; });
+    Wl.forEachNeighbor(x[i], [&](const NeighborInfo<D>& nb) { b += nb.distance > 0; });
     ghostBegin_[i + 1] = c;
+    sampleBegin_[i + 1] = b;
   });
-  for (std::size_t i = 0; i < n; ++i) ghostBegin_[i + 1] += ghostBegin_[i];
+  for (std::size_t i = 0; i < n; ++i) ghostBegin_[i + 1] += ghostBegin_[i], sampleBegin_[i + 1] += sampleBegin_[i];
   ghostPairs_.resize(ghostBegin_[n]);
+  samplePairs_.resize(sampleBegin_[n]);
 }
 
 template <int D>
@@ -301,6 +356,7 @@ void DfsphSolver<D>::densityPass(const K& Wk, const W& walls) {
   const Real h = this->common_.supportRadius;
   Real hPow = h;  // h^(D+1): |m grad W| ~ m / h^(D+1)
   for (int k = 0; k < D; ++k) hPow *= h;
+  const Real mb = sampleMass_;
   pairFactor_.resize(std::max(pairFactor_.size(), nbrs.blockCount()));
   for (std::size_t b = 0; b < nbrs.blockCount(); ++b) pairFactor_[b].resize(nbrs.blockSize(b));
   parallelFor(P.size(), [&](std::size_t i) {
@@ -335,10 +391,27 @@ void DfsphSolver<D>::densityPass(const K& Wk, const W& walls) {
       sumF += g;
       sumSq += dot<D>(g, g);
     });
+    // the solids' samples: static, of a lattice particle's mass, their kappa_b the fluid's
+    // around them (Shepard), so kappa_i enters the pair once as i's own and once with its share
+    // W_bi / sum_f W_bf of kappa_b (sumB: the diagonal's second term)
+    Vec<D> sumB(0);
+    SamplePair* sample = samplePairs_.data() + sampleBegin_[i];
+    this->solidWalls_.forEachNeighbor(xi, [&](const NeighborInfo<D>& nb) {
+      ++count;
+      const Real Wb = Wk.value(nb.distance);
+      rho += mb * Wb;
+      if (!(nb.distance > 0)) return;
+      const auto b = static_cast<std::uint32_t>(nb.particleIndex);
+      const Vec<D> g = (mb * Wk.derivative(nb.distance) / nb.distance) * nb.radiusVector;
+      const Real share = Wb * sampleShepard_[b];
+      *sample++ = {b, g, share};
+      sumF += g;
+      sumB += share * g;
+    });
     P.density[i] = rho;
     count_[i] = static_cast<Real>(count);
     invRho_[i] = Real(1) / rho;
-    const Real denom = lengthSquared<D>(sumF) + sumSq;
+    const Real denom = dot<D>(sumF, sumF + sumB) + sumSq;
     const Real eps = Real(1e-6) * (P.mass[i] / hPow) * (P.mass[i] / hPow);
     factor_[i] = denom > eps ? rho / denom : Real(0);
   });
@@ -350,6 +423,7 @@ void DfsphSolver<D>::densityRatePass() {
   auto& P = this->particles_;
   const std::span<const Vec<D>> x = P.position;
   const auto& nbrs = this->neighbors_;
+  const std::vector<Vec<D>>& wallVelocity = this->solidWalls_.wallVelocity;
   parallelFor(P.size(), [&](std::size_t i) {
     const Vec<D> xi = x[i], vi = P.velocity[i];
     Real rate = 0;
@@ -365,6 +439,9 @@ void DfsphSolver<D>::densityRatePass() {
       const GhostPair& G = ghostPairs_[k];
       rate += dot<D>(vi - G.sign * P.velocity[G.source], G.g);
     }
+    // a solid's sample moves with its material
+    for (std::uint32_t k = sampleBegin_[i]; k < sampleBegin_[i + 1]; ++k)
+      rate += dot<D>(vi - wallVelocity[samplePairs_[k].sample], samplePairs_[k].g);
     rate_[i] = rate;
   });
 }
@@ -379,6 +456,8 @@ void DfsphSolver<D>::pressurePass(const std::vector<Real>& kappa, Real dt) {
   parallelFor(P.size(), [&](std::size_t i) { kappaOverRho_[i] = kappa[i] * invRho_[i]; });
   const std::vector<Real>& kr = kappaOverRho_;
   const std::span<const Vec<D>> x = P.position;
+  if (!this->solidWalls_.empty()) this->withSolverKernel([&](const auto& k) { sampleKappaPass(k, kappa); });
+  const Real invRho0 = Real(1) / this->common_.restDensity;
   parallelFor(P.size(), [&](std::size_t i) {
     const Vec<D> xi = x[i];
     const Real ki = kr[i];
@@ -394,6 +473,8 @@ void DfsphSolver<D>::pressurePass(const std::vector<Real>& kappa, Real dt) {
       const GhostPair& G = ghostPairs_[k];
       acc -= (ki + kr[G.source]) * G.g;
     }
+    for (std::uint32_t k = sampleBegin_[i]; k < sampleBegin_[i + 1]; ++k)
+      acc -= (ki + sampleKappa_[samplePairs_[k].sample] * invRho0) * samplePairs_[k].g;
     P.velocity[i] += dt * acc;
   });
 }
@@ -409,6 +490,10 @@ void DfsphSolver<D>::viscosityPass(const K& Wk, const W& walls) {
   const Real h = this->common_.supportRadius;
   const auto terms = PairForces<D>::make(h, params_.viscosity, 0, 0, Real(0.01), 0);
   const bool viscous = params_.viscosity > 0;
+  const bool solids = !this->solidWalls_.empty();
+  const bool solidViscous = solids && viscous && this->wallParams_.slip == WallSlip::NoSlip;
+  const Real mb = sampleMass_, invRho0 = Real(1) / this->common_.restDensity;
+  const auto sampleMass = [mb](std::size_t) { return mb; };
   parallelFor(P.size(), [&](std::size_t i) {
     const Vec<D> xi = x[i], vi = P.velocity[i];
     const Real rhoi = P.density[i], invRhoi = invRho_[i];
@@ -440,9 +525,51 @@ void DfsphSolver<D>::viscosityPass(const K& Wk, const W& walls) {
         hydrostatic -= (P.mass[j] * hyd * invRho_[j] * Wk.derivative(nb.distance) / nb.distance) * r;
       }
     });
+    // a solid's sample: the hydrostatic part of its kappa_b, a fixed acceleration as the ghosts';
+    // no-slip, it moves with its material in the viscous terms
+    if (solids) {
+      for (std::uint32_t k = sampleBegin_[i]; k < sampleBegin_[i + 1]; ++k)
+        hydrostatic -= (sampleHydrostatic_[samplePairs_[k].sample] * invRho0) * samplePairs_[k].g;
+      if (solidViscous) this->addSolidViscosity(Wk, terms, xi, vi, rhoi, invRhoi, sampleMass, acc);
+    }
     if (viscous) P.acceleration[i] += acc;
     P.acceleration[i] += hydrostatic;
   });
+  if (solidViscous)
+    this->solidViscousReaction(Wk, terms, sampleMass, solidViscousForce_);
+  else if (solids)
+    solidViscousForce_.assign(this->solidWalls_.size(), Vec<D>(0));
+}
+
+template <int D>
+requires SupportedDim<D>
+template <class K>
+void DfsphSolver<D>::solidLoadPass(const K& Wk, Real dt) {
+  // The reaction to what the passes above and the solves did to the fluid around each sample w:
+  // the pressure force on f from w is -m_f (kappa_f / rho_f + kappa_w / rho0) m_b grad W_fw with
+  // the kappas of both solves (the density solve's over the step, the divergence solve's impulse
+  // psi = kappa_v dt over the same step: psi / dt) and kappa_w theirs extrapolated to w plus its
+  // hydrostatic part; the solid feels minus that, plus the viscous reaction (nb.radiusVector =
+  // x_w - x_f)
+  auto& P = this->particles_;
+  auto& Wl = this->solidWalls_;
+  const Real mb = sampleMass_, invDt = Real(1) / dt, rho0 = this->common_.restDensity, invRho0 = Real(1) / rho0;
+  parallelFor(Wl.size(), [&](std::size_t w) {
+    Vec<D> own(0), sum(0);
+    Real kappaW = 0;
+    this->forEachFluidAround(Wl.position[w], [&](std::size_t f, const NeighborInfo<D>& nb) {
+      const Real kappaF = kappa_[f] + kappaV_[f] * invDt;
+      const Vec<D> g = (P.mass[f] * mb * Wk.derivative(nb.distance) / nb.distance) * nb.radiusVector;
+      own += (kappaF * invRho_[f]) * g;
+      sum += g;
+      kappaW += kappaF * Wk.value(nb.distance);
+    });
+    kappaW = kappaW * sampleShepard_[w] + sampleHydrostatic_[w];
+    Wl.force[w] = -(own + (kappaW * invRho0) * sum) + solidViscousForce_[w];
+    Wl.pressure[w] = rho0 * kappaW;  // what the frames' solids write
+    Wl.density[w] = rho0;
+  });
+  this->solidLoads_ = Wl.loads();
 }
 
 // --- the solves ------------------------------------------------------------------------------
@@ -557,7 +684,10 @@ requires SupportedDim<D> Real DfsphSolver<D>::timeStep(Real dtCap)
 const {
   const auto& P = this->particles_;
   const std::size_t n = P.size();
-  const Real vmax = std::sqrt(parallelMax<Real>(n, 0, [&](std::size_t i) { return lengthSquared<D>(P.velocity[i]); }));
+  // the moving solids' samples count as particles: a paddle sets the pace before the fluid moves
+  const Real vmax =
+      std::max(std::sqrt(parallelMax<Real>(n, 0, [&](std::size_t i) { return lengthSquared<D>(P.velocity[i]); })),
+               this->solidWalls_.maxWallSpeed());
   const Real amax =
       std::sqrt(parallelMax<Real>(n, 0, [&](std::size_t i) { return lengthSquared<D>(P.acceleration[i]); }));
   const Real lambda = this->common_.cflFactor, dx = this->spacing_;
@@ -585,6 +715,9 @@ requires SupportedDim<D> StepInfo DfsphSolver<D>::step(Real dtCap) {
   auto& P = this->particles_;
   this->checkFinite(kStageNames[kReset], "position", nullptr, &P.position);
   this->checkFinite(kStageNames[kReset], "velocity", nullptr, &P.velocity);
+  // moving solids at the pose of the step's start (after a resume or a clock change)
+  auto& Wl = this->solidWalls_;
+  if (Wl.moving() && !(Wl.posedAt() == this->time_)) Wl.moveTo(this->time_);
   this->resetAcceleration();
   clock.lap(stageIds_[kReset]);
   this->gridSearch();
@@ -631,12 +764,15 @@ requires SupportedDim<D> StepInfo DfsphSolver<D>::step(Real dtCap) {
   // impulse psi acts over this step). The density solve's alone missed the impact pressure the
   // divergence solve takes: Lobovsky's sensor 1 saw the wave arrive at T = 2.619 instead of
   // 2.414 (measured 2.444; low resolution, H/dx = 20).
+  if (!Wl.empty()) this->withSolverKernel([&](const auto& k) { solidLoadPass(k, dt); });
   const Real invDt = Real(1) / dt;
   parallelFor(P.size(), [&](std::size_t i) {
     P.position[i] += dt * P.velocity[i];
     P.pressure[i] = (kappa_[i] + kappaV_[i] * invDt) * P.density[i];
   });
   this->checkFinite(kStageNames[kMove], "position", nullptr, &P.position);
+  // moving solids to the pose of the step's end, where the safety net meets them
+  if (Wl.moving()) Wl.moveTo(this->time_ + dt);
   clock.lap(stageIds_[kMove]);
   this->checkBoundary();
   clock.lap(stageIds_[kBoundary]);

@@ -81,7 +81,7 @@ requires SupportedDim<D>
 void PbfSolver<D>::initialize() {
   this->throwIfSetupProblems(params_);
   const Real dx = this->spacing_, h = this->common_.supportRadius, rho0 = this->common_.restDensity;
-  const Real latticeMass = rho0 * cellVolume<D>(dx) / latticeDensitySum<D>(this->common_.kernel, h, dx);
+  const Real latticeMass = this->latticeParticleMass();
   // the walls as static boundary particles of the fluid's lattice (with mirror walls; reflecting
   // walls have none and only the clamp to the domain holds the fluid)
   if (std::holds_alternative<MirrorWalls<D>>(this->walls_))
@@ -421,6 +421,7 @@ void PbfSolver<D>::viscosityPass(const K& Wk, const W& walls, Real dt) {
   const bool noSlip = this->wallParams_.slip == WallSlip::NoSlip;
   const Real mb = boundary_.mass();
   const auto& Wl = this->solidWalls_;
+  const auto sampleMass = [&](std::size_t w) { return solidMass_[w]; };
   parallelFor(P.size(), [&](std::size_t i) {
     const Vec<D> vi = P.velocity[i];
     const Real rhoi = P.density[i], invRhoi = Real(1) / rhoi;
@@ -444,42 +445,11 @@ void PbfSolver<D>::viscosityPass(const K& Wk, const W& walls, Real dt) {
         acc += terms.viscosity(vi, rhoi, invRhoi, mb, rhoi, invRhoi, r, d * d, Vec<D>(0), r * (dW / d), dW * d);
       });
     // the solids' samples likewise, moving with their material (0 for static solids)
-    if (viscous && noSlip)
-      Wl.forEachNeighbor(P.position[i], [&](const NeighborInfo<D>& nb) {
-        if (!(nb.distance > 0)) return;
-        const Real d = nb.distance, dW = Wk.derivative(d);
-        const Vec<D>& r = nb.radiusVector;
-        const Real ms = solidMass_[static_cast<std::size_t>(nb.particleIndex)];
-        acc += terms.viscosity(vi, rhoi, invRhoi, ms, rhoi, invRhoi, r, d * d,
-                               Wl.wallVelocity[static_cast<std::size_t>(nb.particleIndex)], r * (dW / d), dW * d);
-      });
+    if (viscous && noSlip) this->addSolidViscosity(Wk, terms, P.position[i], vi, rhoi, invRhoi, sampleMass, acc);
     velocityBuffer_[i] = vi + c * smooth + dt * acc;
   });
-  if (viscous && noSlip && !Wl.empty()) solidViscousReaction(Wk, terms);
+  if (viscous && noSlip && !Wl.empty()) this->solidViscousReaction(Wk, terms, sampleMass, solidViscousForce_);
   std::copy(velocityBuffer_.begin(), velocityBuffer_.end(), P.velocity.begin());
-}
-
-template <int D>
-requires SupportedDim<D>
-template <class K, class T>
-void PbfSolver<D>::solidViscousReaction(const K& Wk, const T& terms) {
-  // the reaction on the solids' samples to the viscous terms above (the viscous part of their
-  // load, N), a gather over the fluid around w with the velocities the pass read
-  const auto& P = this->particles_;
-  const auto& Wl = this->solidWalls_;
-  solidViscousForce_.resize(Wl.size());
-  parallelFor(Wl.size(), [&](std::size_t w) {
-    Vec<D> F(0);
-    const Real ms = solidMass_[w];
-    this->forEachFluidAround(Wl.position[w], [&](std::size_t f, const NeighborInfo<D>& nb) {
-      const Real d = nb.distance, dW = Wk.derivative(d);
-      const Vec<D> r = -nb.radiusVector;  // x_f - x_w
-      const Real rhof = P.density[f], invRhof = Real(1) / rhof;
-      F -= P.mass[f] * terms.viscosity(P.velocity[f], rhof, invRhof, ms, rhof, invRhof, r, d * d, Wl.wallVelocity[w],
-                                       r * (dW / d), dW * d);
-    });
-    solidViscousForce_[w] = F;
-  });
 }
 
 // --- the step --------------------------------------------------------------------------------

@@ -31,6 +31,17 @@
 // with no one-sided wall term (a boundary sample pushed by kappa_i alone, Akinci et al. 2012,
 // left the resting column 30-80 % off hydrostatic: docs/dfsph.md). Periodic images are fluid
 // particles seen across the seam.
+//
+// Solids (boundary/solid_walls.hpp): their boundary particles, the shell one support radius thick
+// on the fluid's lattice, are static samples of a lattice fluid particle's mass (the boundary
+// particles of Akinci et al. 2012, Psi_b = m_b) with the pressure of Adami et al. (2012, eq. 27)
+// extrapolated from the fluid around them, kappa_b = sum_f kappa_f W_bf / sum_f W_bf + (g - a_b).
+// sum_f (x_b - x_f) W_bf / sum_f W_bf (the second part where positive): the pair's force is
+// -m_b (kappa_i / rho_i + kappa_b / rho0) grad W_ib, its hydrostatic part a fixed acceleration
+// applied with the pressure-free forces as the box ghosts'. A sample enters i's density sum and
+// moves with its solid's material in the density rate; i's Jacobi diagonal counts its own kappa
+// in the sample's pair once as its own and once with its share of kappa_b (A_ii = S_i.(S_i +
+// sum_b W_bi / sum_f W_bf m_b grad W_ib) + sum_j |m_j grad W_ij|^2).
 // Every pass writes only particle i, so results are bitwise the same for any thread count.
 #include <string>
 #include <vector>
@@ -99,8 +110,20 @@ class DfsphSolver final : public SolverBase<D> {
   /// rate_i = sum_j m_j (v_i - v_j).grad W_ij over neighbours and ghosts (a wall's ghost moving
   /// with the mirrored velocity): D rho_i/Dt, kg/m^3/s.
   void densityRatePass();
-  /// v_i -= dt a_i(kappa) over neighbours and ghosts (a ghost with its particle's kappa).
+  /// v_i -= dt a_i(kappa) over neighbours and ghosts (a ghost with its particle's kappa) and the
+  /// solids' samples (with i's, mirrored).
   void pressurePass(const std::vector<Real>& kappa, Real dt);
+  /// The load of the step on each solid sample, N (SolidWalls::force): the reaction to the
+  /// pressure of both solves (p / rho^2 = (kappa + psi / dt) / rho, mirrored, and the hydrostatic
+  /// part) and to the no-slip viscous terms, gathered over the fluid around the sample.
+  template <class K>
+  void solidLoadPass(const K& kernel, Real dt);
+  /// Each solid sample's Shepard weight and the hydrostatic part of its kappa_b, once a step.
+  template <class K>
+  void sampleWeightPass(const K& kernel);
+  /// Each solid sample's kappa_b of the fluid's `kappa`, for a pressure pass.
+  template <class K>
+  void sampleKappaPass(const K& kernel, const std::vector<Real>& kappa);
   /// The Jacobi iterations of one solve; `density` true for the density solve.
   int solve(bool density, Real dt);
 
@@ -124,12 +147,25 @@ class DfsphSolver final : public SolverBase<D> {
   };
   std::vector<std::uint32_t> ghostBegin_;  // per particle, n + 1 offsets into ghostPairs_
   std::vector<GhostPair> ghostPairs_;
-  std::vector<Real> kappaOverRho_;  // pressurePass's kappa_i / rho_i (not per-particle state)
-  Real fullCount_ = 0;              // 0.6 x the neighbours of a lattice site inside the fluid
-  std::vector<Real>& invRho_;       // scratch: 1 / rho_i
-  std::vector<Real>& rate_;         // scratch: D rho_i/Dt of the current velocities
-  std::vector<Real>& step_;         // scratch: kappa of the current iteration
-  std::vector<Real> selectBuffer_;  // the percentile's selection buffer (not per-particle data)
+  // The same for the solids' samples within h (at a distance > 0), in their grid's order
+  struct SamplePair {
+    std::uint32_t sample;  // index into SolidWalls' boundary particles
+    Vec<D> g;              // m_b grad W between i and the sample
+    Real share;            // W_ib / sum_f W_bf: kappa_i's share of the sample's kappa_b
+  };
+  std::vector<std::uint32_t> sampleBegin_;  // per particle, n + 1 offsets into samplePairs_
+  std::vector<SamplePair> samplePairs_;
+  Real sampleMass_ = 0;                    // m_b of a solid's boundary particle, kg (a lattice particle's)
+  std::vector<Real> sampleShepard_;        // per solid boundary particle: 1 / sum_f W_bf (0 with no fluid near)
+  std::vector<Real> sampleHydrostatic_;    // per solid boundary particle: the fixed part of kappa_b, m^2/s^2
+  std::vector<Real> sampleKappa_;          // per solid boundary particle: the fluid's part of kappa_b (a pass's)
+  std::vector<Vec<D>> solidViscousForce_;  // per solid boundary particle: the viscous reaction of the step, N
+  std::vector<Real> kappaOverRho_;         // pressurePass's kappa_i / rho_i (not per-particle state)
+  Real fullCount_ = 0;                     // 0.6 x the neighbours of a lattice site inside the fluid
+  std::vector<Real>& invRho_;              // scratch: 1 / rho_i
+  std::vector<Real>& rate_;                // scratch: D rho_i/Dt of the current velocities
+  std::vector<Real>& step_;                // scratch: kappa of the current iteration
+  std::vector<Real> selectBuffer_;         // the percentile's selection buffer (not per-particle data)
   bool initialized_ = false;
   Real lastDt_ = 0;              // s, the previous nominal step (the divergence solve's dt)
   Real lastStepDt_ = 0;          // s, the previous step as taken (the warm start's scale)

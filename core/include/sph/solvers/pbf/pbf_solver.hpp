@@ -103,9 +103,6 @@ class PbfSolver final : public SolverBase<D> {
   void vorticityPass(const K& kernel, const W& walls, Real dt);
   template <class K, class W>
   void viscosityPass(const K& kernel, const W& walls, Real dt);
-  /// The solids' samples' share of the viscous terms' reaction, into solidViscousForce_.
-  template <class K, class T>
-  void solidViscousReaction(const K& kernel, const T& terms);
   /// The masses of the solids' boundary particles where they are now, into solidMass_.
   void solidMasses();
   /// Keeps x inside the walled axes of the domain (the periodic axes wrap at checkBoundary) and
