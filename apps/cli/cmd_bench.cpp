@@ -217,7 +217,7 @@ Command addBenchCommand(CLI::App& app) {
                   "scene runs the specification's density summation")
       ->type_name("KEY=VALUE");
   sub->add_option("--sim-time", o->simTime, "Run each size for this simulated time (s) instead of a number of steps")
-      ->check(CLI::PositiveNumber);
+      ->check(sphkit::positiveNumber());
   return {sub, [o] { return bench(*o); }};
 }
 

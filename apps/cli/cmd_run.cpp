@@ -189,7 +189,12 @@ class CliObserver final : public sph::RunObserver {
       const auto* base = dynamic_cast<const sph::SolverBase<D>*>(&s.solver());
       if (base && !base->solidWalls().empty()) {
         const auto solids = sph::solidFrameOf(base->solidWalls(), s.time());
-        writer_.write(index, frame, &solids);
+        // and their surfaces (solid_surfaces.vtp, or one per frame when a solid moves), part 2;
+        // a static one is encoded for the first frame only
+        sph::SurfaceOutput surfaces{{}, base->solidWalls().moving()};
+        if (surfaces.moving || !surfacesEncoded_)
+          surfaces.vtp = sph::encodeSurfaceVtp(base->solidWalls(), s.time()), surfacesEncoded_ = true;
+        writer_.write(index, frame, &solids, &surfaces);
       } else {
         writer_.write(index, frame);
       }
@@ -237,6 +242,7 @@ class CliObserver final : public sph::RunObserver {
   fs::path outDir_;
   Progress& bar_;
   sph::FrameWriter writer_;
+  bool surfacesEncoded_ = false;  // a static solid's surfaces are written with the first frame
   double start_;
   std::uint64_t steps0_;
   std::uint64_t frames_ = 0;
@@ -476,18 +482,19 @@ Command addRunCommand(CLI::App& app) {
       "scene", o->scene,
       "Scene file (JSON, docs/scene-format.md); default: the built-in 2D dam break (= scenes/dam_break_2d.json)");
   sub->add_option("--out", o->out, "Output folder (default: the scene's output.folder, else out/<scene name>)");
-  sub->add_option("--end-time", o->endTime, "Simulated time to stop at, s (sets time.end)")->check(CLI::PositiveNumber);
+  sub->add_option("--end-time", o->endTime, "Simulated time to stop at, s (sets time.end)")
+      ->check(sphkit::positiveNumber());
   sub->add_option("--fps", o->fps, "Frames per simulated second (sets output.fps; 0: only the last frame)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(sphkit::nonNegativeNumber());
   sub->add_option("--format", o->format,
                   "Comma-separated frame formats: vtk, ply, csv (sets output.formats), or none: no files at all");
-  sub->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::PositiveNumber);
+  sub->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(sphkit::positiveNumber());
   sub->add_option("--set", o->sets, "Override a scene key, e.g. --set wcsph.stiffness=2e5 (repeatable)")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   sub->add_option("--checkpoint-every", o->checkpointEvery,
                   "Write a checkpoint every T simulated seconds (and at the end)")
-      ->check(CLI::PositiveNumber);
+      ->check(sphkit::positiveNumber());
   sub->add_option("--resume", o->resume, "Continue from a checkpoint written with the same scene and --set values");
   sub->add_option("--max-steps", o->maxSteps, "Stop after this many steps (before the end time; for quick checks)");
   sub->add_flag("--force", o->force, "Overwrite the sphkit files in a non-empty output folder");

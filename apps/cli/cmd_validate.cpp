@@ -129,14 +129,14 @@ Command addValidateCommand(CLI::App& app) {
   sub->add_option("--support-ratio", o->supportRatio,
                   "Kernel support radius in particle spacings for the cases that scale it with the resolution (all "
                   "but taylor_green, which runs 4 and 10)")
-      ->check(CLI::PositiveNumber)
+      ->check(sphkit::positiveNumber())
       ->capture_default_str();
   sub->add_flag("--no-scheme-runs", o->noSchemeRuns,
                 "Leave out the runner's extra runs with the specification's density summation (a configuration that "
                 "sets the density scheme itself, scripts/validate-configurations.sh)");
   sub->add_flag("--no-report", o->noReport, "Only run and write the CSVs");
   sub->add_flag("--list", o->list, "List the cases and exit");
-  sub->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::PositiveNumber);
+  sub->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(sphkit::positiveNumber());
   return {sub, [o] { return runValidate(*o); }};
 }
 

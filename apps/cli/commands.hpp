@@ -37,4 +37,9 @@ Command addRenderCommand(CLI::App& app);  // cmd_render.cpp, only with the viewe
 /// "sphkit: <msg>" on stderr.
 void error(const std::string& msg);
 
+/// Option checks with plain messages (`--fps: must be > 0, got -1`): CLI11's PositiveNumber and
+/// NonNegativeNumber of this version print their range's upper end, DBL_MAX, in full.
+CLI::Validator positiveNumber();
+CLI::Validator nonNegativeNumber();
+
 }  // namespace sphkit

@@ -1,6 +1,7 @@
 // sphkit: the command-line front end (headless runs, scene info). Subcommands: commands.hpp.
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include "commands.hpp"
 #ifdef SPH_HAVE_MPI
@@ -10,6 +11,32 @@
 namespace sphkit {
 void error(const std::string& msg) {
   std::cerr << "sphkit: " << msg << "\n";
+}
+
+namespace {
+/// A check that the option's value is a number for which `ok` holds, else "must be <what>, got <value>".
+CLI::Validator numberCheck(bool (*ok)(double), const char* what, const char* name) {
+  return CLI::Validator(
+      [ok, what](std::string& s) -> std::string {
+        double v = 0;
+        std::size_t used = 0;
+        try {
+          v = std::stod(s, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != s.size() || used == 0) return "must be a number, got " + s;
+        return ok(v) ? std::string() : std::string("must be ") + what + ", got " + s;
+      },
+      name);
+}
+}  // namespace
+
+CLI::Validator positiveNumber() {
+  return numberCheck([](double v) { return v > 0; }, "> 0", "POSITIVE");
+}
+CLI::Validator nonNegativeNumber() {
+  return numberCheck([](double v) { return v >= 0; }, ">= 0", "NONNEGATIVE");
 }
 }  // namespace sphkit
 

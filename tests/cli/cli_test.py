@@ -143,6 +143,11 @@ def test_version_help_usage(tmp):
         rc, out, err = sphkit(*args)
         check(rc == 2, f"sphkit {args} should exit 2 (usage), got {rc}: {err}")
         check(what in (out + err), f"sphkit {args}: message should name {what!r}: {err}")
+    # a value out of an option's range: the rule and the value, in one short line
+    for args, text in [(["run", "--fps", "-1"], "--fps: must be >= 0, got -1"),
+                       (["run", "--end-time", "0"], "--end-time: must be > 0, got 0")]:
+        rc, out, err = sphkit(*args)
+        check(rc == 2 and text in err and len(err) < 200, f"sphkit {args}: exit 2 with {text!r}, got {rc}: {err}")
 
 
 def test_broken_scenes(tmp):
@@ -431,6 +436,20 @@ def test_interrupt_and_output_folder(tmp):
     check(rc == 2 and "not a folder" in err, f"--out names a file: {rc} {err}")
 
 
+def read_vtp(path):
+    """The binary arrays of a VTK PolyData file as written by sphkit (UInt64 header, base64)."""
+    import base64
+    import numpy as np
+    types = {"Float32": np.float32, "Float64": np.float64, "Int32": np.int32, "Int64": np.int64}
+    out = {}
+    for a in ET.parse(path).getroot().iter("DataArray"):
+        raw = base64.b64decode(a.text.strip())
+        data = np.frombuffer(raw[8:8 + int(np.frombuffer(raw[:8], np.uint64)[0])], types[a.get("type")])
+        comps = int(a.get("NumberOfComponents", "1"))
+        out[a.get("Name")] = data.reshape(-1, comps) if comps > 1 else data
+    return out
+
+
 def test_solid_forces(tmp):
     # a scene with a solid writes solid_forces.csv beside its frames: a row per solid and frame
     # after t = 0, finite, and the wedge in the dam break's path is pushed downstream and down
@@ -471,6 +490,25 @@ def test_solid_forces(tmp):
     pvd = ET.parse(tmp / "wv" / "wave_maker_2d.pvd").getroot()
     parts = [(d.get("part"), d.get("file")) for d in pvd.iter("DataSet")]
     check(("1", "solids_000002.vtu") in parts and ("0", "frame_000002.vtu") in parts, f"pvd parts: {parts}")
+    # and their surfaces, part 2: one file per frame when a solid moves, the paddle's box (4 corners,
+    # 4 segments) moved by the same shift
+    sa, sb = read_vtp(tmp / "wv" / "solid_surfaces_000000.vtp"), read_vtp(tmp / "wv" / "solid_surfaces_000002.vtp")
+    check(len(sb["Points"]) == 4 and len(sb["connectivity"]) == 8, f"the paddle's outline: {sb}")
+    moved = sb["Points"][:, 0] - sa["Points"][:, 0]
+    check(abs(moved.min() - 0.03 * math.sin(0.4 * math.pi)) < 1e-5 and abs(moved.max() - moved.min()) < 1e-6,
+          f"the outline moved {moved}")
+    check(("2", "solid_surfaces_000002.vtp") in parts, f"pvd parts: {parts}")
+    # a static solid: one file that every frame lists, the wedge's corners as the scene gives them
+    run_ok("run", SCENES / "dam_break_obstacle_2d.json", "--end-time", 0.1, "--fps", 20, "--format", "vtk",
+           "--out", tmp / "ov", "--quiet")
+    wedge = read_vtp(tmp / "ov" / "solid_surfaces.vtp")
+    spec = json.loads((SCENES / "dam_break_obstacle_2d.json").read_text())["solids"][0]
+    corners = sorted(tuple(round(float(c), 5) for c in q[:2]) for q in wedge["Points"])
+    check(corners == sorted(tuple(round(float(c), 5) for c in q) for q in spec["points"]) and "translation" not in spec,
+          f"the wedge's outline {corners} against the scene's {spec['points']}")
+    parts = [(d.get("part"), d.get("file")) for d in ET.parse(tmp / "ov" / "dam_break_obstacle_2d.pvd").getroot().iter("DataSet")]
+    check([f for p, f in parts if p == "2"] == ["solid_surfaces.vtp"] * 3, f"pvd parts: {parts}")
+    check(not list((tmp / "ov").glob("solid_surfaces_*")), "a static surface is written once")
     # info lists each solid's boundary particles; one solid: all of them
     out, _ = run_ok("info", SCENES / "dam_break_obstacle_2d.json")
     total = [l for l in out.splitlines() if l.startswith("boundary particles")]

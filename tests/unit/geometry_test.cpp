@@ -232,6 +232,134 @@ TYPED_TEST(GeometryTest, PlacementScalesRotatesAndTranslates) {
   EXPECT_NEAR(placed.volume(), 2 * std::pow(p.scale, D), 1e-5);
 }
 
+/// The volume (area in 2D) a closed surface encloses, by the divergence theorem: 1/6 sum over
+/// triangles of a.(b x c), or 1/2 sum over segments of a x b (positive when wound outwards).
+template <int D>
+double enclosedBySurface(const SurfaceMesh<D>& m) {
+  double v = 0;
+  for (const auto& c : m.cells) {
+    if constexpr (D == 2) {
+      const glm::dvec2 a(m.points[c[0]]), b(m.points[c[1]]);
+      v += (a.x * b.y - a.y * b.x) / 2;
+    } else {
+      const glm::dvec3 a(m.points[c[0]]), b(m.points[c[1]]), d(m.points[c[2]]);
+      v += glm::dot(a, glm::cross(b, d)) / 6;
+    }
+  }
+  return v;
+}
+
+/// The 3D surface as a TriangleMesh, for analyzeMesh.
+TriangleMesh asTriangleMesh(const SurfaceMesh<3>& m) {
+  TriangleMesh t;
+  for (const auto& x : m.points) t.vertices.emplace_back(x);
+  t.triangles.assign(m.cells.begin(), m.cells.end());
+  return t;
+}
+
+// The surfaces written beside the frames (Solid::surface): placed by the solid's placement, on the
+// solid's zero level set (exactly for boxes and polygons; curved shapes' vertices lie on the
+// surface, their facets inside it), closed, wound outwards and enclosing the shape's volume:
+// exactly for a box, a polygon; for a sphere and a cylinder the inscribed faceting's (2D: the
+// n-gon's area n/2 sin(2 pi / n) r^2; a cylinder's side likewise; the sphere within 1 %).
+TYPED_TEST(GeometryTest, SurfacesArePlacedClosedAndEncloseTheVolume) {
+  constexpr int D = TestFixture::D;
+  Placement<D> p;
+  p.translation = Vec<D>(0.5f);
+  p.angle = 33;
+  p.axis = {0.3f, -0.5f, 1};
+  p.scale = 1.7f;
+  Vec<D> lo(0), hi(1);
+  hi[0] = 2;
+  const Aabb<D> none{};
+  const Solid<D> box(std::make_shared<Box<D>>(lo, hi), p);
+  const Solid<D> ball(std::make_shared<Sphere<D>>(Vec<D>(0.1f), 0.45f), p, Interior::Fluid);
+  const double s = p.scale, n = kSurfaceSegments;
+  const double ngon = n / 2 * std::sin(2 * std::numbers::pi / n);  // the inscribed n-gon's area / r^2
+  const SurfaceMesh<D> b = box.surface(none), c = ball.surface(none);
+  EXPECT_EQ(b.cells.size(), D == 2 ? 4u : 12u);
+  EXPECT_NEAR(enclosedBySurface<D>(b), 2 * std::pow(s, D), 1e-4 * std::pow(s, D));
+  for (const auto& x : b.points) EXPECT_NEAR(box.distance(x), 0, 2e-6);
+  // vertices on the sphere (inside: fluid, so the material is outside; the surface is the same)
+  for (const auto& x : c.points) EXPECT_NEAR(ball.distance(x), 0, 2e-6);
+  const double r = 0.45 * s;
+  if constexpr (D == 2) {
+    EXPECT_NEAR(enclosedBySurface<D>(c), ngon * r * r, 1e-6);
+  } else {
+    const double exact = 4.0 / 3 * std::numbers::pi * r * r * r;
+    EXPECT_LT(enclosedBySurface<D>(c), exact);
+    // measured 0.9929: twice the n-gon's loss (0.29 % per circle, along the rings and the
+    // meridians) and the non-planar quads' split; within the 1 % the issue asks of a sphere's mesh
+    EXPECT_GT(enclosedBySurface<D>(c), 0.99 * exact);
+    for (const auto& m : {b, c}) {
+      const MeshTopology t = analyzeMesh(asTriangleMesh(m));
+      EXPECT_EQ(t.openEdges, 0u);
+      EXPECT_EQ(t.misorientedEdges, 0u);
+      EXPECT_EQ(t.degenerateTriangles, 0u);
+    }
+  }
+  // a plane: its piece within the clip box, every vertex on the plane and in the box; in 3D a
+  // floor across the box is the box's cross-section (area 4 x 3 for a 4 x 3 x 2 box)
+  Vec<D> clo(-1), chi(3);
+  chi[D - 1] = 1;
+  const Aabb<D> clip = Aabb<D>::of(clo, chi);
+  Vec<D> up(0);
+  up[D - 1] = 1;
+  const Solid<D> floor(std::make_shared<HalfSpace<D>>(Vec<D>(0.25f), up));
+  const SurfaceMesh<D> f = floor.surface(clip);
+  ASSERT_FALSE(f.cells.empty());
+  for (const auto& x : f.points) {
+    EXPECT_NEAR(floor.distance(x), 0, 1e-6);
+    EXPECT_TRUE(clip.contains(x));
+  }
+  double area = 0;
+  for (const auto& cell : f.cells) {
+    if constexpr (D == 2) {
+      area += glm::length(f.points[cell[1]] - f.points[cell[0]]);
+    } else {
+      area += glm::length(glm::cross(f.points[cell[1]] - f.points[cell[0]], f.points[cell[2]] - f.points[cell[0]])) / 2;
+    }
+  }
+  EXPECT_NEAR(area, D == 2 ? 4.0 : 16.0, 1e-5);
+  // a tilted plane through the clip box too; one beyond it has no piece
+  Vec<D> tilt(1);
+  const Solid<D> slope(std::make_shared<HalfSpace<D>>(Vec<D>(0.5f), tilt / glm::length(tilt)));
+  const SurfaceMesh<D> t = slope.surface(clip);
+  EXPECT_GE(t.points.size(), static_cast<std::size_t>(D));
+  for (const auto& x : t.points) EXPECT_NEAR(slope.distance(x), 0, 1e-5);
+  const Solid<D> away(std::make_shared<HalfSpace<D>>(Vec<D>(10), up));
+  EXPECT_TRUE(away.surface(clip).cells.empty());
+}
+
+TEST(GeometryTest3, CylinderSurfaceIsClosedAndInscribed) {
+  Placement<3> p;
+  p.translation = Vec<3>(0.2f, -0.1f, 0.3f);
+  p.angle = 50;
+  p.axis = {1, 1, 0};
+  p.scale = 0.8f;
+  const Solid<3> cyl(std::make_shared<Cylinder>(Vec<3>(0), 0.3f, 0.5f, Vec<3>(0, 1, 1)), p);
+  const SurfaceMesh<3> m = cyl.surface({});
+  for (const auto& x : m.points) EXPECT_NEAR(cyl.distance(x), 0, 2e-6);
+  const double n = kSurfaceSegments, r = 0.3 * 0.8, H = 0.5 * 0.8;
+  EXPECT_NEAR(enclosedBySurface<3>(m), n / 2 * std::sin(2 * std::numbers::pi / n) * r * r * H, 1e-6);
+  const MeshTopology t = analyzeMesh(asTriangleMesh(m));
+  EXPECT_EQ(t.openEdges, 0u);
+  EXPECT_EQ(t.misorientedEdges, 0u);
+}
+
+TEST(PolygonTest, SurfaceIsThePlacedCorners) {
+  Placement<2> p;
+  p.translation = Vec<2>(0.5f, 0.2f);
+  p.angle = 20;
+  p.scale = 2;
+  // clockwise: the surface comes out counter-clockwise (outward), enclosing the area
+  const Solid<2> tri(std::make_shared<Polygon>(std::vector<Vec<2>>{{0, 0}, {0, 1}, {1, 0}}), p);
+  const SurfaceMesh<2> m = tri.surface({});
+  ASSERT_EQ(m.cells.size(), 3u);
+  for (const auto& x : m.points) EXPECT_NEAR(tri.distance(x), 0, 1e-6);
+  EXPECT_NEAR(enclosedBySurface<2>(m), 0.5 * 4, 1e-5);
+}
+
 TYPED_TEST(GeometryTest, RotationIsCounterClockwise) {
   constexpr int D = TestFixture::D;
   // [0, 2] x [0, 1] turned by 90 degrees about the origin (about z in 3D) is [-1, 0] x [0, 2]

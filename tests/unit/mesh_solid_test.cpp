@@ -171,6 +171,15 @@ TEST(MeshSolidTest, TiltedBoxMeshIsThePlacedAnalyticBox) {
     EXPECT_NEAR(fromMesh.bounds().min[k], analytic.bounds().min[k], 1e-5);
     EXPECT_NEAR(fromMesh.bounds().max[k], analytic.bounds().max[k], 1e-5);
   }
+  // its surface for the frames is its triangles, on the analytic box's surface, enclosing its
+  // volume (divergence theorem)
+  const SurfaceMesh<3> surf = fromMesh.surface({});
+  EXPECT_EQ(surf.cells.size(), mesh.triangles.size());
+  double enclosed = 0;
+  for (const auto& c : surf.cells)
+    enclosed += glm::dot(dvec3(surf.points[c[0]]), glm::cross(dvec3(surf.points[c[1]]), dvec3(surf.points[c[2]]))) / 6;
+  EXPECT_NEAR(enclosed, analytic.volume(), 1e-5);
+  for (const auto& x : surf.points) EXPECT_NEAR(analytic.distance(x), 0, 2e-6);
 }
 
 TEST(MeshSolidTest, CylinderMeshIsTheCylinderWithinItsFaceting) {

@@ -222,6 +222,26 @@ std::vector<SolidLoad> SolidWalls<D>::loads() const {
   return out;
 }
 
+template <int D>
+SurfaceMesh<D> SolidWalls<D>::surfaces(std::vector<std::uint32_t>& solidOfCell) const {
+  SurfaceMesh<D> all;
+  solidOfCell.clear();
+  const Aabb<D> clip = Aabb<D>::of(domain_.min, domain_.max);
+  for (std::size_t s = 0; s < solids_.size(); ++s) {
+    SurfaceMesh<D> m = solids_[s].surface(clip);
+    if (movesAt(s))
+      for (auto& x : m.points) x = Motion<D>::place(poses_[s], x);
+    const auto base = static_cast<std::uint32_t>(all.points.size());
+    all.points.insert(all.points.end(), m.points.begin(), m.points.end());
+    for (auto c : m.cells) {
+      for (auto& v : c) v += base;
+      all.cells.push_back(c);
+      solidOfCell.push_back(static_cast<std::uint32_t>(s));
+    }
+  }
+  return all;
+}
+
 template class SolidWalls<2>;
 template class SolidWalls<3>;
 

@@ -160,6 +160,14 @@ Vec<3> MeshShape::normal(const Vec<3>& x) const {
   return Vec<3>(exactNormal(mesh_, dvec3(x)));  // on the surface, or beyond the band: brute force
 }
 
+SurfaceMesh<3> MeshShape::surface(const Similarity<3>& T, const Aabb<3>&) const {
+  SurfaceMesh<3> m;
+  m.points.reserve(mesh_.vertices.size());
+  for (const dvec3& v : mesh_.vertices) m.points.push_back(T.toWorld(Vec<3>(v)));
+  m.cells.assign(mesh_.triangles.begin(), mesh_.triangles.end());
+  return m;
+}
+
 Aabb<3> MeshShape::placedBounds(const Similarity<3>& T) const {
   Aabb<3> b;
   for (const dvec3& v : mesh_.vertices) b.extend(T.toWorld(Vec<3>(v)));

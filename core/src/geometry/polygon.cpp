@@ -165,6 +165,16 @@ Vec<2> Polygon::normal(const Vec<2>& x) const {
   return glm::normalize(Vec<2>(e.y, -e.x));
 }
 
+SurfaceMesh<2> Polygon::surface(const Similarity<2>& T, const Aabb<2>&) const {
+  SurfaceMesh<2> m;
+  const auto n = static_cast<std::uint32_t>(points_.size());
+  for (std::uint32_t k = 0; k < n; ++k) {
+    m.points.push_back(T.toWorld(points_[k]));
+    m.cells.push_back({k, (k + 1) % n});
+  }
+  return m;
+}
+
 Aabb<2> Polygon::placedBounds(const Similarity<2>& T) const {
   Aabb<2> b;
   for (const Vec<2>& q : points_) b.extend(T.toWorld(q));

@@ -1,5 +1,8 @@
 #include "sph/geometry/shapes.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "checks.hpp"
 
 namespace sph {
@@ -220,6 +223,152 @@ Aabb<D> HalfSpace<D>::placedBounds(const Similarity<D>& T) const {
 template <int D>
 Real HalfSpace<D>::volume() const {
   return kInf;
+}
+
+// --- surfaces for display ----------------------------------------------------------------
+
+namespace {
+
+/// Two unit vectors that make (u, v, a) an orthonormal basis.
+void basisAround(const Vec<3>& a, Vec<3>& u, Vec<3>& v) {
+  const Vec<3> t = std::abs(a[0]) < Real(0.9) ? Vec<3>(1, 0, 0) : Vec<3>(0, 1, 0);
+  u = glm::normalize(glm::cross(a, t));
+  v = glm::cross(a, u);
+}
+
+/// The point on the circle of `radius` about c in the plane (u, v) at angle 2 pi k / n.
+Vec<3> onCircle(const Vec<3>& c, const Vec<3>& u, const Vec<3>& v, Real radius, int k, int n) {
+  const double phi = 2 * M_PI * k / n;
+  return c + radius * (static_cast<Real>(std::cos(phi)) * u + static_cast<Real>(std::sin(phi)) * v);
+}
+
+}  // namespace
+
+template <int D>
+SurfaceMesh<D> Box<D>::surface(const Similarity<D>& T, const Aabb<D>&) const {
+  SurfaceMesh<D> m;
+  // corner c: bit k set -> max along axis k
+  for (std::uint32_t c = 0; c < (1u << D); ++c) {
+    Vec<D> x;
+    for (int k = 0; k < D; ++k) x[k] = (c >> k) & 1 ? max_[k] : min_[k];
+    m.points.push_back(T.toWorld(x));
+  }
+  if constexpr (D == 2) {
+    m.cells = {{0, 1}, {1, 3}, {3, 2}, {2, 0}};
+  } else {
+    // two triangles per face, wound outwards
+    m.cells = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+               {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  }
+  return m;
+}
+
+template <int D>
+SurfaceMesh<D> Sphere<D>::surface(const Similarity<D>& T, const Aabb<D>&) const {
+  SurfaceMesh<D> m;
+  const int n = kSurfaceSegments;
+  if constexpr (D == 2) {
+    for (int k = 0; k < n; ++k) {
+      const double phi = 2 * M_PI * k / n;
+      m.points.push_back(T.toWorld(center_ + radius_ * Vec<2>(Real(std::cos(phi)), Real(std::sin(phi)))));
+      m.cells.push_back({std::uint32_t(k), std::uint32_t((k + 1) % n)});
+    }
+  } else {
+    // rings of latitude between the poles: n / 2 bands, n sectors
+    const int rings = n / 2;
+    m.points.push_back(T.toWorld(center_ - Vec<3>(0, 0, radius_)));
+    for (int r = 1; r < rings; ++r) {
+      const double theta = M_PI * r / rings;  // from the south pole
+      const Real z = -radius_ * Real(std::cos(theta)), rho = radius_ * Real(std::sin(theta));
+      for (int k = 0; k < n; ++k)
+        m.points.push_back(T.toWorld(onCircle(center_ + Vec<3>(0, 0, z), {1, 0, 0}, {0, 1, 0}, rho, k, n)));
+    }
+    m.points.push_back(T.toWorld(center_ + Vec<3>(0, 0, radius_)));
+    const auto at = [&](int r, int k) { return std::uint32_t(1 + (r - 1) * n + (k % n)); };
+    const auto top = std::uint32_t(m.points.size() - 1);
+    for (int k = 0; k < n; ++k) {
+      m.cells.push_back({0, at(1, k + 1), at(1, k)});
+      for (int r = 1; r + 1 < rings; ++r) {
+        m.cells.push_back({at(r, k), at(r, k + 1), at(r + 1, k + 1)});
+        m.cells.push_back({at(r, k), at(r + 1, k + 1), at(r + 1, k)});
+      }
+      m.cells.push_back({at(rings - 1, k), at(rings - 1, k + 1), top});
+    }
+  }
+  return m;
+}
+
+SurfaceMesh<3> Cylinder::surface(const Similarity<3>& T, const Aabb<3>&) const {
+  SurfaceMesh<3> m;
+  const int n = kSurfaceSegments;
+  Vec<3> u, v;
+  basisAround(axis_, u, v);
+  const Vec<3> lo = center_ - halfHeight_ * axis_, hi = center_ + halfHeight_ * axis_;
+  for (int k = 0; k < n; ++k) m.points.push_back(T.toWorld(onCircle(lo, u, v, radius_, k, n)));
+  for (int k = 0; k < n; ++k) m.points.push_back(T.toWorld(onCircle(hi, u, v, radius_, k, n)));
+  m.points.push_back(T.toWorld(lo));
+  m.points.push_back(T.toWorld(hi));
+  const auto N = std::uint32_t(n), cLo = 2 * N, cHi = 2 * N + 1;
+  for (std::uint32_t k = 0; k < N; ++k) {
+    const std::uint32_t k1 = (k + 1) % N;
+    m.cells.push_back({k, k1, N + k1});
+    m.cells.push_back({k, N + k1, N + k});
+    m.cells.push_back({cLo, k1, k});
+    m.cells.push_back({cHi, N + k, N + k1});
+  }
+  return m;
+}
+
+template <int D>
+SurfaceMesh<D> HalfSpace<D>::surface(const Similarity<D>& T, const Aabb<D>& clip) const {
+  SurfaceMesh<D> m;
+  if (!clip.bounded()) return m;
+  const Vec<D> p = T.toWorld(point_), n = T.rotate(normal_);
+  // where the plane (x - p).n = 0 crosses the clip box's edges
+  std::vector<Vec<D>> hits;
+  for (std::uint32_t c = 0; c < (1u << D); ++c)
+    for (int k = 0; k < D; ++k) {
+      if ((c >> k) & 1) continue;  // each edge once, from its lower corner along axis k
+      Vec<D> a;
+      for (int j = 0; j < D; ++j) a[j] = (c >> j) & 1 ? clip.max[j] : clip.min[j];
+      Vec<D> b = a;
+      b[k] = clip.max[k];
+      const Real da = dot<D>(a - p, n), db = dot<D>(b - p, n);
+      if (!((da <= 0 && db >= 0) || (da >= 0 && db <= 0))) continue;
+      if (da == db) continue;  // the edge lies in the plane: its corners end other edges
+      const Vec<D> h = a + (da / (da - db)) * (b - a);
+      // a plane through a corner meets several edges there: once
+      const Real tol = Real(1e-6) * glm::length(clip.max - clip.min);
+      if (std::none_of(hits.begin(), hits.end(), [&](const Vec<D>& q) { return glm::length(q - h) <= tol; }))
+        hits.push_back(h);
+    }
+  // the crossing polygon, its corners in order around their centroid
+  if (hits.size() < static_cast<std::size_t>(D)) return m;
+  Vec<D> c(0);
+  for (const auto& h : hits) c += h;
+  c /= static_cast<Real>(hits.size());
+  if constexpr (D == 2) {
+    // the two extreme crossings along the line
+    const Vec<2> t(-n[1], n[0]);
+    auto lo = hits[0], hi = hits[0];
+    for (const auto& h : hits) {
+      if (dot<2>(h - c, t) < dot<2>(lo - c, t)) lo = h;
+      if (dot<2>(h - c, t) > dot<2>(hi - c, t)) hi = h;
+    }
+    m.points = {lo, hi};
+    m.cells = {{0, 1}};
+  } else {
+    Vec<3> u, v;
+    basisAround(n, u, v);
+    std::sort(hits.begin(), hits.end(), [&](const Vec<3>& a, const Vec<3>& b) {
+      return std::atan2(dot<3>(a - c, v), dot<3>(a - c, u)) < std::atan2(dot<3>(b - c, v), dot<3>(b - c, u));
+    });
+    m.points.push_back(c);
+    for (const auto& h : hits) m.points.push_back(h);
+    const auto k = std::uint32_t(hits.size());
+    for (std::uint32_t i = 0; i < k; ++i) m.cells.push_back({0, 1 + i, 1 + (i + 1) % k});
+  }
+  return m;
 }
 
 template class Box<2>;

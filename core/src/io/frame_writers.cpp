@@ -148,6 +148,53 @@ FrameData solidFrameOf(const SolidWalls<D>& W, double time) {
 template FrameData solidFrameOf<2>(const SolidWalls<2>&, double);
 template FrameData solidFrameOf<3>(const SolidWalls<3>&, double);
 
+template <int D>
+std::string encodeSurfaceVtp(const SolidWalls<D>& walls, double time) {
+  std::vector<std::uint32_t> owner;
+  const SurfaceMesh<D> m = walls.surfaces(owner);
+  const std::size_t np = m.points.size(), nc = m.cells.size();
+  std::vector<float> xyz(3 * np, 0.0f);
+  for (std::size_t i = 0; i < np; ++i)
+    for (int k = 0; k < D; ++k) xyz[3 * i + static_cast<std::size_t>(k)] = static_cast<float>(m.points[i][k]);
+  std::vector<std::int64_t> conn, offsets;
+  conn.reserve(D * nc);
+  for (const auto& c : m.cells) {
+    for (const auto v : c) conn.push_back(v);
+    offsets.push_back(static_cast<std::int64_t>(conn.size()));
+  }
+  std::vector<std::int32_t> solid(owner.begin(), owner.end());
+  const char* kind = D == 2 ? "Lines" : "Polys";
+  std::string out;
+  out += "<?xml version=\"1.0\"?>\n";
+  out += "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
+  out += "  <PolyData>\n";
+  if (walls.moving()) {  // a static surface serves every frame: no time of its own
+    out +=
+        "    <FieldData>\n      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" "
+        "format=\"binary\">\n        ";
+    std::string raw;
+    const std::uint64_t bytes = 8;
+    appendRaw(raw, &bytes, 1);
+    appendRaw(raw, &time, 1);
+    appendBase64(out, raw);
+    out += "\n      </DataArray>\n    </FieldData>\n";
+  }
+  const std::string cells = std::to_string(nc);
+  out += "    <Piece NumberOfPoints=\"" + std::to_string(np) + "\" NumberOfVerts=\"0\" NumberOfLines=\"" +
+         (D == 2 ? cells : "0") + "\" NumberOfStrips=\"0\" NumberOfPolys=\"" + (D == 3 ? cells : "0") + "\">\n";
+  out += "      <CellData Scalars=\"solid\">\n";
+  dataArray(out, "Int32", "solid", 1, solid.data(), nc);
+  out += "      </CellData>\n      <Points>\n";
+  dataArray(out, "Float32", "Points", 3, xyz.data(), 3 * np);
+  out += "      </Points>\n      <" + std::string(kind) + ">\n";
+  dataArray(out, "Int64", "connectivity", 1, conn.data(), conn.size());
+  dataArray(out, "Int64", "offsets", 1, offsets.data(), nc);
+  out += "      </" + std::string(kind) + ">\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
+  return out;
+}
+template std::string encodeSurfaceVtp<2>(const SolidWalls<2>&, double);
+template std::string encodeSurfaceVtp<3>(const SolidWalls<3>&, double);
+
 std::string encodeVtu(const FrameData& f) {
   const std::size_t n = f.size();
   const char* real = kDoubleReal ? "Float64" : "Float32";
@@ -258,7 +305,8 @@ std::string encodeCsv(const FrameData& f) {
 }
 
 std::string encodePvd(const std::vector<std::pair<double, std::string>>& frames,
-                      const std::vector<std::pair<double, std::string>>& solids) {
+                      const std::vector<std::pair<double, std::string>>& solids,
+                      const std::vector<std::pair<double, std::string>>& surfaces) {
   std::string out =
       "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\" byte_order=\"LittleEndian\">\n  "
       "<Collection>\n";
@@ -270,6 +318,10 @@ std::string encodePvd(const std::vector<std::pair<double, std::string>>& frames,
   for (const auto& [t, file] : solids) {
     std::snprintf(buf, sizeof buf, "%.9g", t);
     out += "    <DataSet timestep=\"" + std::string(buf) + "\" part=\"1\" file=\"" + file + "\"/>\n";
+  }
+  for (const auto& [t, file] : surfaces) {
+    std::snprintf(buf, sizeof buf, "%.9g", t);
+    out += "    <DataSet timestep=\"" + std::string(buf) + "\" part=\"2\" file=\"" + file + "\"/>\n";
   }
   out += "  </Collection>\n</VTKFile>\n";
   return out;
@@ -287,11 +339,19 @@ std::string solidFrameFileName(std::uint64_t index) {
   return buf;
 }
 
+std::string surfaceFileName(bool moving, std::uint64_t index) {
+  if (!moving) return "solid_surfaces.vtp";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "solid_surfaces_%06llu.vtp", static_cast<unsigned long long>(index));
+  return buf;
+}
+
 FrameWriter::FrameWriter(std::filesystem::path folder, std::vector<std::string> formats, std::string sceneName,
                          double fps)
     : folder_(std::move(folder)), formats_(std::move(formats)), name_(std::move(sceneName)), fps_(fps) {}
 
-void FrameWriter::write(std::uint64_t index, const FrameData& frame, const FrameData* solids) {
+void FrameWriter::write(std::uint64_t index, const FrameData& frame, const FrameData* solids,
+                        const SurfaceOutput* surfaces) {
   if (formats_.empty()) return;
   for (const auto& fmt : formats_) {
     const auto path = folder_ / frameFileName(fmt, index);
@@ -305,6 +365,10 @@ void FrameWriter::write(std::uint64_t index, const FrameData& frame, const Frame
   ++written_;
   if (std::find(formats_.begin(), formats_.end(), "vtk") == formats_.end()) return;
   if (solids) writeFileAtomic(folder_ / solidFrameFileName(index), encodeVtu(*solids));
+  if (surfaces && (surfaces->moving || !staticSurfaceWritten_)) {
+    writeFileAtomic(folder_ / surfaceFileName(surfaces->moving, index), surfaces->vtp);
+    staticSurfaceWritten_ = !surfaces->moving;
+  }
   // The series lists every frame up to this one; after a resume the earlier ones are still
   // on disk, at index / fps.
   auto list = [&](std::vector<std::pair<double, std::string>>& v, auto&& nameOf) {
@@ -318,7 +382,11 @@ void FrameWriter::write(std::uint64_t index, const FrameData& frame, const Frame
   };
   list(pvd_, [](std::uint64_t k) { return frameFileName("vtk", k); });
   if (solids) list(pvdSolids_, [](std::uint64_t k) { return solidFrameFileName(k); });
-  writeFileAtomic(folder_ / (name_ + ".pvd"), encodePvd(pvd_, pvdSolids_));
+  if (surfaces) {
+    const bool moving = surfaces->moving;
+    list(pvdSurfaces_, [moving](std::uint64_t k) { return surfaceFileName(moving, k); });
+  }
+  writeFileAtomic(folder_ / (name_ + ".pvd"), encodePvd(pvd_, pvdSolids_, pvdSurfaces_));
 }
 
 }  // namespace sph

@@ -74,6 +74,10 @@ class SolidWalls {
     grid_.forEachNeighbor(x, position, std::forward<F>(f));
   }
 
+  /// The solids' surfaces where they are now (Solid::surface, each moving solid at its pose of
+  /// moveTo's time; an unbounded solid's piece within the domain), one mesh, with each cell's
+  /// solid index in `solidOfCell`.
+  SurfaceMesh<D> surfaces(std::vector<std::uint32_t>& solidOfCell) const;
   /// The point solid s's torque is taken about: the centre of its surface's bounding box (a
   /// sphere's centre, a box's centre), or its placement's translation (the origin unless the
   /// scene moves it) when the surface is unbounded (a plane).

@@ -63,6 +63,8 @@ class MeshShape final : public Shape<3> {
   /// exceeds the true one by at most 2 |x - corner| <= one voxel diagonal, sqrt(3) voxels.
   Real errorBound() const override { return Real(1.7320508) * voxel_; }
   std::string_view kind() const override { return "mesh"; }
+  /// The mesh's triangles placed by T (the clip is for unbounded shapes; a mesh is closed).
+  SurfaceMesh<3> surface(const Similarity<3>& T, const Aabb<3>& clip) const override;
 
   const TriangleMesh& mesh() const { return mesh_; }
   const MeshTopology& topology() const { return topology_; }

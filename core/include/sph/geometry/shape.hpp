@@ -2,14 +2,29 @@
 // A shape: a closed region of space in its own frame, described by its signed distance field
 // (SDF): distance(x) = -dist(x, boundary) inside the region, +dist(x, boundary) outside.
 // Solid (solid.hpp) places a shape in the world and decides which side is the solid material.
+#include <array>
+#include <cstdint>
 #include <limits>
 #include <string_view>
+#include <vector>
 
 #include "sph/geometry/aabb.hpp"
 #include "sph/geometry/geometry_error.hpp"
 #include "sph/geometry/placement.hpp"
 
 namespace sph {
+
+/// A surface for display and output (the frames' solid_surfaces .vtp): points and cells of D
+/// corners each, segments in 2D and triangles in 3D, in world coordinates.
+template <int D>
+struct SurfaceMesh {
+  std::vector<Vec<D>> points;
+  std::vector<std::array<std::uint32_t, D>> cells;
+};
+
+/// Cells around a circle for the surfaces of the curved shapes (a sphere's 2D outline, a
+/// cylinder's side; a 3D sphere has half as many rings).
+inline constexpr int kSurfaceSegments = 48;
 
 template <int D>
 class Shape {
@@ -38,6 +53,10 @@ class Shape {
   virtual Real errorBound() const { return 0; }
   /// "box", "sphere", "cylinder", "plane", "polygon", "mesh".
   virtual std::string_view kind() const = 0;
+  /// The boundary placed by T, for display (world coordinates): exact for boxes, polygons and
+  /// meshes, faceted for curved shapes (kSurfaceSegments around a circle), an unbounded shape's
+  /// piece within `clip` (empty when it does not cross it).
+  virtual SurfaceMesh<D> surface(const Similarity<D>& T, const Aabb<D>& clip) const = 0;
 };
 
 extern template class Shape<2>;

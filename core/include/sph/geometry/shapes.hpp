@@ -27,6 +27,7 @@ class Box final : public Shape<D> {
   Aabb<D> bounds() const override { return Aabb<D>::of(min_, max_); }
   Real volume() const override;
   std::string_view kind() const override { return "box"; }
+  SurfaceMesh<D> surface(const Similarity<D>& T, const Aabb<D>& clip) const override;
 
  private:
   Vec<D> min_, max_, center_, half_;
@@ -44,6 +45,7 @@ class Sphere final : public Shape<D> {
   /// pi r^2 in 2D, 4/3 pi r^3 in 3D.
   Real volume() const override;
   std::string_view kind() const override { return "sphere"; }
+  SurfaceMesh<D> surface(const Similarity<D>& T, const Aabb<D>& clip) const override;
 
  private:
   Vec<D> center_;
@@ -63,6 +65,7 @@ class Cylinder final : public Shape<3> {
   /// pi r^2 H.
   Real volume() const override;
   std::string_view kind() const override { return "cylinder"; }
+  SurfaceMesh<3> surface(const Similarity<3>& T, const Aabb<3>& clip) const override;
 
  private:
   Vec<3> center_, axis_;
@@ -81,6 +84,7 @@ class HalfSpace final : public Shape<D> {
   Aabb<D> placedBounds(const Similarity<D>& T) const override;
   Real volume() const override;
   std::string_view kind() const override { return "plane"; }
+  SurfaceMesh<D> surface(const Similarity<D>& T, const Aabb<D>& clip) const override;
 
  private:
   Vec<D> point_, normal_;
@@ -102,6 +106,7 @@ class Polygon final : public Shape<2> {
   /// |shoelace sum| / 2.
   Real volume() const override { return area_; }
   std::string_view kind() const override { return "polygon"; }
+  SurfaceMesh<2> surface(const Similarity<2>& T, const Aabb<2>& clip) const override;
   /// The corners after cleaning, counter-clockwise.
   const std::vector<Vec<2>>& points() const { return points_; }
   /// Whether the points were given clockwise (they are stored reversed).

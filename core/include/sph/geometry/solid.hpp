@@ -87,6 +87,10 @@ class Solid {
   /// The same over the material's own bounds (bounded material only).
   std::vector<Vec<D>> fillLattice(const Lattice<D>& lattice) const;
 
+  /// The surface for display (Shape::surface with this solid's placement), within `clip` where
+  /// it is unbounded.
+  SurfaceMesh<D> surface(const Aabb<D>& clip) const { return shape_->surface(T_, clip); }
+
   const Shape<D>& shape() const { return *shape_; }
   const std::shared_ptr<const Shape<D>>& shapePtr() const { return shape_; }
   const Placement<D>& placement() const { return placement_; }

@@ -48,6 +48,12 @@ FrameData frameOf(const ParticleSet<D>& particles, double time, const std::vecto
 template <int D>
 FrameData solidFrameOf(const SolidWalls<D>& walls, double time);
 
+/// The solids' surfaces (SolidWalls::surfaces, where they are now) as a VTK PolyData file
+/// (.vtp): lines in 2D (z = 0), triangles in 3D, with the cell array "solid" (the index in the
+/// scene's `solids`) and, when a solid moves, the time as TimeValue.
+template <int D>
+std::string encodeSurfaceVtp(const SolidWalls<D>& walls, double time);
+
 /// The arrays frameOf can add for a particle set (besides the ones every frame has).
 template <int D>
 std::vector<std::string> exportableFields(const ParticleSet<D>& particles);
@@ -56,14 +62,26 @@ std::string encodeVtu(const FrameData& f);
 std::string encodePly(const FrameData& f);
 std::string encodeCsv(const FrameData& f);
 /// A ParaView collection: (time, file name relative to the .pvd) per frame, as part 0; the
-/// solids' frames, when given, as part 1 (ParaView shows the two as the blocks of one dataset).
+/// solids' frames, when given, as part 1, and their surfaces as part 2 (ParaView shows the parts
+/// as the blocks of one dataset).
 std::string encodePvd(const std::vector<std::pair<double, std::string>>& frames,
-                      const std::vector<std::pair<double, std::string>>& solids = {});
+                      const std::vector<std::pair<double, std::string>>& solids = {},
+                      const std::vector<std::pair<double, std::string>>& surfaces = {});
 
 /// File name of frame `index` in a format ("vtk" -> frame_000012.vtu, "ply", "csv").
 std::string frameFileName(const std::string& format, std::uint64_t index);
 /// File name of the solids' frame `index` (solids_000012.vtu).
 std::string solidFrameFileName(std::uint64_t index);
+/// File name of the solids' surfaces at frame `index` when a solid moves
+/// (solid_surfaces_000012.vtp), else of the one file every frame lists (solid_surfaces.vtp).
+std::string surfaceFileName(bool moving, std::uint64_t index);
+
+/// The solids' surfaces for FrameWriter::write: the .vtp's text and whether it changes (a
+/// moving solid: one file per frame) or not (one file for the run).
+struct SurfaceOutput {
+  std::string vtp;
+  bool moving = false;
+};
 
 /// Writes the frames of a run into one folder: frame_NNNNNN.{vtu,ply,csv} and <name>.pvd.
 class FrameWriter {
@@ -72,8 +90,10 @@ class FrameWriter {
   /// Writes frame `index` (the .pvd then lists frames 0..index at time index / fps, or the
   /// frame's own time when fps is 0).
   /// With `solids` (a scene with solids), the vtk format also writes solids_NNNNNN.vtu, part 1
-  /// of the series.
-  void write(std::uint64_t index, const FrameData& frame, const FrameData* solids = nullptr);
+  /// of the series, and with `surfaces` their surfaces, part 2 (solid_surfaces.vtp once, or
+  /// solid_surfaces_NNNNNN.vtp per frame when a solid moves).
+  void write(std::uint64_t index, const FrameData& frame, const FrameData* solids = nullptr,
+             const SurfaceOutput* surfaces = nullptr);
   const std::filesystem::path& folder() const { return folder_; }
   bool enabled() const { return !formats_.empty(); }
   std::uint64_t framesWritten() const { return written_; }
@@ -83,7 +103,8 @@ class FrameWriter {
   std::vector<std::string> formats_;
   std::string name_;
   double fps_;
-  std::vector<std::pair<double, std::string>> pvd_, pvdSolids_;
+  std::vector<std::pair<double, std::string>> pvd_, pvdSolids_, pvdSurfaces_;
+  bool staticSurfaceWritten_ = false;
   std::uint64_t written_ = 0;
 };
 
