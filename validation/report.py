@@ -402,6 +402,10 @@ def headline(c):
         delta = [r for r in c["runs"] if r not in plain]
         parts = [f"{r['label']}: {run_headline(c, r)}" for r in (plain[-1:] + delta[-1:])]
         return "; ".join(parts)
+    if c["name"] == "spheric_test2":
+        # the finest WCSPH run (the other solvers' runs are labelled with their name)
+        wcsph = [r for r in c["runs"] if "," not in r["label"]]
+        return run_headline(c, wcsph[-1]) + "; DFSPH and PBF at 4 cm in the section"
     return run_headline(c, c["runs"][-1])
 
 

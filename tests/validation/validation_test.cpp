@@ -192,6 +192,22 @@ TEST(SphericTest2, FirstImpactAndPostImpactPressureOnTheBox) {
   EXPECT_LT(std::abs(r.metric("p1_post_dev")), 20.0);
 }
 
+// The same with DFSPH (its solid wall model: static samples carrying Adami's extrapolated
+// pressure): the surge reaches the box within the 0.02 s. Its post-impact level does not
+// meet the 20 % (the 6 s runs in docs/validation/report.md), so it is not held here. Simulated:
+// 0.4093 s (+0.0153 s), mean P1 over 0.5-1 s 5.51 kPa (+35 %), 5 pushbacks, 300 steps, 6.3 s (WCSPH
+// above: 16.6 s).
+TEST(SphericTest2, DfsphFirstImpactOnTheBox) {
+  const RunResult r = runSphericTest2({}, 0.04, 1.0, "dfsph");
+  record(r);
+  std::printf(
+      "[ measured ] SPHERIC Test 2 with dfsph, dx = 4 cm: P1 first impact %.4f s (dev %.4f s), mean P1 over 0.5-1 s "
+      "%.3f kPa (dev %.1f %%), %g pushbacks, %llu steps\n",
+      r.metric("p1_arrival_t"), r.metric("p1_arrival_dev"), r.metric("p1_post_level"), r.metric("p1_post_dev"),
+      r.metric("solid_pushbacks"), static_cast<unsigned long long>(r.steps));
+  EXPECT_LT(std::abs(r.metric("p1_arrival_dev")), 0.02);
+}
+
 // Poiseuille start-up (Morris, Fox & Zhu 1997): the analytic reference first. The series the
 // runner compares with reproduces the published-style table (validation/data/, 6 decimals).
 TEST(Poiseuille, SeriesReproducesTheReferenceTable) {

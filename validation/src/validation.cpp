@@ -1018,10 +1018,12 @@ const std::vector<CaseInfo>& cases() {
       {"spheric_test2", "SPHERIC Test 2: 3D dam break onto a box (Kleefsman et al. 2005)",
        [](const Options& o) {
          CaseResult c{"spheric_test2", "SPHERIC Test 2: 3D dam break onto a box (Kleefsman et al. 2005)", {}, {}};
-         // dx = 4 cm (9,750 particles, about 3 min on 2 cores) and 2.5 cm (40,000, about 15 min)
-         for (double dx :
-              o.resolution == Resolution::Low ? std::vector<double>{0.04} : std::vector<double>{0.04, 0.025})
-           c.runs.push_back(runSphericTest2(o, dx, 6.0));
+         // WCSPH at dx = 4 cm (9,750 particles, about 2 min on 2 cores) and 2.5 cm (43,000, about
+         // 12 min); the incompressible solvers at 4 cm (the issue asks what each solver reaches:
+         // about 40 s and 55 s), before the finest run, which heads the report's table
+         c.runs.push_back(runSphericTest2(o, 0.04, 6.0));
+         for (const char* solver : {"dfsph", "pbf"}) c.runs.push_back(runSphericTest2(o, 0.04, 6.0, solver));
+         if (o.resolution == Resolution::High) c.runs.push_back(runSphericTest2(o, 0.025, 6.0));
          return c;
        }},
       {"poiseuille", "Poiseuille start-up 2D (Morris, Fox & Zhu 1997)",
