@@ -358,7 +358,18 @@ of the top face, at 4 cm down the lee face too. At 2.5 cm the safety net fires 2
 (z = 0.161 m) lies 0.94 dx above the last row of boundary particles (z = 0.1375 m on the 2.5 cm lattice), so water
 resting on the box sits at the surface and its fluctuations take it inside; those pushbacks make the spikes of P5-P8.
 A shell whose outermost row lies half a spacing inside every face (a lattice per solid) would remove them. At 4 cm
-13,145 pushbacks: splashes onto the lee face (73 %) and the top (27 %).""",
+13,145 pushbacks: splashes onto the lee face (73 %) and the top (27 %).
+
+The other solvers at 4 cm (runs "dfsph", "pbf"; their wall models for solids in docs/scene-format.md): DFSPH
+(static boundary samples carrying the pressure of Adami et al. 2012 extrapolated from the fluid) takes 1,358 steps
+and 34 s against WCSPH's 6,583 and 113 s, 3.3 x less wall time; its first impact comes 15 ms late (goal met), P1's
+post-impact level reads +35 % (goal not met; WCSPH +11 %), the water heights H1-H3 are 20, 13, 13 % off and H4 8 %
+(only H4 within 10 %; the spikes of H1 and H3 at 0.8-1.6 s are jets crossing the gauges), its second wave at H4
+(3.8 s) is higher than WCSPH's and nearer the measured 0.40 m but 0.3 s late; 4,974 pushbacks (WCSPH 13,145),
+largest compression 30 %. PBF (samples in the density constraint, the solids as collision constraints) takes 1,256
+steps and 52 s, 0 pushbacks; its first impact comes 45 ms late, P1 reads +179 % (PBF's pressure output is the
+constraint's multiplier per step, not a pressure field), the heights are 30, 22, 15, 11 % off (its impact splashes
+cross H1 and H2 at 0.9 m). At this resolution WCSPH is the most accurate of the three, DFSPH the fastest.""",
     "taylor_green": """Taylor–Green vortex, periodic [0, 1]², U = L = ρ0 = 1, ν = 0.01 (Re = 100), c0 = 10 U
 (`validation/scenes/taylor_green_2d.json`: continuity density with δ-SPH diffusion δ = 0.1, Wendland C2
 kernel, α = 0, no background pressure, negative pressures kept, the default particle shifting). The runner sets the analytic velocity

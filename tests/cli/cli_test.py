@@ -203,6 +203,13 @@ def test_every_scene_runs(tmp):
         check(s["steps"] == 3 and s["particles"] > 0 and s["sim_time"] > 0, f"{p.name}: {s}")
         check(s["output_dir"] is None, f"{p.name}: --format none writes nothing: {s}")
     check(not (tmp / "out").exists(), "--format none created no folder")
+    # the scenes' generated assets are what their scripts write (scripts/make_glass_mesh.py checks
+    # the glass it writes: closed, wound outwards, its volume)
+    proc = subprocess.run([sys.executable, str(SCENES.parent / "scripts" / "make_glass_mesh.py"), "--out",
+                           str(tmp / "glass.obj")], capture_output=True, text=True)
+    check(proc.returncode == 0, f"make_glass_mesh.py: {proc.stderr}")
+    check((tmp / "glass.obj").read_bytes() == (SCENES / "assets" / "glass.obj").read_bytes(),
+          "scenes/assets/glass.obj is what scripts/make_glass_mesh.py writes")
     # any scene runs with another solver from the command line (README, "Position-based fluids")
     out, _ = run_ok("run", SCENES / "dam_break_2d.json", "--set", "solver=pbf", "--set", "wcsph=null", "--max-steps", 3,
                     "--format", "none", "--json", "--quiet", cwd=tmp)

@@ -146,11 +146,9 @@ TEST(MovingSolidTest, TurningSquareContainerKeepsItsWaterInRigidRotation) {
 // over 1 m.
 /// The wave maker scene `file` (scenes/) at dx = 0.02, run to 2.6 s: the wave height (crest to
 /// trough) its gauge at 1 m saw over 1.6 - 2.6 s, and the run.
-std::pair<double, std::unique_ptr<Simulation<2>>> waveMakerRun(const std::string& file) {
-  std::ifstream f(std::string(SPH_SCENES_DIR) + "/" + file);
-  const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  EXPECT_FALSE(text.empty()) << file;
-  auto s = test::simulationOf<2>(text, {"particle_spacing=0.02", "kernel.support_radius=0.04", "fluids.0.spacing=0.02",
+template <int D>
+std::pair<double, std::unique_ptr<Simulation<D>>> waveHeightRun(const std::string& text) {
+  auto s = test::simulationOf<D>(text, {"particle_spacing=0.02", "kernel.support_radius=0.04", "fluids.0.spacing=0.02",
                                         "time.end=2.6", "output.formats=[]"});
   s->run();
   const auto& rows = s->probeSamples();  // t, gauge_1m, p_paddle
@@ -158,6 +156,12 @@ std::pair<double, std::unique_ptr<Simulation<2>>> waveMakerRun(const std::string
   for (const auto& r : rows)
     if (r[0] >= 1.6 && r[0] <= 2.6) lo = std::min(lo, r[1]), hi = std::max(hi, r[1]);
   return {hi - lo, std::move(s)};
+}
+std::pair<double, std::unique_ptr<Simulation<2>>> waveMakerRun(const std::string& file) {
+  std::ifstream f(std::string(SPH_SCENES_DIR) + "/" + file);
+  const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  EXPECT_FALSE(text.empty()) << file;
+  return waveHeightRun<2>(text);
 }
 
 /// k of the linear dispersion relation w^2 = g k tanh(kh) (Newton from the deep-water k).
@@ -203,6 +207,36 @@ TEST(MovingSolidTest, FlapWaveMakerMakesBieselsWaveHeight) {
   EXPECT_NEAR(height, H, 0.10 * H);
   EXPECT_EQ(solver.solidPushbacks(), 0u);
   setNumThreads(0);
+}
+
+// The flap's wave is 2D/3D consistent: the flume of wave_paddle_2d.json in 3D, 4 particles wide
+// between the domain's free-slip mirror walls (every cross-section sees the 2D flume), the paddle
+// as a box across the width turning about -y through the hinge (the 2D rotation about z: its top
+// moves towards -x first), the gauge on the centre line. The 3D wave height at 1 m over the same
+// window is the 2D run's within 5 %. Measured: 3D 0.0427 m against 2D 0.0434 (-1.5 %), 5,520 particles,
+// 0 pushbacks, 40 s on 2 threads.
+TEST(MovingSolidTest, FlapWaveIsTheSameIn2DAnd3D) {
+  setNumThreads(0);
+  const double h2 = waveMakerRun("wave_paddle_2d.json").first;
+  auto [h3, s] = waveHeightRun<3>(R"({"name": "wave_paddle_3d", "dimension": 3,
+    "domain": {"min": [0, 0, 0], "max": [2, 0.08, 0.6]}, "particle_spacing": 0.01, "gravity": [0, 0, -9.81],
+    "initial_pressure": "hydrostatic",
+    "fluids": [{"shape": "box", "min": [0.16, 0, 0], "max": [2, 0.08, 0.3]}],
+    "solids": [{"shape": "box", "min": [0.12, 0, 0], "max": [0.16, 0.08, 0.55], "inside": "solid",
+                "motion": {"rotation": {"type": "sinusoid", "amplitude": 5.71, "period": 1},
+                           "center": [0.16, 0.04, 0], "axis": [0, -1, 0]}}],
+    "probes": {"interval": 0.01, "points": [{"name": "gauge_1m", "type": "water_height", "position": [1.0, 0.04, 0]},
+                                           {"name": "p_paddle", "type": "pressure", "position": [0.2, 0.04, 0.05]}]},
+    "kernel": {"type": "cubic_spline", "support_radius": 0.02},
+    "boundary": {"type": "box", "restitution": 0.5, "ghost_walls": true},
+    "time": {"end": 5.0}, "output": {"fps": 20, "formats": []}})");
+  const auto& solver = dynamic_cast<const SolverBase<3>&>(s->solver());
+  std::printf(
+      "[ measured ] flap wave maker: wave height at 1 m over 1.6-2.6 s, 2D %.4f m, 3D %.4f m (%+.1f %%); %zu "
+      "particles in 3D, %llu pushbacks\n",
+      h2, h3, 100 * (h3 - h2) / h2, s->particles().size(), static_cast<unsigned long long>(solver.solidPushbacks()));
+  EXPECT_NEAR(h3, h2, 0.05 * h2);
+  EXPECT_EQ(solver.solidPushbacks(), 0u);
 }
 
 // A moving solid keeps the stages' gathers: moveTo is serial, the wall passes write only their

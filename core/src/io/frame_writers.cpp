@@ -55,6 +55,19 @@ void dataArray(std::string& out, const char* type, const char* name, int compone
   out += "\n        </DataArray>\n";
 }
 
+/// The frame's time as VTK field data (ParaView's TimeValue).
+void timeField(std::string& out, double t) {
+  out += "    <FieldData>\n";
+  out += "      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"binary\">\n        ";
+  std::string raw;
+  const std::uint64_t bytes = 8;
+  appendRaw(raw, &bytes, 1);
+  appendRaw(raw, &t, 1);
+  appendBase64(out, raw);
+  out += "\n      </DataArray>\n";
+  out += "    </FieldData>\n";
+}
+
 }  // namespace
 
 template <int D>
@@ -168,17 +181,7 @@ std::string encodeSurfaceVtp(const SolidWalls<D>& walls, double time) {
   out += "<?xml version=\"1.0\"?>\n";
   out += "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
   out += "  <PolyData>\n";
-  if (walls.moving()) {  // a static surface serves every frame: no time of its own
-    out +=
-        "    <FieldData>\n      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" "
-        "format=\"binary\">\n        ";
-    std::string raw;
-    const std::uint64_t bytes = 8;
-    appendRaw(raw, &bytes, 1);
-    appendRaw(raw, &time, 1);
-    appendBase64(out, raw);
-    out += "\n      </DataArray>\n    </FieldData>\n";
-  }
+  if (walls.moving()) timeField(out, time);  // a static surface serves every frame: no time of its own
   const std::string cells = std::to_string(nc);
   out += "    <Piece NumberOfPoints=\"" + std::to_string(np) + "\" NumberOfVerts=\"0\" NumberOfLines=\"" +
          (D == 2 ? cells : "0") + "\" NumberOfStrips=\"0\" NumberOfPolys=\"" + (D == 3 ? cells : "0") + "\">\n";
@@ -202,18 +205,7 @@ std::string encodeVtu(const FrameData& f) {
   out += "<?xml version=\"1.0\"?>\n";
   out += "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
   out += "  <UnstructuredGrid>\n";
-  out += "    <FieldData>\n";
-  {
-    const double t = f.time;
-    out += "      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"binary\">\n        ";
-    std::string raw;
-    const std::uint64_t bytes = 8;
-    appendRaw(raw, &bytes, 1);
-    appendRaw(raw, &t, 1);
-    appendBase64(out, raw);
-    out += "\n      </DataArray>\n";
-  }
-  out += "    </FieldData>\n";
+  timeField(out, f.time);
   out += "    <Piece NumberOfPoints=\"" + std::to_string(n) + "\" NumberOfCells=\"" + std::to_string(n) + "\">\n";
   out += "      <PointData Scalars=\"density\" Vectors=\"velocity\">\n";
   dataArray(out, real, "velocity", 3, f.velocity.data(), 3 * n);
