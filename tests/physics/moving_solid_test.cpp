@@ -239,6 +239,56 @@ TEST(MovingSolidTest, FlapWaveIsTheSameIn2DAnd3D) {
   EXPECT_EQ(solver.solidPushbacks(), 0u);
 }
 
+// A piston moving at constant speed displaces the volume it sweeps: a box paddle at the end of a
+// tank 1.1 m long with water 0.3 m deep moves 0.05 m in at 0.05 m/s and stops; the water has
+// 1.05 m left, so its level rises by 0.3 (1.1 / 1.05 - 1) = 0.01429 m. The level: the mean of five
+// water-height gauges along the tank over 2-6 s (the sloshing after the stop averaged), less the
+// same in the same tank with the piston standing still (the lattice's settling, the same in both,
+// cancels). Every solver, dx = 0.02. Measured: rise +2.1 % (WCSPH), +3.0 % (DFSPH), -2.3 % (PBF)
+// of the swept volume's, 0 pushbacks; 5 % allowed (the gauges read the colour function to a
+// fraction of a spacing; the rise is 0.7 dx).
+TEST(MovingSolidTest, PistonDisplacesTheVolumeItSweeps) {
+  const std::string scene = R"({"name": "piston", "dimension": 2, "domain": {"min": [0, 0], "max": [1.2, 0.6]},
+    "particle_spacing": 0.02, "initial_pressure": "hydrostatic",
+    "fluids": [{"shape": "box", "min": [0.1, 0], "max": [1.2, 0.3]}],
+    "solids": [{"shape": "box", "min": [0.0, 0], "max": [0.1, 0.6], "inside": "solid" MOTION}],
+    "probes": {"interval": 0.01, "points": [
+      {"name": "g3", "type": "water_height", "position": [0.3, 0]},
+      {"name": "g5", "type": "water_height", "position": [0.5, 0]},
+      {"name": "g7", "type": "water_height", "position": [0.7, 0]},
+      {"name": "g9", "type": "water_height", "position": [0.9, 0]},
+      {"name": "g11", "type": "water_height", "position": [1.1, 0]}]},
+    "kernel": {"type": "cubic_spline", "support_radius": 0.04},
+    "time": {"end": 6}, "output": {"fps": 10, "formats": []}})";
+  const std::string motion =
+      R"(, "motion": {"translation": {"type": "keyframes", "times": [0, 1], "positions": [[0, 0], [0.05, 0]]}})";
+  // the mean gauge level over 2 <= t <= 6 s, and the run's pushbacks
+  auto level = [&](const std::string& solver, bool moving) {
+    std::string text = scene;
+    text.replace(text.find("MOTION"), 6, moving ? motion : "");
+    std::vector<std::string> o;
+    if (solver != "wcsph") o = {"solver=" + solver, "wcsph=null"};
+    auto s = test::simulationOf<2>(text, o);
+    s->run();
+    double sum = 0;
+    int n = 0;
+    for (const auto& r : s->probeSamples())
+      if (r[0] >= 2 - 1e-9 && r[0] <= 6 + 1e-9)
+        for (std::size_t k = 1; k <= 5; ++k) sum += r[k], ++n;
+    return std::pair{sum / n, dynamic_cast<const SolverBase<2>&>(s->solver()).solidPushbacks()};
+  };
+  const double expected = 0.3 * (1.1 / 1.05 - 1);
+  for (const std::string solver : {"wcsph", "dfsph", "pbf"}) {
+    const auto [moved, pushbacks] = level(solver, true);
+    const auto [still, ignored] = level(solver, false);
+    const double rise = moved - still;
+    std::printf("[ measured ] %s piston: level rise %.5f m against %.5f (%+.1f %%), %llu pushbacks\n", solver.c_str(),
+                rise, expected, 100 * (rise / expected - 1), static_cast<unsigned long long>(pushbacks));
+    EXPECT_NEAR(rise, expected, 0.05 * expected) << solver;
+    EXPECT_EQ(pushbacks, 0u) << solver;
+  }
+}
+
 // A moving solid keeps the stages' gathers: moveTo is serial, the wall passes write only their
 // own boundary particle, the loads are summed in boundary-particle order. A sloshing column in a
 // square container rocking by 10 degrees: 1 and 2 threads give the same bits (particles and the
