@@ -42,6 +42,7 @@ sph_add_gtest(physics_tests physics
   physics/solid_wall_test.cpp
   physics/solid_force_test.cpp
   physics/moving_solid_test.cpp
+  unit/test_meshes.cpp
 )
 target_link_libraries(physics_tests PRIVATE sph::io)
 target_compile_definitions(physics_tests PRIVATE SPH_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")

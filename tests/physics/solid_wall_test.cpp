@@ -61,8 +61,10 @@
 #include <string>
 #include <vector>
 
+#include "../unit/test_meshes.hpp"
 #include "../unit/test_util.hpp"
 #include "physics_util.hpp"
+#include "sph/geometry/mesh_solid.hpp"
 #include "sph/parallel/parallel_for.hpp"
 
 namespace sph {
@@ -294,6 +296,28 @@ TEST(SolidWallTest, ColumnInBoxSolidStaysAtRest3D) {
   auto m = mirrorColumn<3>("[0.04, 0.04, 0.04]", "[0.14, 0.14, 0.2]", "[0.14, 0.14, 0.14]");
   checkColumnAtRest<3>(*s, *m, 0.14, 0.01, true);
   setNumThreads(0);
+}
+
+// 3D: the same in a container that is a mesh with curved walls, a cylinder (48 facets, radius
+// 0.06 m, on the floor z = 0, which lies on the lattice), filled to 0.1 m: the issue's "a
+// hydrostatic column in a container made of a mesh (... a cylinder)". The same criteria, the
+// ringing against the same-depth column in the domain's mirror walls of the 3D box test.
+// Measured: slope 1.0072, bottom 1.0077, ringing 0.0019 (the mirror-walled column's 0.0027),
+// min wall distance 0.225 dx, 0 pushbacks, 1,120 particles.
+TEST(SolidWallTest, ColumnInCylinderMeshStaysAtRest3D) {
+  if (!meshSupport()) GTEST_SKIP() << "built without mesh support";
+  setNumThreads(0);
+  const test::TempDir dir;
+  const std::string file = dir.file("cylinder.stl");
+  test::writeMesh(test::cylinderMesh({0, 0, 0.1}, 0.06, 0.2, 48), file, test::MeshFormat::StlBinary);
+  auto s = test::simulationOf<3>(R"({"name": "cylinder", "dimension": 3,
+    "domain": {"min": [-0.1, -0.1, -0.05], "max": [0.1, 0.1, 0.25]}, "particle_spacing": 0.01,
+    "fluids": [{"min": [-0.1, -0.1, -0.05], "max": [0.1, 0.1, 0.1]}],
+    "solids": [{"shape": "mesh", "file": ")" +
+                                 file + R"(", "inside": "fluid"}],
+    "initial_pressure": "hydrostatic", "time": {"end": 1000}, "output": {"fps": 0, "formats": []}})");
+  auto m = mirrorColumn<3>("[0.04, 0.04, 0.04]", "[0.14, 0.14, 0.2]", "[0.14, 0.14, 0.14]");
+  checkColumnAtRest<3>(*s, *m, 0.1, 0.01, true);
 }
 
 // Bitwise the same state for 1 and 2 threads with a solid: every solid stage is a gather loop.
