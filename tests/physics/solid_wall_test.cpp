@@ -320,6 +320,33 @@ TEST(SolidWallTest, ColumnInCylinderMeshStaysAtRest3D) {
   checkColumnAtRest<3>(*s, *m, 0.1, 0.01, true);
 }
 
+// And in a tilted box mesh (the issue's other mesh container): a box 0.12 x 0.12 x 0.2 turned by
+// 20 degrees about x through its centre, placed at z = 0.15 and filled to its centre's height
+// from a lattice block; its walls cross the lattice at 20 degrees.
+// DISABLED: it fails the no-leak criterion. Measured: slope 0.9969, bottom 1.0027, kinetic
+// 4.8e-6 M g H, ringing 0.0005 (all within the bounds), but 6 safety-net pushbacks in 1 s and the
+// closest approach 1.2e-5 dx: where the walls cross the lattice, the shell's outermost boundary
+// particles lie up to one spacing deep (the lattice's staircase) and the fluid at depth reaches
+// the surface in those pockets (docs/dfsph.md, "Solids on curved walls"; the cylinder above, on
+// the floor's lattice plane, has none). Enable it with the boundary particles in layers
+// parallel to the surface.
+TEST(SolidWallTest, DISABLED_ColumnInTiltedBoxMeshStaysAtRest3D) {
+  if (!meshSupport()) GTEST_SKIP() << "built without mesh support";
+  setNumThreads(0);
+  const test::TempDir dir;
+  const std::string file = dir.file("tilted.obj");
+  test::writeMesh(test::tiltedBoxMesh({-0.06, -0.06, -0.1}, {0.06, 0.06, 0.1}, {1, 0, 0}, 20), file,
+                  test::MeshFormat::Obj);
+  auto s = test::simulationOf<3>(R"({"name": "tilted_box", "dimension": 3,
+    "domain": {"min": [-0.15, -0.15, 0], "max": [0.15, 0.15, 0.3]}, "particle_spacing": 0.01,
+    "fluids": [{"min": [-0.15, -0.15, 0], "max": [0.15, 0.15, 0.15]}],
+    "solids": [{"shape": "mesh", "file": ")" +
+                                 file + R"(", "inside": "fluid", "translation": [0, 0, 0.15]}],
+    "initial_pressure": "hydrostatic", "time": {"end": 1000}, "output": {"fps": 0, "formats": []}})");
+  auto m = mirrorColumn<3>("[0.04, 0.04, 0.04]", "[0.14, 0.14, 0.2]", "[0.14, 0.14, 0.14]");
+  checkColumnAtRest<3>(*s, *m, 0.15, 0.01, true);
+}
+
 // Bitwise the same state for 1 and 2 threads with a solid: every solid stage is a gather loop.
 TEST(SolidWallTest, OneAndTwoThreadsGiveBitwiseSameStateWithSolid) {
   auto run = [](int threads) {
