@@ -190,10 +190,9 @@ class CliObserver final : public sph::RunObserver {
       if (base && !base->solidWalls().empty()) {
         const auto solids = sph::solidFrameOf(base->solidWalls(), s.time());
         // and their surfaces (solid_surfaces.vtp, or one per frame when a solid moves), part 2;
-        // a static one is encoded for the first frame only
+        // encoded only when the writer will write them (a static one once)
         sph::SurfaceOutput surfaces{{}, base->solidWalls().moving()};
-        if (surfaces.moving || !surfacesEncoded_)
-          surfaces.vtp = sph::encodeSurfaceVtp(base->solidWalls(), s.time()), surfacesEncoded_ = true;
+        if (writer_.needsSurfaces(surfaces.moving)) surfaces.vtp = sph::encodeSurfaceVtp(base->solidWalls(), s.time());
         writer_.write(index, frame, &solids, &surfaces);
       } else {
         writer_.write(index, frame);
@@ -242,7 +241,6 @@ class CliObserver final : public sph::RunObserver {
   fs::path outDir_;
   Progress& bar_;
   sph::FrameWriter writer_;
-  bool surfacesEncoded_ = false;  // a static solid's surfaces are written with the first frame
   double start_;
   std::uint64_t steps0_;
   std::uint64_t frames_ = 0;

@@ -303,17 +303,14 @@ std::string encodePvd(const std::vector<std::pair<double, std::string>>& frames,
       "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\" byte_order=\"LittleEndian\">\n  "
       "<Collection>\n";
   char buf[64];
-  for (const auto& [t, file] : frames) {
-    std::snprintf(buf, sizeof buf, "%.9g", t);
-    out += "    <DataSet timestep=\"" + std::string(buf) + "\" part=\"0\" file=\"" + file + "\"/>\n";
-  }
-  for (const auto& [t, file] : solids) {
-    std::snprintf(buf, sizeof buf, "%.9g", t);
-    out += "    <DataSet timestep=\"" + std::string(buf) + "\" part=\"1\" file=\"" + file + "\"/>\n";
-  }
-  for (const auto& [t, file] : surfaces) {
-    std::snprintf(buf, sizeof buf, "%.9g", t);
-    out += "    <DataSet timestep=\"" + std::string(buf) + "\" part=\"2\" file=\"" + file + "\"/>\n";
+  int part = 0;
+  for (const auto* list : {&frames, &solids, &surfaces}) {
+    for (const auto& [t, file] : *list) {
+      std::snprintf(buf, sizeof buf, "%.9g", t);
+      out += "    <DataSet timestep=\"" + std::string(buf) + "\" part=\"" + std::to_string(part) + "\" file=\"" + file +
+             "\"/>\n";
+    }
+    ++part;
   }
   out += "  </Collection>\n</VTKFile>\n";
   return out;
@@ -338,6 +335,10 @@ std::string surfaceFileName(bool moving, std::uint64_t index) {
   return buf;
 }
 
+bool FrameWriter::needsSurfaces(bool moving) const {
+  return std::find(formats_.begin(), formats_.end(), "vtk") != formats_.end() && (moving || !staticSurfaceWritten_);
+}
+
 FrameWriter::FrameWriter(std::filesystem::path folder, std::vector<std::string> formats, std::string sceneName,
                          double fps)
     : folder_(std::move(folder)), formats_(std::move(formats)), name_(std::move(sceneName)), fps_(fps) {}
@@ -357,7 +358,7 @@ void FrameWriter::write(std::uint64_t index, const FrameData& frame, const Frame
   ++written_;
   if (std::find(formats_.begin(), formats_.end(), "vtk") == formats_.end()) return;
   if (solids) writeFileAtomic(folder_ / solidFrameFileName(index), encodeVtu(*solids));
-  if (surfaces && (surfaces->moving || !staticSurfaceWritten_)) {
+  if (surfaces && !surfaces->vtp.empty()) {
     writeFileAtomic(folder_ / surfaceFileName(surfaces->moving, index), surfaces->vtp);
     staticSurfaceWritten_ = !surfaces->moving;
   }

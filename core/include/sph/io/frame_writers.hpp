@@ -76,8 +76,9 @@ std::string solidFrameFileName(std::uint64_t index);
 /// (solid_surfaces_000012.vtp), else of the one file every frame lists (solid_surfaces.vtp).
 std::string surfaceFileName(bool moving, std::uint64_t index);
 
-/// The solids' surfaces for FrameWriter::write: the .vtp's text and whether it changes (a
-/// moving solid: one file per frame) or not (one file for the run).
+/// The solids' surfaces for FrameWriter::write: the .vtp's text (empty: none this frame,
+/// needsSurfaces() said no) and whether it changes (a moving solid: one file per frame) or not
+/// (one file for the run).
 struct SurfaceOutput {
   std::string vtp;
   bool moving = false;
@@ -94,6 +95,9 @@ class FrameWriter {
   /// solid_surfaces_NNNNNN.vtp per frame when a solid moves).
   void write(std::uint64_t index, const FrameData& frame, const FrameData* solids = nullptr,
              const SurfaceOutput* surfaces = nullptr);
+  /// Whether write() would write the solids' surfaces this frame (the vtk format, and a moving
+  /// solid or a static surface not written yet): the caller encodes them only then.
+  bool needsSurfaces(bool moving) const;
   const std::filesystem::path& folder() const { return folder_; }
   bool enabled() const { return !formats_.empty(); }
   std::uint64_t framesWritten() const { return written_; }
