@@ -64,8 +64,7 @@ Real SolidWalls<D>::maxWallSpeed() const {
 template <int D>
 void SolidWalls<D>::slideOut(std::size_t s, Vec<D>& x, Vec<D>& n, Real margin) const {
   const Solid<D>& solid = solids_[s];
-  const bool moves = movesAt(s);
-  auto distanceAt = [&](const Vec<D>& y) { return solid.distance(moves ? Motion<D>::unplace(poses_[s], y) : y); };
+  auto distanceAt = [&](const Vec<D>& y) { return solid.distance(placed(s, y)); };
   // the axes along which the plain push would leave the domain are the walls' normals
   const Vec<D> plain = x - distanceAt(x) * n;
   Real best = std::numeric_limits<Real>::infinity();
@@ -99,8 +98,7 @@ void SolidWalls<D>::slideOut(std::size_t s, Vec<D>& x, Vec<D>& n, Real margin) c
     return;
   }
   x = exit;
-  const Vec<D> xl = moves ? Motion<D>::unplace(poses_[s], x) : x;
-  n = moves ? Motion<D>::turn(poses_[s], solid.normal(xl)) : solid.normal(xl);
+  n = normalAt(s, placed(s, x));
 }
 
 template <int D>

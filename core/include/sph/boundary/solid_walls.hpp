@@ -99,10 +99,10 @@ class SolidWalls {
     for (std::size_t i = 0; i < solids_.size(); ++i) {
       const auto& s = solids_[i];
       const bool moves = movesAt(i);
-      const Vec<D> x0 = moves ? Motion<D>::unplace(poses_[i], x) : x;
+      const Vec<D> x0 = placed(i, x);
       const Real d = s.distance(x0);
       if (d > 0 || std::isnan(d)) continue;
-      Vec<D> n = moves ? Motion<D>::turn(poses_[i], s.normal(x0)) : s.normal(x0);
+      Vec<D> n = normalAt(i, x0);
       const Vec<D> out = x - (d - margin) * n;
       if (!beyondWall(out)) {
         x = out;
@@ -135,6 +135,12 @@ class SolidWalls {
  private:
   /// Solid s has a prescribed motion.
   bool movesAt(std::size_t s) const { return s < motions_.size() && motions_[s].moves(); }
+  /// The point of the placed solid s (at rest) that is at x now.
+  Vec<D> placed(std::size_t s, const Vec<D>& x) const { return movesAt(s) ? Motion<D>::unplace(poses_[s], x) : x; }
+  /// Solid s's normal now at its placed point x0 (placed()).
+  Vec<D> normalAt(std::size_t s, const Vec<D>& x0) const {
+    return movesAt(s) ? Motion<D>::turn(poses_[s], solids_[s].normal(x0)) : solids_[s].normal(x0);
+  }
   /// Adds, for an obstacle, the lattice points beyond the domain's walled faces (within
   /// the region, the domain grown by h) whose mirror image across those faces lies in its shell
   /// and which are not in its own shell: the mirror walls mirror the fluid, and with these the

@@ -111,11 +111,12 @@ class DfsphSolver final : public SolverBase<D> {
   /// with the mirrored velocity): D rho_i/Dt, kg/m^3/s.
   void densityRatePass();
   /// v_i -= dt a_i(kappa) over neighbours and ghosts (a ghost with its particle's kappa) and the
-  /// solids' samples (with i's, mirrored).
+  /// solids' samples (each with the fluid's kappa extrapolated to it, sampleKappaPass).
   void pressurePass(const std::vector<Real>& kappa, Real dt);
   /// The load of the step on each solid sample, N (SolidWalls::force): the reaction to the
-  /// pressure of both solves (p / rho^2 = (kappa + psi / dt) / rho, mirrored, and the hydrostatic
-  /// part) and to the no-slip viscous terms, gathered over the fluid around the sample.
+  /// pressure force of both solves (kappa + psi / dt, the fluid's own and the sample's
+  /// extrapolated with its hydrostatic part) and to the no-slip viscous terms, gathered over the
+  /// fluid around the sample.
   template <class K>
   void solidLoadPass(const K& kernel, Real dt);
   /// Each solid sample's Shepard weight and the hydrostatic part of its kappa_b, once a step.
