@@ -94,6 +94,22 @@ def metric(case, label_index, key):
 # ------------------------------------------------------------------------------------------------
 
 
+
+def finish_figure(fig, axes, outdir, name, legend_size=8, grid="major"):
+    """Grid and legend on every axis, then the figure saved as outdir/name (dpi 110) and closed;
+    returns name."""
+    for a in axes:
+        a.grid(alpha=0.3, which=grid)
+        a.legend(fontsize=legend_size)
+    return save_figure(fig, outdir, name)
+
+
+def save_figure(fig, outdir, name):
+    fig.tight_layout()
+    fig.savefig(os.path.join(outdir, name), dpi=110)
+    plt.close(fig)
+    return name
+
 def plot_dam_break(case, indir, outdir):
     mm = load_csv(os.path.join(DATA, "martin_moyce_1952_n2eq2_surge_front_table2.csv"))
     ko = load_csv(os.path.join(DATA, "koshizuka_oka_1996_front_dualsphysics.csv"))
@@ -115,13 +131,7 @@ def plot_dam_break(case, indir, outdir):
     ax[1].plot(h6["tau"], h6["H"], "ko", mfc="none", label="Martin & Moyce 1952, Table 6")
     ax[1].set(xlabel=r"$\tau = t\sqrt{g/a}$", ylabel=r"$H = h/2a$", title="residual column height at the back wall",
               xlim=(0, 5.5), ylim=(0, 1.05))
-    for a in ax:
-        a.grid(alpha=0.3)
-        a.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(os.path.join(outdir, "dam_break.png"), dpi=110)
-    plt.close(fig)
-    return "dam_break.png"
+    return finish_figure(fig, ax, outdir, "dam_break.png")
 
 
 def plot_hydrostatic(case, indir, outdir):
@@ -153,14 +163,7 @@ def plot_hydrostatic(case, indir, outdir):
     ax[2].set(xlabel="t (s)", ylabel=r"kinetic energy / $M g H$", title="kinetic energy")
     ax[3].axhline(1, color="k", lw=0.8)
     ax[3].set(xlabel="t (s)", ylabel=r"$p / \rho_0 g (H - y)$", title="pressure sensor at half depth")
-    for a in ax:
-        a.grid(alpha=0.3)
-        a.legend(fontsize=8)
-    fig.tight_layout()
-    fn = f"{name}.png"
-    fig.savefig(os.path.join(outdir, fn), dpi=110)
-    plt.close(fig)
-    return fn
+    return finish_figure(fig, ax, outdir, f"{name}.png")
 
 
 def plot_lobovsky(case, indir, outdir):
@@ -182,13 +185,7 @@ def plot_lobovsky(case, indir, outdir):
         for r, d in runs:
             a.plot(d["T"], d[sim], label=f"sphkit {r['label']}")
         a.set(xlabel=r"$t\sqrt{g/H}$", ylabel=r"$h / H$", title="water height, gauge " + title, xlim=(0, 8))
-    for a in ax:
-        a.grid(alpha=0.3)
-        a.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(os.path.join(outdir, "lobovsky.png"), dpi=110)
-    plt.close(fig)
-    return "lobovsky.png"
+    return finish_figure(fig, ax, outdir, "lobovsky.png", legend_size=7)
 
 
 def plot_spheric_test2(case, indir, outdir):
@@ -212,13 +209,7 @@ def plot_spheric_test2(case, indir, outdir):
         for r, d in runs:
             a.plot(d["t"], d[sim], lw=0.9, label=f"sphkit {r['label']}")
         a.set(xlabel="t (s)", ylabel="h (m)", title="water height, gauge " + title, xlim=(0, 6))
-    for a in ax:
-        a.grid(alpha=0.3)
-        a.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(os.path.join(outdir, "spheric_test2.png"), dpi=110)
-    plt.close(fig)
-    return "spheric_test2.png"
+    return finish_figure(fig, ax, outdir, "spheric_test2.png", legend_size=7)
 
 
 def poiseuille_series(eta, s, terms=200):
@@ -264,10 +255,7 @@ def plot_poiseuille(case, indir, outdir):
         a.grid(alpha=0.3)
     for a in ax[1:]:
         a.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(os.path.join(outdir, "poiseuille.png"), dpi=110)
-    plt.close(fig)
-    return "poiseuille.png"
+    return save_figure(fig, outdir, "poiseuille.png")
 
 
 def plot_taylor_green(case, indir, outdir):
@@ -289,13 +277,7 @@ def plot_taylor_green(case, indir, outdir):
     ax[0].set(xlabel=r"$t U / L$", ylabel=r"$u_{max} / U$", title="maximum velocity")
     ax[1].set(xlabel=r"$t U / L$", ylabel=r"$E_k / E_{k0}$", title="kinetic energy")
     ax[2].set(xlabel=r"$t U / L$", ylabel=r"$u / (U e^{bt})$", title="relative to the exact decay")
-    for a in ax:
-        a.grid(alpha=0.3, which="both")
-        a.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(os.path.join(outdir, "taylor_green.png"), dpi=110)
-    plt.close(fig)
-    return "taylor_green.png"
+    return finish_figure(fig, ax, outdir, "taylor_green.png", legend_size=7, grid="both")
 
 
 # ------------------------------------------------------------------------------------------------
