@@ -65,14 +65,10 @@ std::vector<std::string> problems(sph::SimulationBase& sim) {
   if (!s.sinks.empty()) p.push_back("/sinks: sinks" + later);
   if (!s.probes.empty()) p.push_back("/probes: probes" + later);
   if (!s.solids.empty()) p.push_back("/solids: solids" + later);
-  for (int k = 0; k < s.dimension; ++k)
-    if (s.periodic[static_cast<std::size_t>(k)])
-      p.push_back("/domain/periodic/" + std::to_string(k) + ": periodic axes" + later);
   // what the solver itself cannot run decomposed (SolverBase::decompositionProblem)
   sph::withDimension(sim, [&](auto& S) {
-    // (periodic axes and solids are reported above, at /domain/periodic and /solids)
-    if (const std::string why = S.solver().decompositionProblem();
-        !why.empty() && why != "periodic axes" && why != "solids")
+    // (solids are reported above, at /solids)
+    if (const std::string why = S.solver().decompositionProblem(); !why.empty() && why != "solids")
       p.push_back("/" + s.solver + (why.find(':') != std::string::npos ? "/" : ": ") + why + later);
     const auto& P = S.particles();
     for (std::size_t i = 0; i < s.outputFields.size(); ++i) {

@@ -53,6 +53,29 @@ case $case in
     scene="$scenes/dam_break_3d.json"
     args+=(--end-time 0.2 --fps 20 --set particle_spacing=0.016 --set kernel.support_radius=0.032)
     ;;
+  dfsph_2d) scene="$scenes/dam_break_2d.json" args+=(--end-time 0.3 --fps 10 --set solver=dfsph --set wcsph=null) ;;
+  dfsph_3d)
+    scene="$scenes/dam_break_3d.json"
+    args+=(--end-time 0.3 --fps 10 --set solver=dfsph --set wcsph=null --set particle_spacing=0.016
+      --set kernel.support_radius=0.032)
+    ;;
+  poiseuille_2d | poiseuille_2d_dfsph)
+    # the validation's periodic channel made four times longer (80 x 20 particles), so that RCB
+    # cuts across the periodic axis and the first and last ranks meet at the seam
+    scene="$here/../../validation/scenes/poiseuille_2d.json"
+    args+=(--end-time 0.05 --fps 60 --set 'domain.max=[0.002,0.001]' --set 'fluids.0.max=[0.002,0.001]')
+    [[ $case == poiseuille_2d_dfsph ]] && args+=(--set solver=dfsph --set wcsph=null --set dfsph.viscosity=1e-6)
+    ;;
+  periodic_2d)
+    # the 2D dam break, periodic along x: the column at the left side collapses across the seam
+    # onto the right side, between the first and the last rank
+    scene="$scenes/dam_break_2d.json" args+=(--end-time 0.12 --fps 25 --set 'boundary.periodic=[true,false]')
+    ;;
+  periodic_3d)
+    scene="$scenes/dam_break_3d.json"
+    args+=(--end-time 0.2 --fps 20 --set particle_spacing=0.016 --set kernel.support_radius=0.032
+      --set 'boundary.periodic=[true,false,false]')
+    ;;
   two_particles_3d)
     # fewer particles than ranks: with 3 ranks one owns nothing
     scene="$out/two_particles_3d.json"
@@ -97,7 +120,8 @@ done
 steps=$(awk '/^steps/ {print $2}' "$out/mpi.txt")
 migrated=$(sed -n 's/^ranks .*; \([0-9]*\) particles migrated after the first partition.*/\1/p' "$out/mpi.txt")
 [[ -n $migrated ]] || { echo "FAIL: no migration count in the summary"; exit 1; }
-if [[ $case != two_particles_3d ]] && ((ranks > 1 && migrated == 0)); then
+# (two particles on three ranks stay where they are; the channel's flow moves 1 % of a spacing)
+if [[ $case != two_particles_3d && $case != poiseuille_2d* ]] && ((ranks > 1 && migrated == 0)); then
   echo "FAIL: no particle changed ranks: the run did not test migration"
   exit 1
 fi

@@ -82,9 +82,13 @@ struct Owned {
 /// exactly the particles of other ranks within the ghost radius of its region (the bounding box
 /// of its owned particles), with the owners' position, velocity and mass; every pair closer
 /// than h (float test, as the neighbour search) with an owned particle is owned or a ghost here;
-/// every owned particle lies in its own cut box.
+/// every owned particle lies in its own cut box. With `periodic`, axis 0 has period 1 (the
+/// lattice's length): distances along it are the minimum image's.
 template <int D>
-void expectGhostsMatchBruteForce(const sph::mpi::ZoltanDecomposition<D>& dec, const sph::ParticleSet<D>& P, Real h) {
+void expectGhostsMatchBruteForce(const sph::mpi::ZoltanDecomposition<D>& dec, const sph::ParticleSet<D>& P, Real h,
+                                 bool periodic = false) {
+  std::array<double, D> period{};
+  if (periodic) period[0] = 1;
   const std::size_t owned = dec.ownedCount();
   EXPECT_EQ(P.size(), owned + dec.ghostCount());
   std::vector<Owned> mine(owned);
@@ -102,7 +106,17 @@ void expectGhostsMatchBruteForce(const sph::mpi::ZoltanDecomposition<D>& dec, co
   for (const Owned& o : all) {
     sph::Vec<D> x;
     for (int k = 0; k < D; ++k) x[k] = o.x[k];
-    if (o.rank != dec.rank() && box.template distance2<D>(x) <= rq * rq) expected.push_back(o.id);
+    // (the box distance written out here, the minimum image by hand: not Box::distance2)
+    double d2 = 0;
+    for (int k = 0; k < D; ++k) {
+      auto along = [&](double v) {
+        return v < box.lo[std::size_t(k)] ? box.lo[std::size_t(k)] - v : std::max(v - box.hi[std::size_t(k)], 0.0);
+      };
+      double d = along(x[k]);
+      if (period[std::size_t(k)] > 0) d = std::min({d, along(x[k] - 1.0), along(x[k] + 1.0)});
+      d2 += d * d;
+    }
+    if (o.rank != dec.rank() && d2 <= rq * rq) expected.push_back(o.id);
   }
   std::sort(expected.begin(), expected.end());
   std::sort(got.begin(), got.end());
@@ -114,6 +128,7 @@ void expectGhostsMatchBruteForce(const sph::mpi::ZoltanDecomposition<D>& dec, co
     for (const Owned& o : all) {
       sph::Vec<D> r;
       for (int k = 0; k < D; ++k) r[k] = P.position[i][k] - o.x[k];
+      if (periodic) r[0] -= std::round(r[0]);  // the minimum image
       if (sph::dot<D>(r, r) < h * h) {
         ++pairs;
         EXPECT_TRUE(here.count(o.id)) << "neighbour " << o.id << " of " << P.id[i] << " missing on rank " << dec.rank();
@@ -144,12 +159,15 @@ void expectAllParticlesOnce(const sph::ParticleSet<D>& P, std::size_t owned, std
 }
 
 template <int D>
-void migrationAndGhosts(int n) {
+void migrationAndGhosts(int n, bool periodic = false) {
   std::vector<Real>* tag = nullptr;
   sph::ParticleSet<D> P = lattice<D>(n, &tag);
   const std::size_t total = P.size();
   const Real h = Real(2.0) / n;
   sph::mpi::ZoltanDecomposition<D> dec;
+  std::array<double, D> period{};
+  if (periodic) period[0] = 1;
+  dec.setPeriods(period);
   dec.attach(P);
   EXPECT_EQ(dec.globalCount(), total);
   std::uint64_t exported = 0;
@@ -158,7 +176,7 @@ void migrationAndGhosts(int n) {
     const std::size_t owned = dec.exchange(P, h);
     EXPECT_EQ(dec.globalCount(), total);
     expectAllParticlesOnce(P, owned, total, *tag);
-    expectGhostsMatchBruteForce(dec, P, h);
+    expectGhostsMatchBruteForce(dec, P, h, periodic);
     if (round > 0) {
       const std::uint64_t e = dec.exportedCount();
       std::uint64_t sum = 0;
@@ -177,6 +195,8 @@ void migrationAndGhosts(int n) {
         c[k + 1] = std::sin(a) * u + std::cos(a) * w;
       }
       P.position[i] = c + Real(0.5);
+      // periodic: back into [0, 1) along axis 0, as the wall model wraps a particle
+      if (periodic) P.position[i][0] -= std::floor(P.position[i][0]);
     }
   }
   if (worldSize() > 1) EXPECT_GT(exported, 0u) << "the moves should have migrated particles";
@@ -188,6 +208,15 @@ TEST(ZoltanDecomposition, MigrationKeepsParticlesAndGhostsMatchBruteForce2D) {
 
 TEST(ZoltanDecomposition, MigrationKeepsParticlesAndGhostsMatchBruteForce3D) {
   migrationAndGhosts<3>(9);
+}
+
+// Periodic along x: the ranks at the two ends of the axis see each other across the seam.
+TEST(ZoltanDecomposition, PeriodicGhostsMatchBruteForce2D) {
+  migrationAndGhosts<2>(24, true);
+}
+
+TEST(ZoltanDecomposition, PeriodicGhostsMatchBruteForce3D) {
+  migrationAndGhosts<3>(9, true);
 }
 
 // numerics.rebalance_imbalance: all particles crowd into one corner, which one rank owns under
@@ -373,6 +402,22 @@ TEST(DecomposedWcsph, DamBreak3DShiftingBitwise) {
 
 TEST(DecomposedWcsph, DamBreak3DBitwise) {
   solverBitwise<3>("dam_break_3d.json", {"particle_spacing=0.016", "kernel.support_radius=0.032"}, 15);
+}
+
+// DFSPH: the neighbours' kappa and velocities refreshed in every Jacobi iteration, the mean
+// errors that end the solves summed exactly (exact_sum.hpp), dt from the maxima of all ranks.
+TEST(DecomposedDfsph, DamBreak2DBitwise) {
+  solverBitwise<2>("dam_break_2d.json", {"solver=\"dfsph\"", "wcsph=null"}, 60);
+}
+
+TEST(DecomposedDfsph, DamBreak2DWithoutWarmStartOrDivergenceSolveBitwise) {
+  solverBitwise<2>("dam_break_2d.json",
+                   {"solver=\"dfsph\"", "wcsph=null", "dfsph.warm_start=false", "dfsph.divergence_solver=false"}, 40);
+}
+
+TEST(DecomposedDfsph, DamBreak3DBitwise) {
+  solverBitwise<3>("dam_break_3d.json",
+                   {"solver=\"dfsph\"", "wcsph=null", "particle_spacing=0.016", "kernel.support_radius=0.032"}, 15);
 }
 
 }  // namespace

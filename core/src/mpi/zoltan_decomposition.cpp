@@ -323,7 +323,7 @@ std::size_t ZoltanDecomposition<D>::exchange(ParticleSet<D>& P, Real h) {
   const double rq = Decomposition<D>::ghostRadius(h), rq2 = rq * rq;
   for (std::size_t i = 0; i < owned_; ++i)
     for (int r = 0; r < size_; ++r)
-      if (r != rank_ && I.regions[static_cast<std::size_t>(r)].template distance2<D>(P.position[i]) <= rq2) {
+      if (r != rank_ && I.regions[static_cast<std::size_t>(r)].template distance2<D>(P.position[i], period_) <= rq2) {
         I.sendIndex.push_back(static_cast<int>(i));
         I.sendTo.push_back(r);
       }
@@ -392,6 +392,24 @@ double ZoltanDecomposition<D>::sumAll(double local) const {
   MPI_Allgather(&local, 1, MPI_DOUBLE, all.data(), 1, MPI_DOUBLE, comm_);
   double s = 0;
   for (double v : all) s += v;
+  return s;
+}
+
+template <int D>
+ExactSum ZoltanDecomposition<D>::sumAll(const ExactSum& local) const {
+  // integers: the order does not matter; rank order all the same
+  const auto bits = static_cast<UInt128>(local.fixed);
+  const std::uint64_t mine[3] = {static_cast<std::uint64_t>(bits), static_cast<std::uint64_t>(bits >> 64),
+                                 local.overflow};
+  std::vector<std::uint64_t> all(3 * static_cast<std::size_t>(size_));
+  MPI_Allgather(mine, 3, MPI_UINT64_T, all.data(), 3, MPI_UINT64_T, comm_);
+  ExactSum s;
+  for (std::size_t r = 0; r < static_cast<std::size_t>(size_); ++r) {
+    ExactSum part;
+    part.fixed = static_cast<Int128>((static_cast<UInt128>(all[3 * r + 1]) << 64) | all[3 * r]);
+    part.overflow = all[3 * r + 2];
+    s += part;
+  }
   return s;
 }
 

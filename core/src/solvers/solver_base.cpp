@@ -43,6 +43,11 @@ void SolverBase<D>::setDecomposition(Decomposition<D>* d) {
   if (d) {
     const std::string why = this->decompositionProblem();
     if (!why.empty()) throw std::invalid_argument(why + " cannot run decomposed (docs/mpi.md)");
+    const Domain<D>& dom = domainOf(walls_);
+    std::array<double, D> period{};
+    for (int k = 0; k < D; ++k)
+      if (dom.periodic[k]) period[k] = static_cast<double>(dom.max[k]) - static_cast<double>(dom.min[k]);
+    d->setPeriods(period);
     d->attach(particles_);
   }
   decomposition_ = d;
@@ -161,6 +166,27 @@ requires SupportedDim<D> Real SolverBase<D>::maxSpeed()
 const {
   const auto& v = particles_.velocity;
   return std::sqrt(maxOverParticles([&](std::size_t i) { return lengthSquared<D>(v[i]); }));
+}
+
+template <int D>
+requires SupportedDim<D> DensityError SolverBase<D>::measureDensityError(std::vector<Real>& scratch)
+const {
+  const auto& P = particles_;
+  const Real rho0 = common_.restDensity;
+  if (!decomposition_) return densityError(P.density, rho0, scratch);
+  const Decomposition<D>& d = *decomposition_;
+  const std::size_t n = ownedCount();
+  DensityError e;
+  const std::size_t total = d.globalCount();
+  if (total == 0) return e;
+  e.max = d.maxAll(parallelMax<Real>(n, 0, [&](std::size_t i) { return (P.density[i] - rho0) / rho0; }));
+  scratch.resize(n);
+  parallelFor(n, [&](std::size_t i) { scratch[i] = std::max((P.density[i] - rho0) / rho0, Real(0)); });
+  e.mean = static_cast<Real>(d.sumAll(compressionSum(scratch)).value() / static_cast<double>(total));
+  const std::size_t rank =
+      std::min(total - 1, static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(total))) - 1);
+  e.p99 = d.selectAll(scratch, rank);
+  return e;
 }
 
 template class SolverBase<2>;

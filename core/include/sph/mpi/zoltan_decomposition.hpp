@@ -15,6 +15,7 @@
 // ranks' particle counts out of balance (setRebalanceImbalance()).
 #include <mpi.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -43,15 +44,17 @@ class Session {
 /// An axis-aligned region (the unused axes of 2D are [0, 0]); +-DBL_MAX on open sides.
 struct Box {
   std::array<double, 3> lo{}, hi{};
-  /// Squared distance from x (D coordinates) to the box, 0 inside.
+  /// Squared distance from x (D coordinates) to the box, 0 inside; along an axis with a
+  /// period > 0 the shortest over x and its images x +- period (the minimum image).
   template <int D>
-  double distance2(const Vec<D>& x) const {
+  double distance2(const Vec<D>& x, const std::array<double, D>& period = {}) const {
     double s = 0;
     for (int k = 0; k < D; ++k) {
+      const auto K = static_cast<std::size_t>(k);
+      auto along = [&](double v) { return v < lo[K] ? lo[K] - v : v > hi[K] ? v - hi[K] : 0.0; };
       const double v = static_cast<double>(x[k]);
-      const double d = v < lo[static_cast<std::size_t>(k)]   ? lo[static_cast<std::size_t>(k)] - v
-                       : v > hi[static_cast<std::size_t>(k)] ? v - hi[static_cast<std::size_t>(k)]
-                                                             : 0.0;
+      double d = along(v);
+      if (period[K] > 0) d = std::min({d, along(v - period[K]), along(v + period[K])});
       s += d * d;
     }
     return s;
@@ -67,12 +70,14 @@ class ZoltanDecomposition final : public Decomposition<D> {
   ZoltanDecomposition& operator=(const ZoltanDecomposition&) = delete;
 
   void attach(ParticleSet<D>& particles) override;
+  void setPeriods(const std::array<double, D>& period) override { period_ = period; }
   std::size_t exchange(ParticleSet<D>& particles, Real h) override;
   void refreshBytes(void* data, std::size_t elementSize) override;
   std::size_t globalCount() const override { return global_; }
   Real maxAll(Real local) const override;
   std::uint64_t minAll(std::uint64_t local) const override;
   double sumAll(double local) const override;
+  ExactSum sumAll(const ExactSum& local) const override;
   Real selectAll(std::span<const Real> values, std::uint64_t k) const override;
 
   int rank() const { return rank_; }
@@ -117,6 +122,7 @@ class ZoltanDecomposition final : public Decomposition<D> {
   MPI_Comm comm_;
   int rank_ = 0, size_ = 1;
   std::size_t global_ = 0, owned_ = 0, ghosts_ = 0, exported_ = 0;
+  std::array<double, D> period_{};  // per axis: the period of a periodic axis, 0 for a walled one
   std::uint64_t exportedTotal_ = 0;
   std::uint64_t rebalances_ = 0;
   double rebalanceImbalance_ = 0;

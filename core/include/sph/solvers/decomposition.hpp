@@ -15,12 +15,14 @@
 //
 // Global figures (the time step, maxima, sums, a percentile) go through the reductions below,
 // in a fixed order.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
 #include <vector>
 
 #include "sph/math/vec.hpp"
+#include "sph/parallel/exact_sum.hpp"
 #include "sph/particles/particle_set.hpp"
 
 namespace sph {
@@ -33,6 +35,10 @@ class Decomposition {
   /// Called once when the decomposition is attached to a solver whose particle set holds the
   /// same particles on every rank: keeps one copy of each (the first exchange distributes them).
   virtual void attach(ParticleSet<D>& particles) = 0;
+  /// The periods of the domain's periodic axes (0 for a walled axis), set by the solver when it
+  /// attaches: the halo then counts distances across the seams too (the minimum image), since a
+  /// particle near the far side of the domain is seen across the seam (mirror_walls.hpp).
+  virtual void setPeriods(const std::array<double, D>& period) = 0;
   /// Start of a step (the set holds owned particles only): migration, then the ghosts of every
   /// particle of another rank within ghostRadius(h) of this rank's region. Returns the number of
   /// owned particles, which come first in the set.
@@ -51,6 +57,8 @@ class Decomposition {
   virtual std::uint64_t minAll(std::uint64_t local) const = 0;
   /// Sum over the ranks, added in rank order.
   virtual double sumAll(double local) const = 0;
+  /// The same for an exact sum (any order gives the same bits: the serial build's).
+  virtual ExactSum sumAll(const ExactSum& local) const = 0;
   /// The k-th smallest (0-based) of the non-negative values of all ranks together (exact).
   virtual Real selectAll(std::span<const Real> values, std::uint64_t k) const = 0;
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "sph/math/vec.hpp"
+#include "sph/parallel/exact_sum.hpp"
 #include "sph/parallel/parallel_for.hpp"
 
 namespace sph {
@@ -20,8 +21,14 @@ struct DensityError {
   Real max = 0;   ///< its maximum
 };
 
+/// The sum of the compressions in `e` (scratch of densityError), in any order the same bits
+/// (exact_sum.hpp): the mean of a decomposed run (docs/mpi.md) is the serial build's.
+inline ExactSum compressionSum(std::span<const Real> e) {
+  return parallelSum<ExactSum>(e.size(), [&](std::size_t i) { return ExactSum::of(static_cast<double>(e[i])); });
+}
+
 /// The measure of `density` against rest density rho0; `scratch` is reused between calls.
-/// Deterministic for any thread count (fixed-order sum, exact max, a selection).
+/// Deterministic for any thread count and order (exact sum, exact max, a selection).
 inline DensityError densityError(std::span<const Real> density, Real rho0, std::vector<Real>& scratch) {
   DensityError e;
   const std::size_t n = density.size();
@@ -29,8 +36,7 @@ inline DensityError densityError(std::span<const Real> density, Real rho0, std::
   e.max = parallelMax<Real>(n, 0, [&](std::size_t i) { return (density[i] - rho0) / rho0; });
   scratch.resize(n);
   parallelFor(n, [&](std::size_t i) { scratch[i] = std::max((density[i] - rho0) / rho0, Real(0)); });
-  e.mean = static_cast<Real>(parallelSum<double>(n, [&](std::size_t i) { return static_cast<double>(scratch[i]); }) /
-                             static_cast<double>(n));
+  e.mean = static_cast<Real>(compressionSum(scratch).value() / static_cast<double>(n));
   // nearest rank: the smallest value with at least 99 % of the particles at or below it
   const std::size_t rank = std::min(n - 1, static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(n))) - 1);
   std::nth_element(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(rank), scratch.end());

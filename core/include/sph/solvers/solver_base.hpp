@@ -18,6 +18,7 @@
 #include "sph/neighbors/compact_neighbor_list.hpp"
 #include "sph/neighbors/uniform_grid.hpp"
 #include "sph/parallel/parallel_for.hpp"
+#include "sph/solvers/density_error.hpp"
 #include "sph/solvers/solver.hpp"
 
 namespace sph {
@@ -229,6 +230,10 @@ class SolverBase : public Solver<D> {
     const Real local = parallelMax<Real>(ownedCount(), 0, f);
     return decomposition_ ? decomposition_->maxAll(local) : local;
   }
+  /// The density-error measure (density_error.hpp) of the owned particles' density, over all
+  /// ranks when decomposed: the exact maximum, percentile and (exact_sum.hpp) mean, the same
+  /// bits as the serial build's. `scratch` is reused between calls.
+  DensityError measureDensityError(std::vector<Real>& scratch) const;
   /// End of a decomposed step: drops the ghosts (nothing without a decomposition).
   void dropGhosts() {
     if (!ghosts_) return;

@@ -104,6 +104,13 @@ void DfsphSolver<D>::initialize() {
 }
 
 template <int D>
+requires SupportedDim<D> std::string DfsphSolver<D>::decompositionProblem()
+const {
+  if (!this->solidWalls_.empty()) return "solids";
+  return "";
+}
+
+template <int D>
 requires SupportedDim<D> Real DfsphSolver<D>::speedLimit()
 const {
   // a particle this fast would need a step below min_dt: flung out by a blow-up
@@ -217,7 +224,7 @@ void DfsphSolver<D>::wallFactors(const K& Wk) {
     const Real d = glm::length(r);
     return d > 0 && d < h ? (P.mass[i] * Wk.derivative(d) / d) * r : Vec<D>(0);
   };
-  parallelFor(P.size(), [&](std::size_t i) {
+  parallelFor(this->ownedCount(), [&](std::size_t i) {
     const std::uint32_t g0 = ghostBegin_[i], g1 = ghostBegin_[i + 1];
     if (g1 == g0) return;
     const Vec<D> xi = x[i];
@@ -276,9 +283,14 @@ void DfsphSolver<D>::densityAndFactors() {
     wallFactors(k);
   });
   auto& P = this->particles_;
-  lastError_ = densityError(P.density, this->common_.restDensity, selectBuffer_);
+  lastError_ = this->measureDensityError(selectBuffer_);
   predictionGap_ = lastError_.mean - lastPredictedError_;
   this->checkFinite(kStageNames[kDensity], "density", &P.density, nullptr);
+  if (auto* d = this->decomposition_) {
+    // the passes read the neighbours' density (and 1 / rho): the ghosts get their owners'
+    d->refresh(P.density);
+    for (std::size_t g = this->ownedCount(); g < P.size(); ++g) invRho_[g] = Real(1) / P.density[g];
+  }
 }
 
 template <int D>
@@ -328,7 +340,7 @@ requires SupportedDim<D>
 template <class W>
 void DfsphSolver<D>::countGhosts(const W& walls) {
   auto& P = this->particles_;
-  const std::size_t n = P.size();
+  const std::size_t n = this->ownedCount();
   const std::span<const Vec<D>> x = P.position;
   ghostBegin_.assign(n + 1, 0);
   sampleBegin_.assign(n + 1, 0);
@@ -359,7 +371,7 @@ void DfsphSolver<D>::densityPass(const K& Wk, const W& walls) {
   const Real mb = sampleMass_;
   pairFactor_.resize(std::max(pairFactor_.size(), nbrs.blockCount()));
   for (std::size_t b = 0; b < nbrs.blockCount(); ++b) pairFactor_[b].resize(nbrs.blockSize(b));
-  parallelFor(P.size(), [&](std::size_t i) {
+  parallelFor(this->ownedCount(), [&](std::size_t i) {
     const Vec<D> xi = x[i];
     Real rho = P.mass[i] * Wk.selfValue();
     Vec<D> sumF(0);
@@ -424,7 +436,7 @@ void DfsphSolver<D>::densityRatePass() {
   const std::span<const Vec<D>> x = P.position;
   const auto& nbrs = this->neighbors_;
   const std::vector<Vec<D>>& wallVelocity = this->solidWalls_.wallVelocity;
-  parallelFor(P.size(), [&](std::size_t i) {
+  parallelFor(this->ownedCount(), [&](std::size_t i) {
     const Vec<D> xi = x[i], vi = P.velocity[i];
     Real rate = 0;
     const auto range = nbrs.rangeOf(i);
@@ -448,17 +460,19 @@ void DfsphSolver<D>::densityRatePass() {
 
 template <int D>
 requires SupportedDim<D>
-void DfsphSolver<D>::pressurePass(const std::vector<Real>& kappa, Real dt) {
+void DfsphSolver<D>::pressurePass(std::vector<Real>& kappa, Real dt) {
   auto& P = this->particles_;
   const auto& nbrs = this->neighbors_;
+  auto* d = this->decomposition_;
+  if (d) d->refresh(kappa);  // the neighbours' kappa of this pass
   // kappa_j / rho_j once per particle: one load per neighbour in the pass below
   kappaOverRho_.resize(P.size());
-  parallelFor(P.size(), [&](std::size_t i) { kappaOverRho_[i] = kappa[i] * invRho_[i]; });
+  parallelFor(P.size(), [&](std::size_t i) { kappaOverRho_[i] = kappa[i] * invRho_[i]; });  // ghosts too
   const std::vector<Real>& kr = kappaOverRho_;
   const std::span<const Vec<D>> x = P.position;
   if (!this->solidWalls_.empty()) this->withSolverKernel([&](const auto& k) { sampleKappaPass(k, kappa); });
   const Real invRho0 = Real(1) / this->common_.restDensity;
-  parallelFor(P.size(), [&](std::size_t i) {
+  parallelFor(this->ownedCount(), [&](std::size_t i) {
     const Vec<D> xi = x[i];
     const Real ki = kr[i];
     Vec<D> acc(0);
@@ -477,6 +491,7 @@ void DfsphSolver<D>::pressurePass(const std::vector<Real>& kappa, Real dt) {
       acc -= (ki + sampleKappa_[samplePairs_[k].sample] * invRho0) * samplePairs_[k].g;
     P.velocity[i] += dt * acc;
   });
+  if (d) d->refresh(P.velocity);  // the next density rate reads the neighbours' new velocities
 }
 
 template <int D>
@@ -494,7 +509,7 @@ void DfsphSolver<D>::viscosityPass(const K& Wk, const W& walls) {
   const bool solidViscous = solids && viscous && this->wallParams_.slip == WallSlip::NoSlip;
   const Real mb = sampleMass_, invRho0 = Real(1) / this->common_.restDensity;
   const auto sampleMass = [mb](std::size_t) { return mb; };
-  parallelFor(P.size(), [&](std::size_t i) {
+  parallelFor(this->ownedCount(), [&](std::size_t i) {
     const Vec<D> xi = x[i], vi = P.velocity[i];
     const Real rhoi = P.density[i], invRhoi = invRho_[i];
     Vec<D> acc(0), hydrostatic(0);
@@ -578,7 +593,9 @@ template <int D>
 requires SupportedDim<D>
 int DfsphSolver<D>::solve(bool density, Real dt) {
   auto& P = this->particles_;
-  const std::size_t n = P.size();
+  const std::size_t n = this->ownedCount();
+  const auto* dec = this->decomposition_;
+  const std::size_t everyone = this->globalParticleCount();
   const Real rho0 = this->common_.restDensity;
   // The density solve's prediction is first order in dt, and the measure counts only
   // compression (max(rho/rho0 - 1, 0) of a density that scatters about the prediction): the
@@ -596,7 +613,7 @@ int DfsphSolver<D>::solve(bool density, Real dt) {
   std::vector<Real>& total = density ? kappa_ : kappaV_;
   const Real apply = density ? dt : Real(1);
   const Real invDt2 = Real(1) / (dt * dt);
-  if (n == 0) return 0;
+  if (everyone == 0) return 0;
   if (!params_.warmStart) {
     std::fill(total.begin(), total.end(), Real(0));
   } else {
@@ -626,23 +643,23 @@ int DfsphSolver<D>::solve(bool density, Real dt) {
     // Jacobi (Bender & Koschier 2017, algorithms 2 and 3): each particle's own correction of its
     // predicted compression, one-sided: an expanding particle (the free surface, a splash) gets
     // none, so kappa only grows within a step
-    error = static_cast<Real>(parallelSum<double>(n,
-                                                  [&](std::size_t i) {
-                                                    Real raw, err;
-                                                    if (density) {
-                                                      const Real predicted =
-                                                          rho0 + (P.density[i] - rho0) * errorShare_ + dt * rate_[i];
-                                                      err = std::max(predicted - rho0, Real(0));
-                                                      raw = (predicted - rho0) * factor_[i] * invDt2;
-                                                    } else {
-                                                      const Real rate = count_[i] < fullCount_ ? Real(0) : rate_[i];
-                                                      err = std::max(rate, Real(0)) * dt;
-                                                      raw = rate * factor_[i];
-                                                    }
-                                                    step_[i] = std::max(raw, Real(0));
-                                                    return static_cast<double>(err);
-                                                  }) /
-                              (static_cast<double>(n) * rho0));
+    // the mean in an exact sum (exact_sum.hpp): the same bits on any number of ranks, so that
+    // every rank, and the serial build, end the solve after the same iteration
+    const ExactSum local = parallelSum<ExactSum>(n, [&](std::size_t i) {
+      Real raw, err;
+      if (density) {
+        const Real predicted = rho0 + (P.density[i] - rho0) * errorShare_ + dt * rate_[i];
+        err = std::max(predicted - rho0, Real(0));
+        raw = (predicted - rho0) * factor_[i] * invDt2;
+      } else {
+        const Real rate = count_[i] < fullCount_ ? Real(0) : rate_[i];
+        err = std::max(rate, Real(0)) * dt;
+        raw = rate * factor_[i];
+      }
+      step_[i] = std::max(raw, Real(0));
+      return ExactSum::of(static_cast<double>(err));
+    });
+    error = static_cast<Real>((dec ? dec->sumAll(local) : local).value() / (static_cast<double>(everyone) * rho0));
     if (it >= minIt && error <= eta) break;
     if (it >= maxIt) {
       ++(density ? unconvergedDensity_ : unconvergedDivergence_);
@@ -683,13 +700,10 @@ template <int D>
 requires SupportedDim<D> Real DfsphSolver<D>::timeStep(Real dtCap)
 const {
   const auto& P = this->particles_;
-  const std::size_t n = P.size();
   // the moving solids' samples count as particles: a paddle sets the pace before the fluid moves
-  const Real vmax =
-      std::max(std::sqrt(parallelMax<Real>(n, 0, [&](std::size_t i) { return lengthSquared<D>(P.velocity[i]); })),
-               this->solidWalls_.maxWallSpeed());
+  const Real vmax = std::max(this->maxSpeed(), this->solidWalls_.maxWallSpeed());
   const Real amax =
-      std::sqrt(parallelMax<Real>(n, 0, [&](std::size_t i) { return lengthSquared<D>(P.acceleration[i]); }));
+      std::sqrt(this->maxOverParticles([&](std::size_t i) { return lengthSquared<D>(P.acceleration[i]); }));
   const Real lambda = this->common_.cflFactor, dx = this->spacing_;
   Real dt = cflTimeStep(lambda, dx, vmax, params_.step.minTimeStep, this->common_.maxTimeStep) * scale_.scale;
   // the force bound, and the explicit viscosity's diffusion bound 0.125 hs^2 / nu (Morris et al. 1997)
@@ -746,7 +760,8 @@ requires SupportedDim<D> StepInfo DfsphSolver<D>::step(Real dtCap) {
       savedVelocity_.assign(P.velocity.begin(), P.velocity.end());
       savedKappa_.assign(kappa_.begin(), kappa_.end());
     }
-    parallelFor(P.size(), [&](std::size_t i) { P.velocity[i] += dt * P.acceleration[i]; });
+    parallelFor(this->ownedCount(), [&](std::size_t i) { P.velocity[i] += dt * P.acceleration[i]; });
+    if (auto* d = this->decomposition_) d->refresh(P.velocity);
     clock.lap(stageIds_[kPredict]);
     lastDensityIterations_ = densitySolve(dt);
     densityIterations_ += static_cast<std::uint64_t>(lastDensityIterations_);
@@ -766,7 +781,7 @@ requires SupportedDim<D> StepInfo DfsphSolver<D>::step(Real dtCap) {
   // 2.414 (measured 2.444; low resolution, H/dx = 20).
   if (!Wl.empty()) this->withSolverKernel([&](const auto& k) { solidLoadPass(k, dt); });
   const Real invDt = Real(1) / dt;
-  parallelFor(P.size(), [&](std::size_t i) {
+  parallelFor(this->ownedCount(), [&](std::size_t i) {
     P.position[i] += dt * P.velocity[i];
     P.pressure[i] = (kappa_[i] + kappaV_[i] * invDt) * P.density[i];
   });
@@ -789,6 +804,7 @@ requires SupportedDim<D> StepInfo DfsphSolver<D>::step(Real dtCap) {
   info.meanCompression = lastError_.mean;
   info.p99Compression = lastError_.p99;
   info.maxSpeed = this->maxSpeed();
+  this->dropGhosts();
   return info;
 }
 

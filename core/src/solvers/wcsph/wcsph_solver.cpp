@@ -218,12 +218,7 @@ void WcsphSolver<D>::densityAndPressure() {
   withKernelAndWalls([&](const auto& k, const auto& w) { densityPass(k, w); });
   if (!this->solidWalls_.empty()) this->withSolverKernel([&](const auto& k) { solidWallPass(k); });
   auto& P = this->particles_;
-  const Real rho0 = this->common_.restDensity;
-  if (auto* d = this->decomposition_) {
-    lastError_ = decomposedDensityError(*d);
-  } else {
-    lastError_ = densityError(P.density, rho0, selectBuffer_);
-  }
+  lastError_ = this->measureDensityError(selectBuffer_);
   this->checkFinite(kStageNames[kDensity], "density", &P.density, nullptr);
   this->checkFinite(kStageNames[kDensity], "pressure", &P.pressure, nullptr);
   if (auto* d = this->decomposition_) {
@@ -239,32 +234,9 @@ void WcsphSolver<D>::densityAndPressure() {
 }
 
 template <int D>
-requires SupportedDim<D> DensityError WcsphSolver<D>::decomposedDensityError(const Decomposition<D>& d) {
-  // densityError() over all ranks: the exact maximum and percentile, the mean from the ranks'
-  // sums added in rank order
-  const auto& P = this->particles_;
-  const std::size_t n = this->ownedCount();
-  const Real rho0 = this->common_.restDensity;
-  DensityError e;
-  const std::size_t total = d.globalCount();
-  if (total == 0) return e;
-  e.max = d.maxAll(parallelMax<Real>(n, 0, [&](std::size_t i) { return (P.density[i] - rho0) / rho0; }));
-  selectBuffer_.resize(n);
-  parallelFor(n, [&](std::size_t i) { selectBuffer_[i] = std::max((P.density[i] - rho0) / rho0, Real(0)); });
-  const double sum = parallelSum<double>(n, [&](std::size_t i) { return static_cast<double>(selectBuffer_[i]); });
-  e.mean = static_cast<Real>(d.sumAll(sum) / static_cast<double>(total));
-  const std::size_t rank =
-      std::min(total - 1, static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(total))) - 1);
-  e.p99 = d.selectAll(selectBuffer_, rank);
-  return e;
-}
-
-template <int D>
 requires SupportedDim<D> std::string WcsphSolver<D>::decompositionProblem()
 const {
   if (!this->solidWalls_.empty()) return "solids";
-  for (int k = 0; k < D; ++k)
-    if (this->domain().periodic[k]) return "periodic axes";
   return "";
 }
 

@@ -64,6 +64,8 @@ class DfsphSolver final : public SolverBase<D> {
   void initialize() override;
   StepInfo step(Real dtCap = std::numeric_limits<Real>::infinity()) override;
   Real speedLimit() const override;
+  /// "" : runs decomposed (box walls, periodic axes); else what prevents it (solids).
+  std::string decompositionProblem() const override;
   Real nextTimeStep() const override;
   /// The pressure of hydrostatic rest, p = rho0 |g| (surface - height), as the warm start: the
   /// first density solve starts from it instead of from zero.
@@ -112,7 +114,7 @@ class DfsphSolver final : public SolverBase<D> {
   void densityRatePass();
   /// v_i -= dt a_i(kappa) over neighbours and ghosts (a ghost with its particle's kappa) and the
   /// solids' samples (each with the fluid's kappa extrapolated to it, sampleKappaPass).
-  void pressurePass(const std::vector<Real>& kappa, Real dt);
+  void pressurePass(std::vector<Real>& kappa, Real dt);
   /// The load of the step on each solid sample, N (SolidWalls::force): the reaction to the
   /// pressure force of both solves (kappa + psi / dt, the fluid's own and the sample's
   /// extrapolated with its hydrostatic part) and to the no-slip viscous terms, gathered over the

@@ -64,12 +64,12 @@ class WcsphSolver final : public SolverBase<D> {
   void particleShifting(Real dt);
 
   Real lastMaxCompression() const { return lastError_.max; }
-  /// "" : runs decomposed (summation or continuity density, box walls); else what prevents it.
+  /// "" : runs decomposed (summation or continuity density, box walls, periodic axes); else what
+  /// prevents it (solids).
   std::string decompositionProblem() const override;
 
  private:
   Real pressureOf(Real rho) const;
-  DensityError decomposedDensityError(const Decomposition<D>& d);
   template <class K, class W>
   void densityPass(const K& kernel, const W& walls);
   template <class K, class W>
