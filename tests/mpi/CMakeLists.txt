@@ -28,8 +28,8 @@ function(sph_mpi_compare_test case n)
   set_tests_properties(mpi.run.${case}.np${n} PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS ${n} SKIP_RETURN_CODE 77
                                                          ENVIRONMENT "${SPH_MPI_ENV}")
 endfunction()
-foreach(case dam_break_2d dam_break_3d two_particles_3d dfsph_2d dfsph_3d poiseuille_2d poiseuille_2d_dfsph periodic_2d
-             periodic_3d)
+foreach(case dam_break_2d dam_break_3d two_particles_3d dfsph_2d dfsph_3d pbf_2d pbf_3d poiseuille_2d poiseuille_2d_dfsph
+             periodic_2d periodic_3d)
   foreach(n 1 2 3)
     sph_mpi_compare_test(${case} ${n})
   endforeach()

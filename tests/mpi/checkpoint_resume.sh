@@ -166,24 +166,28 @@ mpirun "$ranks" "$mpi" "${args[@]}" "${every[@]}" --out "$out/nowrite" --force >
 ((rc == 1)) && grep -q "rank 1.*cannot write the checkpoint" "$out/nowrite.err" || { cat "$out/nowrite.err"; fail "a failed checkpoint: exit $rc"; }
 [[ ! -e $out/nowrite/checkpoint_000001.json ]] || fail "a checkpoint with a missing rank file has a manifest"
 echo "  a rank that cannot write its file: exit 1, no manifest ($(grep -m1 'cannot write' "$out/nowrite.err"))"
-# 5. DFSPH (its warm start, kappa and kappa_v, is State and travels with the particles; the
-# solver's own state, the same on every rank, is in every rank's file): checkpoint 1 of a RANKS
-# run resumed on RANKS + 1 ranks and by the serial build, bitwise with the uninterrupted run
-dargs=("${args[@]}" --set solver=dfsph --set wcsph=null)
-"$serial" "${dargs[@]}" --out "$out/dfsph_serial" >"$out/dfsph_serial.txt"
-mpirun "$ranks" "$mpi" "${dargs[@]}" "${every[@]}" --out "$out/dfsph_full" >"$out/dfsph_full.txt"
-mpirun $((ranks + 1)) "$mpi" "${dargs[@]}" --resume "$out/dfsph_full/checkpoint_000001.json" \
-  --out "$out/dfsph_more" >"$out/dfsph_more.txt"
-"$serial" "${dargs[@]}" --resume "$out/dfsph_full/checkpoint_000001.json" --out "$out/dfsph_back" >"$out/dfsph_back.txt"
-n=0
-for f in "$out"/dfsph_more/frame_*.csv; do
-  b=$(basename "$f")
-  cmp -s "$f" "$out/dfsph_full/$b" || fail "DFSPH resumed on $((ranks + 1)) ranks: $b differs from the uninterrupted run"
-  cmp -s "$f" "$out/dfsph_serial/$b" || fail "DFSPH over MPI: $b differs from the serial build's"
-  cmp -s "$f" "$out/dfsph_back/$b" || fail "DFSPH resumed by the serial build: $b differs"
-  n=$((n + 1))
+# 5. DFSPH and PBF (DFSPH's warm start, kappa and kappa_v, is State and travels with the
+# particles; each solver's own state, the same on every rank, is in every rank's file): checkpoint
+# 1 of a RANKS run resumed on RANKS + 1 ranks and by the serial build, bitwise with the
+# uninterrupted run
+for solver in dfsph pbf; do
+  sargs=("${args[@]}" --set solver=$solver --set wcsph=null)
+  "$serial" "${sargs[@]}" --out "$out/${solver}_serial" >"$out/${solver}_serial.txt"
+  mpirun "$ranks" "$mpi" "${sargs[@]}" "${every[@]}" --out "$out/${solver}_full" >"$out/${solver}_full.txt"
+  mpirun $((ranks + 1)) "$mpi" "${sargs[@]}" --resume "$out/${solver}_full/checkpoint_000001.json" \
+    --out "$out/${solver}_more" >"$out/${solver}_more.txt"
+  "$serial" "${sargs[@]}" --resume "$out/${solver}_full/checkpoint_000001.json" --out "$out/${solver}_back" \
+    >"$out/${solver}_back.txt"
+  n=0
+  for f in "$out/${solver}_more"/frame_*.csv; do
+    b=$(basename "$f")
+    cmp -s "$f" "$out/${solver}_full/$b" || fail "$solver resumed on $((ranks + 1)) ranks: $b differs from the uninterrupted run"
+    cmp -s "$f" "$out/${solver}_serial/$b" || fail "$solver over MPI: $b differs from the serial build's"
+    cmp -s "$f" "$out/${solver}_back/$b" || fail "$solver resumed by the serial build: $b differs"
+    n=$((n + 1))
+  done
+  ((n >= 1)) || fail "$solver: the resumed run wrote no frame"
+  echo "  $solver: checkpoint 1 of $ranks ranks resumed on $((ranks + 1)) ranks and by the serial build: $n frames bitwise"
 done
-((n >= 1)) || fail "DFSPH: the resumed run wrote no frame"
-echo "  DFSPH: checkpoint 1 of $ranks ranks resumed on $((ranks + 1)) ranks and by the serial build: $n frames bitwise"
 echo "ok: checkpoints of $ranks ranks resume bitwise on $ranks, 1 and $((ranks + 1)) ranks and in the serial build," \
-  "a serial one on $ranks ranks, DFSPH's too; bad checkpoints exit 2"
+  "a serial one on $ranks ranks, DFSPH's and PBF's too; bad checkpoints exit 2"

@@ -59,6 +59,12 @@ case $case in
     args+=(--end-time 0.3 --fps 10 --set solver=dfsph --set wcsph=null --set particle_spacing=0.016
       --set kernel.support_radius=0.032)
     ;;
+  pbf_2d) scene="$scenes/dam_break_2d.json" args+=(--end-time 0.3 --fps 10 --set solver=pbf --set wcsph=null) ;;
+  pbf_3d)
+    scene="$scenes/dam_break_3d.json"
+    args+=(--end-time 0.3 --fps 10 --set solver=pbf --set wcsph=null --set particle_spacing=0.016
+      --set kernel.support_radius=0.032)
+    ;;
   poiseuille_2d | poiseuille_2d_dfsph)
     # the validation's periodic channel made four times longer (80 x 20 particles), so that RCB
     # cuts across the periodic axis and the first and last ranks meet at the seam

@@ -420,6 +420,24 @@ TEST(DecomposedDfsph, DamBreak3DBitwise) {
                    {"solver=\"dfsph\"", "wcsph=null", "particle_spacing=0.016", "kernel.support_radius=0.032"}, 15);
 }
 
+// PBF: the neighbours' lambda and corrected positions refreshed in every iteration, their
+// density, velocity and vorticity before the passes after the solve.
+TEST(DecomposedPbf, DamBreak2DBitwise) {
+  solverBitwise<2>("dam_break_2d.json", {"solver=\"pbf\"", "wcsph=null"}, 60);
+}
+
+TEST(DecomposedPbf, DamBreak2DVorticityAndViscosityBitwise) {
+  solverBitwise<2>("dam_break_2d.json",
+                   {"solver=\"pbf\"", "wcsph=null", "pbf.vorticity=0.01", "pbf.viscosity=1e-3",
+                    "pbf.artificial_pressure=0.1", "boundary.wall=\"no_slip\""},
+                   40);
+}
+
+TEST(DecomposedPbf, DamBreak3DBitwise) {
+  solverBitwise<3>("dam_break_3d.json",
+                   {"solver=\"pbf\"", "wcsph=null", "particle_spacing=0.016", "kernel.support_radius=0.032"}, 15);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {

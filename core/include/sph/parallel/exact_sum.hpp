@@ -21,7 +21,7 @@ __extension__ typedef __int128 Int128;
 __extension__ typedef unsigned __int128 UInt128;
 
 struct ExactSum {
-  Int128 fixed = 0;          ///< the sum, in units of 2^-64
+  Int128 fixed = 0;            ///< the sum, in units of 2^-64
   std::uint64_t overflow = 0;  ///< terms that were not finite numbers in [0, 2^40)
 
   /// One term x >= 0 (a negative term counts as overflow: the sum is for non-negative terms).

@@ -138,6 +138,13 @@ void PbfSolver<D>::solidMasses() {
 }
 
 template <int D>
+requires SupportedDim<D> std::string PbfSolver<D>::decompositionProblem()
+const {
+  if (!this->solidWalls_.empty()) return "solids";
+  return "";
+}
+
+template <int D>
 requires SupportedDim<D> Real PbfSolver<D>::speedLimit()
 const {
   // a particle this fast would need a step below min_dt: flung out by a blow-up
@@ -231,17 +238,18 @@ requires SupportedDim<D> Real PbfSolver<D>::densityAndLambda() {
   withKernelAndWalls([&](const auto& k, const auto& w) { densityPass(k, w); });
   auto& P = this->particles_;
   this->checkFinite(kStageNames[kLambda], "density", &P.density, nullptr);
-  const std::size_t n = P.size();
-  if (n == 0) return 0;
+  if (auto* d = this->decomposition_) d->refresh(lambda_);  // the correction reads the neighbours'
+  const std::size_t n = this->ownedCount(), everyone = this->globalParticleCount();
+  if (everyone == 0) return 0;
   // lambda_i = -C_i / denominator: the corrected compression is C_i = -lambda_i x denominator;
-  // summed again from the density to stay independent of the denominator's rounding
+  // summed again from the density to stay independent of the denominator's rounding, exactly
+  // (exact_sum.hpp: every rank, and the serial build, end the solve after the same iteration)
   const Real rho0 = this->common_.restDensity, keep = Real(1) - errorShare_;
-  return static_cast<Real>(parallelSum<double>(n,
-                                               [&](std::size_t i) {
-                                                 return static_cast<double>(std::max(
-                                                     P.density[i] / rho0 - Real(1) - keep * residual_[i], Real(0)));
-                                               }) /
-                           static_cast<double>(n));
+  const ExactSum local = parallelSum<ExactSum>(n, [&](std::size_t i) {
+    return ExactSum::of(static_cast<double>(std::max(P.density[i] / rho0 - Real(1) - keep * residual_[i], Real(0))));
+  });
+  const auto* d = this->decomposition_;
+  return static_cast<Real>((d ? d->sumAll(local) : local).value() / static_cast<double>(everyone));
 }
 
 template <int D>
@@ -252,7 +260,7 @@ void PbfSolver<D>::densityPass(const K& Wk, const W& walls) {
   const Real h = this->common_.supportRadius, rho0 = this->common_.restDensity, invRho0 = Real(1) / rho0;
   const Real mb = boundary_.mass(), eps = params_.relaxation * latticeDenominator_;
   const Real keep = Real(1) - errorShare_;
-  parallelFor(P.size(), [&](std::size_t i) {
+  parallelFor(this->ownedCount(), [&](std::size_t i) {
     Real rho = P.mass[i] * Wk.selfValue();
     Vec<D> gradI(0);  // rho0 grad_i C_i
     Real sumSq = 0;   // rho0^2 sum_j |grad_j C_i|^2
@@ -288,12 +296,13 @@ requires SupportedDim<D>
 void PbfSolver<D>::positionCorrection() {
   withKernelAndWalls([&](const auto& k, const auto& w) { correctionPass(k, w); });
   auto& P = this->particles_;
-  parallelFor(P.size(), [&](std::size_t i) {
+  parallelFor(this->ownedCount(), [&](std::size_t i) {
     P.position[i] += correction_[i];
     collide(P.position[i]);
     lambdaSum_[i] += lambda_[i];
   });
   this->checkFinite(kStageNames[kCorrection], "position", nullptr, &P.position);
+  if (auto* d = this->decomposition_) d->refresh(P.position);  // the next iteration's neighbours
 }
 
 template <int D>
@@ -308,7 +317,7 @@ void PbfSolver<D>::correctionPass(const K& Wk, const W& walls) {
   const Real wq = Wk.value(params_.artificialPressureDistance * h);
   const int nExp = params_.artificialPressureExponent;
   const bool sCorr = k > 0 && wq > 0;
-  parallelFor(P.size(), [&](std::size_t i) {
+  parallelFor(this->ownedCount(), [&](std::size_t i) {
     const Real li = lambda_[i];
     Vec<D> dx(0);
     forEachFluidNeighbor(walls, i, [&](std::size_t j, const Vec<D>& r, Real d) {
@@ -365,7 +374,7 @@ template <class K, class W>
 void PbfSolver<D>::vorticityPass(const K& Wk, const W& walls, Real dt) {
   auto& P = this->particles_;
   // omega_i = sum_j V_j (v_i - v_j) x grad_i W_ij, the SPH curl (Macklin & Mueller 2013, eq. 15)
-  parallelFor(P.size(), [&](std::size_t i) {
+  parallelFor(this->ownedCount(), [&](std::size_t i) {
     const Vec<D> vi = P.velocity[i];
     Vec<D> w(0);
     forEachFluidNeighbor(walls, i, [&](std::size_t j, const Vec<D>& r, Real d) {
@@ -375,10 +384,11 @@ void PbfSolver<D>::vorticityPass(const K& Wk, const W& walls, Real dt) {
     });
     vorticity_[i] = w;
   });
+  if (auto* d = this->decomposition_) d->refresh(vorticity_);
   // eta_i = grad |omega|_i = sum_j V_j (|omega_j| - |omega_i|) grad_i W_ij, N = eta / |eta|,
   // a_i = epsilon (N x omega_i) (Fedkiw et al. 2001, eq. 9-11; Macklin & Mueller 2013, eq. 16)
   const Real eps = params_.vorticity;
-  parallelFor(P.size(), [&](std::size_t i) {
+  parallelFor(this->ownedCount(), [&](std::size_t i) {
     const Vec<D> wi = vorticity_[i];
     const Real wiAbs = glm::length(wi);
     Vec<D> eta(0);
@@ -398,7 +408,8 @@ void PbfSolver<D>::vorticityPass(const K& Wk, const W& walls, Real dt) {
     }
     velocityBuffer_[i] = P.velocity[i] + (dt * eps) * a;
   });
-  std::copy(velocityBuffer_.begin(), velocityBuffer_.end(), P.velocity.begin());
+  std::copy_n(velocityBuffer_.begin(), this->ownedCount(), P.velocity.begin());
+  if (auto* d = this->decomposition_) d->refresh(P.velocity);
 }
 
 template <int D>
@@ -422,7 +433,7 @@ void PbfSolver<D>::viscosityPass(const K& Wk, const W& walls, Real dt) {
   const Real mb = boundary_.mass();
   const auto& Wl = this->solidWalls_;
   const auto sampleMass = [&](std::size_t w) { return solidMass_[w]; };
-  parallelFor(P.size(), [&](std::size_t i) {
+  parallelFor(this->ownedCount(), [&](std::size_t i) {
     const Vec<D> vi = P.velocity[i];
     const Real rhoi = P.density[i], invRhoi = Real(1) / rhoi;
     Vec<D> smooth(0), acc(0);
@@ -449,7 +460,7 @@ void PbfSolver<D>::viscosityPass(const K& Wk, const W& walls, Real dt) {
     velocityBuffer_[i] = vi + c * smooth + dt * acc;
   });
   if (viscous && noSlip && !Wl.empty()) this->solidViscousReaction(Wk, terms, sampleMass, solidViscousForce_);
-  std::copy(velocityBuffer_.begin(), velocityBuffer_.end(), P.velocity.begin());
+  std::copy_n(velocityBuffer_.begin(), this->ownedCount(), P.velocity.begin());
 }
 
 // --- the step --------------------------------------------------------------------------------
@@ -458,12 +469,8 @@ template <int D>
 requires SupportedDim<D> Real PbfSolver<D>::timeStep(Real dtCap)
 const {
   if (this->common_.fixedTimeStep > 0) return std::min(this->common_.fixedTimeStep, dtCap);
-  const auto& P = this->particles_;
-  const std::size_t n = P.size();
   // the moving solids' samples count as particles: a paddle sets the pace before the fluid moves
-  const Real vmax =
-      std::max(std::sqrt(parallelMax<Real>(n, 0, [&](std::size_t i) { return lengthSquared<D>(P.velocity[i]); })),
-               this->solidWalls_.maxWallSpeed());
+  const Real vmax = std::max(this->maxSpeed(), this->solidWalls_.maxWallSpeed());
   const Real dx = this->spacing_;
   Real dt = cflTimeStep(this->common_.cflFactor, dx, vmax, params_.step.minTimeStep, this->common_.maxTimeStep) *
             scale_.scale;
@@ -484,7 +491,7 @@ void PbfSolver<D>::predictPositions(Real dt) {
   auto& P = this->particles_;
   // v*_i = v_i + dt a_i, x*_i = x_i + dt v*_i; a particle the walls would not let through stops on
   // them, its velocity such that x*_i = x_i + dt v*_i still holds
-  parallelFor(P.size(), [&](std::size_t i) {
+  parallelFor(this->ownedCount(), [&](std::size_t i) {
     Vec<D> v = P.velocity[i] + dt * P.acceleration[i];
     Vec<D> x = P.position[i] + dt * v;
     const Vec<D> free = x;
@@ -503,11 +510,12 @@ void PbfSolver<D>::updateVelocity(Real dt) {
   // v_i = (x_i^{n+1} - x_i^n) / dt = v*_i + (x_i^{n+1} - x*_i) / dt (Macklin & Mueller 2013,
   // algorithm 1, line 21), and the pressure that would make the step's correction
   const Real f = -this->common_.restDensity / (dt * dt);
-  parallelFor(P.size(), [&](std::size_t i) {
+  parallelFor(this->ownedCount(), [&](std::size_t i) {
     P.velocity[i] += (P.position[i] - predicted_[i]) / dt;
     P.pressure[i] = f * lambdaSum_[i];
   });
   this->checkFinite(kStageNames[kVelocity], "velocity", nullptr, &P.velocity);
+  if (auto* d = this->decomposition_) d->refresh(P.velocity);  // the vorticity and viscosity passes
 }
 
 template <int D>
@@ -516,7 +524,6 @@ requires SupportedDim<D> StepInfo PbfSolver<D>::step(Real dtCap) {
   if (!(dtCap > 0)) throw std::invalid_argument("step: dtCap must be > 0");
   StageClock clock(this->timer_);
   auto& P = this->particles_;
-  const std::size_t n = P.size();
   this->checkFinite(kStageNames[kReset], "position", nullptr, &P.position);
   this->checkFinite(kStageNames[kReset], "velocity", nullptr, &P.velocity);
   this->resetAcceleration();
@@ -537,7 +544,7 @@ requires SupportedDim<D> StepInfo PbfSolver<D>::step(Real dtCap) {
   clock.lap(stageIds_[kPredict]);
   this->gridSearch();  // on the predicted positions; every State field follows a reordering
   const Real rho0 = this->common_.restDensity;
-  parallelFor(n, [&](std::size_t i) {
+  parallelFor(this->ownedCount(), [&](std::size_t i) {
     predicted_[i] = P.position[i];
     lambdaSum_[i] = 0;
     residual_[i] = std::max(P.density[i] / rho0 - Real(1), Real(0));
@@ -558,7 +565,8 @@ requires SupportedDim<D> StepInfo PbfSolver<D>::step(Real dtCap) {
     clock.lap(stageIds_[kCorrection]);
     ++it;
   }
-  lastError_ = densityError(P.density, rho0, selectBuffer_);
+  lastError_ = this->measureDensityError(selectBuffer_);
+  if (auto* d = this->decomposition_) d->refresh(P.density);  // the vorticity and viscosity passes read it
   updateVelocity(dt);
   clock.lap(stageIds_[kVelocity]);
   vorticityConfinement(dt);
@@ -587,6 +595,7 @@ requires SupportedDim<D> StepInfo PbfSolver<D>::step(Real dtCap) {
   info.meanCompression = lastError_.mean;
   info.p99Compression = lastError_.p99;
   info.maxSpeed = this->maxSpeed();
+  this->dropGhosts();
   return info;
 }
 

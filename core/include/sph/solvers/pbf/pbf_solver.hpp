@@ -51,6 +51,8 @@ class PbfSolver final : public SolverBase<D> {
   void initialize() override;
   StepInfo step(Real dtCap = std::numeric_limits<Real>::infinity()) override;
   Real speedLimit() const override;
+  /// "" : runs decomposed (box walls, periodic axes); else what prevents it (solids).
+  std::string decompositionProblem() const override;
   Real nextTimeStep() const override { return timeStep(std::numeric_limits<Real>::infinity()); }
   /// Nothing to do: the constraint holds the fluid at rest density (calls initialize()).
   void applyHydrostaticInitialState(Real surface) override;
