@@ -61,9 +61,6 @@ std::vector<std::string> problems(sph::SimulationBase& sim) {
   const sph::SceneDesc& s = sim.scene();
   std::vector<std::string> p;
   const std::string later = " (not supported with MPI yet, docs/mpi.md)";
-  if (!s.emitters.empty()) p.push_back("/emitters: emitters" + later);
-  if (!s.sinks.empty()) p.push_back("/sinks: sinks" + later);
-  if (!s.probes.empty()) p.push_back("/probes: probes" + later);
   if (!s.solids.empty()) p.push_back("/solids: solids" + later);
   // what the solver itself cannot run decomposed (SolverBase::decompositionProblem)
   sph::withDimension(sim, [&](auto& S) {

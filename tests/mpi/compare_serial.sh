@@ -5,7 +5,7 @@
 # neighbour sums are then in the canonical order, cell then id) and with `mpirun -n RANKS` of
 # the MPI build, and compares every CSV frame byte for byte (9 significant digits read back to
 # the same float, so equal files are equal floats; both list the particles by id).
-# CASE `refused`: a scene the MPI build cannot run yet must fail with exit 2 naming the JSON path.
+# CASE `refused`: a scene the MPI build cannot run yet (solids) must fail with exit 2 naming the JSON path.
 # CASE_rebalance (dam_break_2d_rebalance, ...): with numerics.rebalance_imbalance=1, which
 # partitions again whenever a rank holds more than its share; the frames must still be the
 # serial build's.
@@ -20,15 +20,15 @@ mpirun=("$mpiexec" --oversubscribe -n "$ranks")
 
 if [[ $case == refused ]]; then
   set +e
-  "${mpirun[@]}" "$mpi" run "$scenes/fountain_3d.json" --out "$out/run" --quiet >"$out/stdout" 2>"$out/stderr"
+  "${mpirun[@]}" "$mpi" run "$scenes/dam_break_obstacle_2d.json" --out "$out/run" --quiet >"$out/stdout" 2>"$out/stderr"
   rc=$?
   set -e
-  if [[ $rc -ne 2 ]] || ! grep -q "/emitters: emitters (not supported with MPI yet" "$out/stderr"; then
-    echo "FAIL: fountain_3d over MPI: exit $rc (want 2 and the /emitters path)"
+  if [[ $rc -ne 2 ]] || ! grep -q "/solids: solids (not supported with MPI yet" "$out/stderr"; then
+    echo "FAIL: dam_break_obstacle_2d over MPI: exit $rc (want 2 and the /solids path)"
     cat "$out/stderr"
     exit 1
   fi
-  echo "ok: refused with exit 2: $(grep /emitters "$out/stderr")"
+  echo "ok: refused with exit 2: $(grep /solids "$out/stderr")"
   exit 0
 fi
 
@@ -82,6 +82,22 @@ case $case in
     args+=(--end-time 0.2 --fps 20 --set particle_spacing=0.016 --set kernel.support_radius=0.032
       --set 'boundary.periodic=[true,false,false]')
     ;;
+  probes_2d | probes_2d_dfsph)
+    # the dam break with the probes of the Martin & Moyce / Lobovsky cases: pressure on the
+    # right wall and the floor, water-height gauges; probes.csv is compared byte for byte too
+    scene="$scenes/dam_break_2d.json"
+    args+=(--end-time 0.3 --fps 10
+      --set 'probes={"interval": 0.005, "points": [{"name": "p_wall", "type": "pressure", "position": [0.3429, 0.01]},
+        {"name": "p_floor", "type": "pressure", "position": [0.1, 0.0]},
+        {"name": "h_mid", "type": "water_height", "position": [0.17, 0]},
+        {"name": "h_left", "type": "water_height", "position": [0.02, 0]}]}')
+    [[ $case == probes_2d_dfsph ]] && args+=(--set solver=dfsph --set wcsph=null)
+    ;;
+  fountain_3d)
+    # emitters and sinks: the jet's layers get the serial build's ids, and the drain removes them
+    # on whichever rank holds them
+    scene="$scenes/fountain_3d.json" args+=(--end-time 0.6 --fps 10)
+    ;;
   two_particles_3d)
     # fewer particles than ranks: with 3 ranks one owns nothing
     scene="$out/two_particles_3d.json"
@@ -108,6 +124,9 @@ start=$(date +%s.%N)
 "${mpirun[@]}" "$mpi" run "$scene" "${args[@]}" --out "$out/mpi" >"$out/mpi.txt"
 end=$(date +%s.%N)
 particles=$(awk '/^particles/ {print $2}' "$out/serial.txt")
+# emitters and sinks: the same counts (the summary's line is over all ranks)
+[[ "$(grep '^emitted' "$out/serial.txt")" == "$(grep '^emitted' "$out/mpi.txt")" ]] ||
+  { echo "FAIL: emitted / removed differ: $(grep '^emitted' "$out/serial.txt") vs $(grep '^emitted' "$out/mpi.txt")"; exit 1; }
 [[ $(awk '/^particles/ {print $2}' "$out/mpi.txt") == "$particles" ]] || { echo "FAIL: particle counts differ"; exit 1; }
 [[ $(awk '/^ranks/ {print $2}' "$out/mpi.txt") == "$ranks" ]] || { echo "FAIL: the MPI run did not report $ranks ranks"; exit 1; }
 frames=0
@@ -123,6 +142,17 @@ for f in "$out"/serial/frame_*.csv; do
 done
 ((frames >= 3)) || { echo "FAIL: only $frames frames compared"; exit 1; }
 [[ $(ls "$out"/mpi/frame_*.csv | wc -l) -eq $frames ]] || { echo "FAIL: frame counts differ"; exit 1; }
+probes=""
+if [[ -f $out/serial/probes.csv ]]; then
+  cmp -s "$out/serial/probes.csv" "$out/mpi/probes.csv" || {
+    echo "FAIL: probes.csv differs:"
+    diff "$out/serial/probes.csv" "$out/mpi/probes.csv" | head -5
+    exit 1
+  }
+  rows=$(($(wc -l <"$out/serial/probes.csv") - 1))
+  ((rows >= 50)) || { echo "FAIL: only $rows probe rows"; exit 1; }
+  probes=" and $rows probe rows"
+fi
 steps=$(awk '/^steps/ {print $2}' "$out/mpi.txt")
 migrated=$(sed -n 's/^ranks .*; \([0-9]*\) particles migrated after the first partition.*/\1/p' "$out/mpi.txt")
 [[ -n $migrated ]] || { echo "FAIL: no migration count in the summary"; exit 1; }
@@ -141,6 +171,6 @@ if ((!rebalance || ranks == 1)) && ((rebalances != 0)); then
   echo "FAIL: $rebalances rebalances without the option (or on one rank)"
   exit 1
 fi
-printf 'ok: %s%s on %s ranks: %d frames of %s particles (%s steps, %s migrations, %s rebalances) byte-identical to the serial build (%.1f s)\n' \
-  "$case" "$( ((rebalance)) && echo ' (rebalance_imbalance 1)')" "$ranks" "$frames" "$particles" "$steps" "$migrated" \
+printf 'ok: %s%s on %s ranks: %d frames of %s particles%s (%s steps, %s migrations, %s rebalances) byte-identical to the serial build (%.1f s)\n' \
+  "$case" "$( ((rebalance)) && echo ' (rebalance_imbalance 1)')" "$ranks" "$frames" "$particles" "$probes" "$steps" "$migrated" \
   "$rebalances" "$(awk -v s="$start" -v e="$end" 'BEGIN { print e - s }')"

@@ -396,6 +396,13 @@ double ZoltanDecomposition<D>::sumAll(double local) const {
 }
 
 template <int D>
+void ZoltanDecomposition<D>::recount(std::size_t owned) {
+  unsigned long long local = owned, total = 0;
+  MPI_Allreduce(&local, &total, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm_);
+  global_ = static_cast<std::size_t>(total);
+}
+
+template <int D>
 ExactSum ZoltanDecomposition<D>::sumAll(const ExactSum& local) const {
   // integers: the order does not matter; rank order all the same
   const auto bits = static_cast<UInt128>(local.fixed);
@@ -441,26 +448,35 @@ Real ZoltanDecomposition<D>::selectAll(std::span<const Real> values, std::uint64
 }
 
 template <int D>
-ParticleSet<D> ZoltanDecomposition<D>::gather(const ParticleSet<D>& P, int root) const {
+ParticleSet<D> ZoltanDecomposition<D>::collect(const ParticleSet<D>& P, std::span<const std::size_t> indices,
+                                               int root) const {
+  // root < 0: on every rank
   Impl& I = *impl_;
   I.P = const_cast<ParticleSet<D>*>(&P);
   const std::size_t rec = I.computeRecordBytes();
-  std::vector<char> mine(P.size() * rec);
-  for (std::size_t i = 0; i < P.size(); ++i) I.pack(i, mine.data() + i * rec);
+  std::vector<char> mine(indices.size() * rec);
+  for (std::size_t s = 0; s < indices.size(); ++s) I.pack(indices[s], mine.data() + s * rec);
   int count = static_cast<int>(mine.size());
   std::vector<int> counts(static_cast<std::size_t>(size_)), displs(static_cast<std::size_t>(size_));
-  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, root, comm_);
+  if (root < 0)
+    MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_);
+  else
+    MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, root, comm_);
+  const bool here = root < 0 || rank_ == root;
   std::size_t total = 0;
-  if (rank_ == root)
+  if (here)
     for (std::size_t r = 0; r < counts.size(); ++r) {
       displs[r] = static_cast<int>(total);
       total += static_cast<std::size_t>(counts[r]);
     }
   std::vector<char> all(total);
-  MPI_Gatherv(mine.data(), count, MPI_BYTE, all.data(), counts.data(), displs.data(), MPI_BYTE, root, comm_);
+  if (root < 0)
+    MPI_Allgatherv(mine.data(), count, MPI_BYTE, all.data(), counts.data(), displs.data(), MPI_BYTE, comm_);
+  else
+    MPI_Gatherv(mine.data(), count, MPI_BYTE, all.data(), counts.data(), displs.data(), MPI_BYTE, root, comm_);
   ParticleSet<D> out(P);
   out.resize(0);
-  if (rank_ != root) return out;
+  if (!here) return out;
   const std::size_t n = total / rec;
   out.resize(n);
   for (std::size_t i = 0; i < n; ++i) Impl::unpack(out, i, all.data() + i * rec);
@@ -469,6 +485,18 @@ ParticleSet<D> ZoltanDecomposition<D>::gather(const ParticleSet<D>& P, int root)
   std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return out.id[a] < out.id[b]; });
   out.reorder(order);
   return out;
+}
+
+template <int D>
+ParticleSet<D> ZoltanDecomposition<D>::gather(const ParticleSet<D>& P, int root) const {
+  std::vector<std::size_t> every(P.size());
+  std::iota(every.begin(), every.end(), std::size_t(0));
+  return collect(P, every, root);
+}
+
+template <int D>
+ParticleSet<D> ZoltanDecomposition<D>::allGather(const ParticleSet<D>& P, std::span<const std::size_t> indices) const {
+  return collect(P, indices, -1);
 }
 
 template class ZoltanDecomposition<2>;

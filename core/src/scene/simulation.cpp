@@ -242,6 +242,7 @@ void Simulation<D>::emit() {
   auto& P = solver_->particles();
   const Real rho0 = solver_->common().restDensity;
   const Real mass = emitMass_;
+  const std::size_t before = P.size();
   for (std::size_t i = 0; i < scene_.emitters.size(); ++i) {
     const auto& e = scene_.emitters[i];
     const auto& layer = nozzleOffsets_[i];
@@ -269,6 +270,13 @@ void Simulation<D>::emit() {
       ++k;
     }
   }
+  // Decomposed (docs/mpi.md), every rank emits the same layers with the same ids (the emission
+  // depends on the time alone, and every rank's next id is the same); rank 0 keeps them and the
+  // step's exchange hands them to the ranks whose regions they are in.
+  if (Decomposition<D>* d = solver_->decomposition()) {
+    if (d->rank() != 0) P.resize(before);
+    d->recount(P.size());
+  }
 }
 
 template <int D>
@@ -277,7 +285,7 @@ void Simulation<D>::sink() {
   std::vector<std::pair<Vec<D>, Vec<D>>> boxes;
   for (const auto& s : scene_.sinks) boxes.emplace_back(toVec<D>(s.min), toVec<D>(s.max));
   auto& P = solver_->particles();
-  counters_.particlesRemoved += P.removeIf([&](std::size_t i) {
+  const std::size_t removed = P.removeIf([&](std::size_t i) {
     const Vec<D>& x = P.position[i];
     for (const auto& [lo, hi] : boxes) {
       bool in = true;
@@ -286,6 +294,10 @@ void Simulation<D>::sink() {
     }
     return false;
   });
+  // decomposed, each rank removes its own particles; the count is over all ranks (exact: an integer)
+  Decomposition<D>* d = solver_->decomposition();
+  counters_.particlesRemoved += d ? static_cast<std::size_t>(d->sumAll(static_cast<double>(removed))) : removed;
+  if (d) d->recount(P.size());
 }
 
 template <int D>
@@ -322,10 +334,32 @@ void Simulation<D>::sampleProbes() {
   const Real h = solver_->common().supportRadius, dx = r(scene_.particleSpacing);
   const KernelType kernel = solver_->common().kernel;
   std::vector<double> row{time()};
+  const Decomposition<D>* d = solver_->decomposition();
   for (const auto& q : scene_.probes) {
     const Vec<D> x = toVec<D>(q.position);
-    row.push_back(q.kind == ProbeDesc::Kind::Pressure ? probePressure<D>(P, x, h, kernel)
-                                                      : probeWaterHeight<D>(P, x, h, dx, kernel));
+    const bool pressure = q.kind == ProbeDesc::Kind::Pressure;
+    if (!d) {
+      row.push_back(pressure ? probePressure<D>(P, x, h, kernel) : probeWaterHeight<D>(P, x, h, dx, kernel));
+      continue;
+    }
+    // Decomposed (docs/mpi.md): every rank gets the particles the probe reads, from all ranks,
+    // sorted by id, and reads them as the serial build reads its whole set (in index order, which
+    // is the id order with numerics.reorder_interval=0): the same terms in the same order. The
+    // selection is a superset (1 % wider than h, within h of the point; of the line for a gauge);
+    // the probe applies its own test.
+    const double reach = 1.01 * double(h), reach2 = reach * reach;
+    const int dims = pressure ? D : D - 1;
+    std::vector<std::size_t> near;
+    for (std::size_t j = 0; j < P.size(); ++j) {
+      double d2 = 0;
+      for (int k = 0; k < dims; ++k) {
+        const double e = double(x[k]) - double(P.position[j][k]);
+        d2 += e * e;
+      }
+      if (d2 < reach2) near.push_back(j);
+    }
+    const ParticleSet<D> those = d->allGather(P, near);
+    row.push_back(pressure ? probePressure<D>(those, x, h, kernel) : probeWaterHeight<D>(those, x, h, dx, kernel));
   }
   probeRows_.push_back(std::move(row));
   const double dt = scene_.probeInterval;

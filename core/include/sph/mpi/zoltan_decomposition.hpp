@@ -74,13 +74,14 @@ class ZoltanDecomposition final : public Decomposition<D> {
   std::size_t exchange(ParticleSet<D>& particles, Real h) override;
   void refreshBytes(void* data, std::size_t elementSize) override;
   std::size_t globalCount() const override { return global_; }
+  void recount(std::size_t owned) override;
   Real maxAll(Real local) const override;
   std::uint64_t minAll(std::uint64_t local) const override;
   double sumAll(double local) const override;
   ExactSum sumAll(const ExactSum& local) const override;
   Real selectAll(std::span<const Real> values, std::uint64_t k) const override;
 
-  int rank() const { return rank_; }
+  int rank() const override { return rank_; }
   int size() const { return size_; }
   MPI_Comm comm() const { return comm_; }
   /// The region of rank r in the last exchange: the bounding box of its owned particles (empty,
@@ -115,10 +116,13 @@ class ZoltanDecomposition final : public Decomposition<D> {
   /// owned particles only, as between steps) on `root`, sorted by id, in a copy of `particles`
   /// (the same registered arrays); other ranks get an empty copy. Collective.
   ParticleSet<D> gather(const ParticleSet<D>& particles, int root = 0) const;
+  ParticleSet<D> allGather(const ParticleSet<D>& particles, std::span<const std::size_t> indices) const override;
 
   struct Impl;  // Zoltan callbacks and plans (zoltan_decomposition.cpp)
 
  private:
+  /// The particles `indices` of every rank on `root`, or on every rank for root < 0, sorted by id.
+  ParticleSet<D> collect(const ParticleSet<D>& particles, std::span<const std::size_t> indices, int root) const;
   MPI_Comm comm_;
   int rank_ = 0, size_ = 1;
   std::size_t global_ = 0, owned_ = 0, ghosts_ = 0, exported_ = 0;

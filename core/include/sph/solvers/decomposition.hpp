@@ -51,8 +51,17 @@ class Decomposition {
     refreshBytes(field.data(), sizeof(T));
   }
 
-  /// Particles on all ranks (after the last exchange or attach).
+  /// On every rank: the particles `indices` of `particles` on every rank (every State array),
+  /// sorted by id (the serial build's order with numerics.reorder_interval=0). For what reads a
+  /// few particles of the whole set, the same on every rank (the probes).
+  virtual ParticleSet<D> allGather(const ParticleSet<D>& particles, std::span<const std::size_t> indices) const = 0;
+  /// This process's rank (0: the one that writes, and keeps what the front end adds).
+  virtual int rank() const = 0;
+  /// Particles on all ranks (after the last exchange, attach or recount).
   virtual std::size_t globalCount() const = 0;
+  /// Counts the particles of all ranks again, this rank holding `owned` (collective): after the
+  /// front end added or removed particles between steps (emitters, sinks).
+  virtual void recount(std::size_t owned) = 0;
   virtual Real maxAll(Real local) const = 0;
   virtual std::uint64_t minAll(std::uint64_t local) const = 0;
   /// Sum over the ranks, added in rank order.

@@ -181,6 +181,8 @@ class Solver {
   /// What keeps this solver's configuration from running decomposed ("" : nothing); solvers
   /// that support it override this (the default: not supported).
   virtual std::string decompositionProblem() const { return "the " + std::string(name()) + " solver"; }
+  /// The decomposition attached (nullptr: none).
+  virtual Decomposition<D>* decomposition() const { return nullptr; }
   /// Particles on all ranks (particles().size() without a decomposition).
   virtual std::size_t globalParticleCount() const { return particles().size(); }
 

@@ -63,7 +63,7 @@ class SolverBase : public Solver<D> {
   /// The particles this rank computes, the first ones of the set: all of them without a
   /// decomposition; within a decomposed step the owned ones (the ghosts follow).
   std::size_t ownedCount() const { return ghosts_ ? owned_ : particles_.size(); }
-  Decomposition<D>* decomposition() const { return decomposition_; }
+  Decomposition<D>* decomposition() const override { return decomposition_; }
 
   const WallModel<D>& walls() const { return walls_; }
   /// The static solids and their boundary particles (empty without solids).
