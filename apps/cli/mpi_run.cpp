@@ -219,12 +219,14 @@ std::string Distributed::resume(const std::filesystem::path& manifest) {
     sph::withDimension(sim, [&](auto& s) {
       try {
         sph::readCheckpoint(manifest, sim);
-        // (no emitters or sinks under MPI: a whole run holds ids 0 .. n-1) the rank file of an
-        // MPI checkpoint is in the same format, with fewer
+        // a whole run holds every id it gave out (the fluid blocks' and the emitters') but the
+        // ones its sinks removed; the rank file of an MPI checkpoint is in the same format, with
+        // fewer
         const auto& P = s.particles();
-        if (P.size() != P.nextId())
+        const std::uint64_t whole = P.nextId() - sim.counters().particlesRemoved;
+        if (P.size() != whole)
           throw sph::CheckpointError(m + ": holds " + std::to_string(P.size()) + " of the run's " +
-                                     std::to_string(P.nextId()) +
+                                     std::to_string(whole) +
                                      " particles: the file of one rank of an MPI checkpoint? resume its manifest, "
                                      "checkpoint_NNNNNN.json");
         total = P.size();

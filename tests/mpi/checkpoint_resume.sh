@@ -189,5 +189,27 @@ for solver in dfsph pbf; do
   ((n >= 1)) || fail "$solver: the resumed run wrote no frame"
   echo "  $solver: checkpoint 1 of $ranks ranks resumed on $((ranks + 1)) ranks and by the serial build: $n frames bitwise"
 done
+# 6. emitters and sinks: a checkpoint of the serial build's fountain (ids given out by the emitter,
+# some removed by the drain) resumes on RANKS ranks bitwise, and one of RANKS ranks on RANKS + 1
+fountain="$here/../../scenes/fountain_3d.json"
+fargs=(run "$fountain" --format csv --quiet --fps 10 --end-time 0.4 --set numerics.reorder_interval=0)
+"$serial" "${fargs[@]}" --checkpoint-every 0.2 --out "$out/fountain_serial" >"$out/fountain_serial.txt"
+mpirun "$ranks" "$mpi" "${fargs[@]}" --resume "$out/fountain_serial/checkpoint_000001.sphc" \
+  --out "$out/fountain_from_serial" >"$out/fountain_from_serial.txt"
+mpirun "$ranks" "$mpi" "${fargs[@]}" --checkpoint-every 0.2 --out "$out/fountain_full" >"$out/fountain_full.txt"
+mpirun $((ranks + 1)) "$mpi" "${fargs[@]}" --resume "$out/fountain_full/checkpoint_000001.json" \
+  --out "$out/fountain_more" >"$out/fountain_more.txt"
+n=0
+for f in "$out"/fountain_from_serial/frame_*.csv; do
+  b=$(basename "$f")
+  cmp -s "$f" "$out/fountain_serial/$b" || fail "the fountain's serial checkpoint resumed on $ranks ranks: $b differs"
+  cmp -s "$out/fountain_more/$b" "$out/fountain_serial/$b" ||
+    fail "the fountain's checkpoint of $ranks ranks resumed on $((ranks + 1)): $b differs"
+  n=$((n + 1))
+done
+((n >= 1)) || fail "the fountain: the resumed run wrote no frame"
+grep -q "^emitted / removed *$(awk '/^emitted/ {print $4, $5, $6}' "$out/fountain_serial.txt")" "$out/fountain_more.txt" ||
+  fail "the fountain resumed: emitted / removed differ"
+echo "  fountain (emitter, drain): a serial checkpoint resumed on $ranks ranks, one of $ranks on $((ranks + 1)): $n frames bitwise"
 echo "ok: checkpoints of $ranks ranks resume bitwise on $ranks, 1 and $((ranks + 1)) ranks and in the serial build," \
   "a serial one on $ranks ranks, DFSPH's and PBF's too; bad checkpoints exit 2"
