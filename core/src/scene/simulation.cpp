@@ -272,8 +272,10 @@ void Simulation<D>::emit() {
   }
   // Decomposed (docs/mpi.md), every rank emits the same layers with the same ids (the emission
   // depends on the time alone, and every rank's next id is the same); rank 0 keeps them and the
-  // step's exchange hands them to the ranks whose regions they are in.
-  if (Decomposition<D>* d = solver_->decomposition()) {
+  // step's exchange hands them to the ranks whose regions they are in. (Every rank emitted the
+  // same count, so all of them recount, or none: no collective in the steps without a layer.)
+  Decomposition<D>* d = solver_->decomposition();
+  if (d && P.size() != before) {
     if (d->rank() != 0) P.resize(before);
     d->recount(P.size());
   }

@@ -234,6 +234,10 @@ class SolverBase : public Solver<D> {
   /// ranks when decomposed: the exact maximum, percentile and (exact_sum.hpp) mean, the same
   /// bits as the serial build's. `scratch` is reused between calls.
   DensityError measureDensityError(std::vector<Real>& scratch) const;
+  /// What the boundaries SolverBase holds keep from running decomposed, for the solvers'
+  /// decompositionProblem(): "solids" while solids do not run over MPI (docs/mpi.md), else ""
+  /// (box walls and periodic axes do).
+  std::string boundaryDecompositionProblem() const { return solidWalls_.empty() ? "" : "solids"; }
   /// End of a decomposed step: drops the ghosts (nothing without a decomposition).
   void dropGhosts() {
     if (!ghosts_) return;

@@ -106,8 +106,7 @@ void DfsphSolver<D>::initialize() {
 template <int D>
 requires SupportedDim<D> std::string DfsphSolver<D>::decompositionProblem()
 const {
-  if (!this->solidWalls_.empty()) return "solids";
-  return "";
+  return this->boundaryDecompositionProblem();
 }
 
 template <int D>

@@ -140,8 +140,7 @@ void PbfSolver<D>::solidMasses() {
 template <int D>
 requires SupportedDim<D> std::string PbfSolver<D>::decompositionProblem()
 const {
-  if (!this->solidWalls_.empty()) return "solids";
-  return "";
+  return this->boundaryDecompositionProblem();
 }
 
 template <int D>

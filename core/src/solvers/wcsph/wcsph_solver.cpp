@@ -96,10 +96,9 @@ void WcsphSolver<D>::initialize() {
     Real height = 0;
     if (g > 0) {
       const Vec<D> up = -this->gravity_ / g;
-      // over all ranks when decomposed (an empty rank contributes -1e30), counted here: with
-      // emitters this runs at the first step, before any exchange, after the first layers
-      const auto* d = this->decomposition_;
-      if ((d ? d->sumAll(static_cast<double>(P.size())) : static_cast<double>(P.size())) > 0) {
+      // over all ranks when decomposed (an empty rank contributes -1e30); with emitters this runs
+      // at the first step, after the first layers (Simulation::emit recounts them)
+      if (this->globalParticleCount() > 0) {
         auto all = [&](Real v) { return this->decomposition_ ? this->decomposition_->maxAll(v) : v; };
         const Real hi =
             all(parallelMax<Real>(P.size(), -1e30f, [&](std::size_t i) { return dot<D>(P.position[i], up); }));
@@ -238,8 +237,7 @@ void WcsphSolver<D>::densityAndPressure() {
 template <int D>
 requires SupportedDim<D> std::string WcsphSolver<D>::decompositionProblem()
 const {
-  if (!this->solidWalls_.empty()) return "solids";
-  return "";
+  return this->boundaryDecompositionProblem();
 }
 
 template <int D>
