@@ -173,18 +173,21 @@ class CliObserver final : public sph::RunObserver {
         steps0_(sim.stepCount()) {}
   void frame(std::uint64_t index) override {
     if (!writer_.enabled()) return;
-#ifdef SPH_HAVE_MPI
-    if (dist_) {
-      // every rank's particles, gathered on rank 0, which writes them
-      const sph::FrameData f = static_cast<const mpi::Distributed*>(dist_)->frame();
-      if (mpi::rank() == 0) writer_.write(index, f);
-      ++frames_;
-      return;
-    }
-#endif
     sph::withDimension(sim_, [&](auto& s) {
       constexpr int D = std::decay_t<decltype(s)>::kDimension;
-      const auto frame = sph::frameOf(s.particles(), s.time(), sim_.scene().outputFields);
+      sph::FrameData frame;
+#ifdef SPH_HAVE_MPI
+      if (dist_) {
+        // every rank's particles, gathered on rank 0, which writes them (the solids' boundary
+        // particles every rank holds, their values settled by the solver: docs/mpi.md)
+        frame = static_cast<const mpi::Distributed*>(dist_)->frame();
+        if (mpi::rank() != 0) {
+          ++frames_;
+          return;
+        }
+      } else
+#endif
+        frame = sph::frameOf(s.particles(), s.time(), sim_.scene().outputFields);
       // a scene's solids beside the particles: solids_NNNNNN.vtu, part 1 of the .pvd
       const auto* base = dynamic_cast<const sph::SolverBase<D>*>(&s.solver());
       if (base && !base->solidWalls().empty()) {

@@ -61,11 +61,9 @@ std::vector<std::string> problems(sph::SimulationBase& sim) {
   const sph::SceneDesc& s = sim.scene();
   std::vector<std::string> p;
   const std::string later = " (not supported with MPI yet, docs/mpi.md)";
-  if (!s.solids.empty()) p.push_back("/solids: solids" + later);
-  // what the solver itself cannot run decomposed (SolverBase::decompositionProblem)
+  // what the solver itself cannot run decomposed (Solver::decompositionProblem)
   sph::withDimension(sim, [&](auto& S) {
-    // (solids are reported above, at /solids)
-    if (const std::string why = S.solver().decompositionProblem(); !why.empty() && why != "solids")
+    if (const std::string why = S.solver().decompositionProblem(); !why.empty())
       p.push_back("/" + s.solver + (why.find(':') != std::string::npos ? "/" : ": ") + why + later);
     const auto& P = S.particles();
     for (std::size_t i = 0; i < s.outputFields.size(); ++i) {

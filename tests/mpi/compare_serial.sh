@@ -5,7 +5,10 @@
 # neighbour sums are then in the canonical order, cell then id) and with `mpirun -n RANKS` of
 # the MPI build, and compares every CSV frame byte for byte (9 significant digits read back to
 # the same float, so equal files are equal floats; both list the particles by id).
-# CASE `refused`: a scene the MPI build cannot run yet (solids) must fail with exit 2 naming the JSON path.
+# Scenes with solids (obstacle_2d*, paddle_2d, box_obstacle_3d) also compare solid_forces.csv and
+# the solids' boundary particles (solids_NNNNNN.vtu) byte for byte.
+# CASE `refused`: what the MPI build cannot run yet (a scratch array in output.fields) must fail
+# with exit 2 naming the JSON path.
 # CASE_rebalance (dam_break_2d_rebalance, ...): with numerics.rebalance_imbalance=1, which
 # partitions again whenever a rank holds more than its share; the frames must still be the
 # serial build's.
@@ -20,15 +23,16 @@ mpirun=("$mpiexec" --oversubscribe -n "$ranks")
 
 if [[ $case == refused ]]; then
   set +e
-  "${mpirun[@]}" "$mpi" run "$scenes/dam_break_obstacle_2d.json" --out "$out/run" --quiet >"$out/stdout" 2>"$out/stderr"
+  "${mpirun[@]}" "$mpi" run "$scenes/dam_break_2d.json" --set solver=dfsph --set wcsph=null \
+    --set 'output.fields=["dfsph_factor"]' --out "$out/run" --quiet >"$out/stdout" 2>"$out/stderr"
   rc=$?
   set -e
-  if [[ $rc -ne 2 ]] || ! grep -q "/solids: solids (not supported with MPI yet" "$out/stderr"; then
-    echo "FAIL: dam_break_obstacle_2d over MPI: exit $rc (want 2 and the /solids path)"
+  if [[ $rc -ne 2 ]] || ! grep -q '/output/fields/0: "dfsph_factor" is a scratch array, not gathered (not supported with MPI yet' "$out/stderr"; then
+    echo "FAIL: a scratch array in output.fields over MPI: exit $rc (want 2 and the /output/fields/0 path)"
     cat "$out/stderr"
     exit 1
   fi
-  echo "ok: refused with exit 2: $(grep /solids "$out/stderr")"
+  echo "ok: refused with exit 2: $(grep /output/fields "$out/stderr")"
   exit 0
 fi
 
@@ -37,7 +41,8 @@ if [[ -z $serial || ! -x $serial ]]; then
   exit 77
 fi
 
-args=(--format csv --quiet)
+args=(--quiet)
+solids=0
 # CASE_rebalance: the same with numerics.rebalance_imbalance=1 (both builds; the serial one ignores
 # it): the MPI run partitions again at every neighbour search where the ranks' counts differ
 rebalance=0
@@ -93,6 +98,29 @@ case $case in
         {"name": "h_left", "type": "water_height", "position": [0.02, 0]}]}')
     [[ $case == probes_2d_dfsph ]] && args+=(--set solver=dfsph --set wcsph=null)
     ;;
+  obstacle_2d | obstacle_2d_dfsph | obstacle_2d_pbf)
+    # the dam break onto the wedge at half resolution (800 particles), past the impact
+    scene="$scenes/dam_break_obstacle_2d.json"
+    args+=(--end-time 0.3 --fps 10 --set particle_spacing=0.0028575 --set kernel.support_radius=0.005715)
+    [[ $case == obstacle_2d_dfsph ]] && args+=(--set solver=dfsph --set wcsph=null)
+    [[ $case == obstacle_2d_pbf ]] && args+=(--set solver=pbf --set wcsph=null)
+    solids=1
+    ;;
+  paddle_2d)
+    # a moving solid: the rotating paddle, its tank cut to 0.4 m (720 particles) so that RCB
+    # cuts across the paddle's height
+    scene="$scenes/wave_paddle_2d.json"
+    args+=(--end-time 0.6 --fps 10 --set 'domain.max=[0.4,0.6]' --set 'fluids.0.max=[0.4,0.3]'
+      --set 'probes.points.0.position=[0.3,0]')
+    solids=1
+    ;;
+  box_obstacle_3d)
+    # SPHERIC Test 2 at 5 cm with DFSPH (its water moved next to the box, 0.4 s)
+    scene="$scenes/spheric_test2_3d.json"
+    args+=(--end-time 0.4 --fps 10 --set solver=dfsph --set wcsph=null --set particle_spacing=0.05
+      --set kernel.support_radius=0.1 --set 'fluids.0.min=[0.9,0,0]' --set 'fluids.0.max=[1.4,1.0,0.4]')
+    solids=1
+    ;;
   fountain_3d)
     # emitters and sinks: the jet's layers get the serial build's ids, and the drain removes them
     # on whichever rank holds them
@@ -118,6 +146,7 @@ JSON
     ;;
   *) echo "unknown case $case"; exit 2 ;;
 esac
+if ((solids)); then args+=(--format csv,vtk); else args+=(--format csv); fi
 
 "$serial" run "$scene" "${args[@]}" --set numerics.reorder_interval=0 --out "$out/serial" >"$out/serial.txt"
 start=$(date +%s.%N)
@@ -152,6 +181,22 @@ if [[ -f $out/serial/probes.csv ]]; then
   rows=$(($(wc -l <"$out/serial/probes.csv") - 1))
   ((rows >= 50)) || { echo "FAIL: only $rows probe rows"; exit 1; }
   probes=" and $rows probe rows"
+fi
+if ((solids)); then
+  cmp -s "$out/serial/solid_forces.csv" "$out/mpi/solid_forces.csv" || {
+    echo "FAIL: solid_forces.csv differs:"
+    diff "$out/serial/solid_forces.csv" "$out/mpi/solid_forces.csv" | head -5
+    exit 1
+  }
+  n=0
+  for f in "$out"/serial/solids_*.vtu; do
+    cmp -s "$f" "$out/mpi/$(basename "$f")" || { echo "FAIL: $(basename "$f") differs"; exit 1; }
+    n=$((n + 1))
+  done
+  ((n == frames)) || { echo "FAIL: $n solids files for $frames frames"; exit 1; }
+  probes+=", solid_forces.csv ($(($(wc -l <"$out/serial/solid_forces.csv") - 1)) rows) and $n solids files"
+  [[ "$(grep "^solid pushbacks" "$out/serial.txt")" == "$(grep "^solid pushbacks" "$out/mpi.txt")" ]] ||
+    { echo "FAIL: the safety net's counts differ"; exit 1; }
 fi
 steps=$(awk '/^steps/ {print $2}' "$out/mpi.txt")
 migrated=$(sed -n 's/^ranks .*; \([0-9]*\) particles migrated after the first partition.*/\1/p' "$out/mpi.txt")

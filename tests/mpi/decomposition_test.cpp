@@ -17,6 +17,7 @@
 
 #include "sph/mpi/zoltan_decomposition.hpp"
 #include "sph/scene/simulation.hpp"
+#include "sph/solvers/solver_base.hpp"
 
 namespace {
 
@@ -347,14 +348,35 @@ void solverBitwise(const char* scene, const std::vector<std::string>& sets, int 
   auto& b = static_cast<sph::Simulation<D>&>(*split);
   sph::mpi::ZoltanDecomposition<D> dec;
   b.solver().setDecomposition(&dec);
+  const auto& wa = dynamic_cast<const sph::SolverBase<D>&>(a.solver());
+  const auto& wb = dynamic_cast<const sph::SolverBase<D>&>(b.solver());
   for (int s = 0; s < steps; ++s) {
     const sph::StepInfo ia = a.step(), ib = b.step();
     EXPECT_EQ(ia.dt, ib.dt) << "step " << s;
     EXPECT_EQ(ia.maxCompression, ib.maxCompression) << "step " << s;
     EXPECT_EQ(ia.p99Compression, ib.p99Compression) << "step " << s;
     EXPECT_EQ(ia.maxSpeed, ib.maxSpeed) << "step " << s;
+    // solids: every rank's loads (a sum over every boundary particle's force, each settled from
+    // a rank that holds all the fluid around it) are the serial build's
+    const auto la = a.solver().solidLoads(), lb = b.solver().solidLoads();
+    ASSERT_EQ(la.size(), lb.size());
+    for (std::size_t k = 0; k < la.size(); ++k) {
+      EXPECT_EQ(la[k].force, lb[k].force) << "solid " << k << ", step " << s;
+      EXPECT_EQ(la[k].torque, lb[k].torque) << "solid " << k << ", step " << s;
+    }
   }
   EXPECT_EQ(b.particleCount(), a.particleCount());
+  // and the boundary particles' pressure, density and force of the last step, which the frames
+  // write (on every rank), and the safety net's count over all ranks
+  const auto& A = wa.solidWalls();
+  const auto& B = wb.solidWalls();
+  ASSERT_EQ(A.size(), B.size());
+  if (A.size() > 0) {
+    EXPECT_EQ(std::memcmp(A.pressure.data(), B.pressure.data(), A.size() * sizeof(Real)), 0) << "solid pressure";
+    EXPECT_EQ(std::memcmp(A.density.data(), B.density.data(), A.size() * sizeof(Real)), 0) << "solid density";
+    EXPECT_EQ(std::memcmp(A.force.data(), B.force.data(), A.size() * sizeof(A.force[0])), 0) << "solid force";
+    EXPECT_EQ(wa.solidPushbacks(), wb.solidPushbacks());
+  }
   const sph::ParticleSet<D> all = dec.gather(b.particles());
   if (worldRank() == 0) {
     const auto& S = a.particles();
@@ -436,6 +458,51 @@ TEST(DecomposedPbf, DamBreak2DVorticityAndViscosityBitwise) {
 TEST(DecomposedPbf, DamBreak3DBitwise) {
   solverBitwise<3>("dam_break_3d.json",
                    {"solver=\"pbf\"", "wcsph=null", "particle_spacing=0.016", "kernel.support_radius=0.032"}, 15);
+}
+
+// Solids (docs/mpi.md, "Solids"): a halo two support radii deep, the boundary particles'
+// values settled from a rank that holds all the fluid around them. The obstacle scene at half
+// its resolution with its water moved onto the wedge (1,400 particles at 2.9 mm collapsing
+// around it, so that the cuts between the ranks cross the wedge), with WCSPH (also continuity
+// density), DFSPH and PBF (no-slip, viscous: the viscous reaction too); the rotating paddle (a
+// moving solid; the tank cut to 0.4 m, so that RCB cuts across the paddle's height); SPHERIC
+// Test 2's box obstacle in 3D with water around it. With a halo one support radius deep DFSPH's
+// cases fail on 2 ranks and every obstacle case on 3; without the settling every case's loads
+// differ on 2 ranks (checked by hand).
+const std::vector<std::string> kOnTheWedge = {"particle_spacing=0.0028575", "kernel.support_radius=0.005715",
+                                              "fluids.0.min=[0.12,0]", "fluids.0.max=[0.27,0.08]"};
+
+std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+TEST(DecomposedSolids, WcsphObstacle2DBitwise) {
+  solverBitwise<2>("dam_break_obstacle_2d.json", kOnTheWedge, 60);
+  solverBitwise<2>("dam_break_obstacle_2d.json",
+                   with(kOnTheWedge, {"wcsph.density=\"continuity\"", "wcsph.density_diffusion=0.1"}), 40);
+}
+
+TEST(DecomposedSolids, DfsphObstacle2DBitwise) {
+  solverBitwise<2>("dam_break_obstacle_2d.json", with(kOnTheWedge, {"solver=\"dfsph\"", "wcsph=null"}), 40);
+}
+
+TEST(DecomposedSolids, PbfObstacle2DBitwise) {
+  solverBitwise<2>(
+      "dam_break_obstacle_2d.json",
+      with(kOnTheWedge, {"solver=\"pbf\"", "wcsph=null", "boundary.wall=\"no_slip\"", "pbf.viscosity=1e-3"}), 40);
+}
+
+TEST(DecomposedSolids, WcsphPaddle2DBitwise) {
+  solverBitwise<2>("wave_paddle_2d.json",
+                   {"domain.max=[0.4,0.6]", "fluids.0.max=[0.4,0.3]", "probes.points.0.position=[0.3,0]"}, 40);
+}
+
+TEST(DecomposedSolids, DfsphBoxObstacle3DBitwise) {
+  solverBitwise<3>("spheric_test2_3d.json",
+                   {"solver=\"dfsph\"", "wcsph=null", "particle_spacing=0.05", "kernel.support_radius=0.1",
+                    "fluids.0.min=[0.5,0,0]", "fluids.0.max=[1.0,1.0,0.3]"},
+                   15);
 }
 
 }  // namespace

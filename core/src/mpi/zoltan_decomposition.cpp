@@ -320,7 +320,7 @@ std::size_t ZoltanDecomposition<D>::exchange(ParticleSet<D>& P, Real h) {
     for (std::size_t r = 0; r < I.regions.size(); ++r)
       for (std::size_t k = 0; k < 3; ++k) I.regions[r].lo[k] = all[6 * r + k], I.regions[r].hi[k] = all[6 * r + 3 + k];
   }
-  const double rq = Decomposition<D>::ghostRadius(h), rq2 = rq * rq;
+  const double rq = haloDepth_ * Decomposition<D>::ghostRadius(h), rq2 = rq * rq;
   for (std::size_t i = 0; i < owned_; ++i)
     for (int r = 0; r < size_; ++r)
       if (r != rank_ && I.regions[static_cast<std::size_t>(r)].template distance2<D>(P.position[i], period_) <= rq2) {
@@ -369,6 +369,39 @@ void ZoltanDecomposition<D>::refreshBytes(void* data, std::size_t elementSize) {
   check(Zoltan_Comm_Do(I.plan, kTagRefresh, I.sendBuf.data(), static_cast<int>(elementSize),
                        bytes + I.ghostBegin * elementSize),
         "Comm_Do (refresh)");
+}
+
+template <int D>
+void ZoltanDecomposition<D>::settleBytes(std::span<const Vec<D>> points, Real h, void* data, std::size_t elementSize) {
+  const Impl& I = *impl_;
+  if (size_ == 1 || I.regions.empty() || points.empty()) return;
+  // the rank each point's value comes from: the lowest one whose region is within the ghost
+  // radius (every rank finds the same from the regions of the last exchange)
+  const double rq = Decomposition<D>::ghostRadius(h), rq2 = rq * rq;
+  std::vector<int> from(points.size(), -1), bytes(static_cast<std::size_t>(size_), 0);
+  for (std::size_t w = 0; w < points.size(); ++w)
+    for (int r = 0; r < size_; ++r)
+      if (I.regions[static_cast<std::size_t>(r)].template distance2<D>(points[w], period_) <= rq2) {
+        from[w] = r;
+        bytes[static_cast<std::size_t>(r)] += static_cast<int>(elementSize);
+        break;
+      }
+  std::vector<int> displs(static_cast<std::size_t>(size_), 0);
+  for (std::size_t r = 1; r < displs.size(); ++r) displs[r] = displs[r - 1] + bytes[r - 1];
+  auto* values = static_cast<char*>(data);
+  std::vector<char> mine, all(static_cast<std::size_t>(displs.back() + bytes.back()));
+  mine.reserve(static_cast<std::size_t>(bytes[static_cast<std::size_t>(rank_)]));
+  for (std::size_t w = 0; w < points.size(); ++w)
+    if (from[w] == rank_) mine.insert(mine.end(), values + w * elementSize, values + (w + 1) * elementSize);
+  MPI_Allgatherv(mine.data(), static_cast<int>(mine.size()), MPI_BYTE, all.data(), bytes.data(), displs.data(),
+                 MPI_BYTE, comm_);
+  std::vector<std::size_t> at(displs.begin(), displs.end());
+  for (std::size_t w = 0; w < points.size(); ++w) {
+    if (from[w] < 0) continue;
+    std::size_t& a = at[static_cast<std::size_t>(from[w])];
+    std::memcpy(values + w * elementSize, all.data() + a, elementSize);
+    a += elementSize;
+  }
 }
 
 template <int D>

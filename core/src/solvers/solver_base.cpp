@@ -48,6 +48,7 @@ void SolverBase<D>::setDecomposition(Decomposition<D>* d) {
     for (int k = 0; k < D; ++k)
       if (dom.periodic[k]) period[k] = static_cast<double>(dom.max[k]) - static_cast<double>(dom.min[k]);
     d->setPeriods(period);
+    d->setHaloDepth(solidWalls_.empty() ? 1 : solidHaloDepth());
     d->attach(particles_);
   }
   decomposition_ = d;
@@ -95,7 +96,29 @@ void SolverBase<D>::checkBoundary() {
     withWalls<D>(walls_, [&](const auto& w) { w.enforce(P.position[i], P.velocity[i]); });
     return 1;
   });
-  solidPushbacks_ += pushed;
+  // decomposed: over all ranks (exact: an integer), so that every rank's count is the run's
+  solidPushbacks_ +=
+      decomposition_ ? static_cast<std::uint64_t>(decomposition_->sumAll(static_cast<double>(pushed))) : pushed;
+}
+
+template <int D>
+requires SupportedDim<D>
+void SolverBase<D>::collectSolidLoads() {
+  auto& W = solidWalls_;
+  if (decomposition_) {
+    // one collective for the three arrays: the loads sum every force; the frames write the
+    // pressure and density
+    struct Sample {
+      Vec<D> force;
+      Real pressure, density;
+    };
+    std::vector<Sample> s(W.size());
+    for (std::size_t w = 0; w < s.size(); ++w) s[w] = {W.force[w], W.pressure[w], W.density[w]};
+    decomposition_->settle(std::span<const Vec<D>>(W.position), common_.supportRadius, s);
+    for (std::size_t w = 0; w < s.size(); ++w)
+      W.force[w] = s[w].force, W.pressure[w] = s[w].pressure, W.density[w] = s[w].density;
+  }
+  solidLoads_ = W.loads();
 }
 
 template <int D>

@@ -3,8 +3,8 @@
 // build; docs/mpi.md). Recursive coordinate bisection (RCB) of the particles gives every rank a
 // box; Zoltan_Migrate moves the particles that leave a box with every State array of the set
 // (ParticleSet::forEachField: the built-in arrays and the ones solvers registered); the halo is
-// every particle of another rank within Decomposition::ghostRadius(h) of the bounding box of a
-// rank's owned particles (an exact point-box distance; Zoltan's own boxes are not used for it,
+// every particle of another rank within Decomposition::ghostRadius(h) (twice that with solids) of
+// the bounding box of a rank's owned particles (an exact point-box distance; Zoltan's own boxes are not used for it,
 // see region()), sent with a Zoltan communication plan built once per exchange and reused by
 // every refresh of the step.
 //
@@ -71,8 +71,10 @@ class ZoltanDecomposition final : public Decomposition<D> {
 
   void attach(ParticleSet<D>& particles) override;
   void setPeriods(const std::array<double, D>& period) override { period_ = period; }
+  void setHaloDepth(double supports) override { haloDepth_ = supports; }
   std::size_t exchange(ParticleSet<D>& particles, Real h) override;
   void refreshBytes(void* data, std::size_t elementSize) override;
+  void settleBytes(std::span<const Vec<D>> points, Real h, void* data, std::size_t elementSize) override;
   std::size_t globalCount() const override { return global_; }
   void recount(std::size_t owned) override;
   Real maxAll(Real local) const override;
@@ -127,6 +129,7 @@ class ZoltanDecomposition final : public Decomposition<D> {
   int rank_ = 0, size_ = 1;
   std::size_t global_ = 0, owned_ = 0, ghosts_ = 0, exported_ = 0;
   std::array<double, D> period_{};  // per axis: the period of a periodic axis, 0 for a walled one
+  double haloDepth_ = 1;            // the halo's depth in ghost radii (setHaloDepth)
   std::uint64_t exportedTotal_ = 0;
   std::uint64_t rebalances_ = 0;
   double rebalanceImbalance_ = 0;

@@ -39,9 +39,14 @@ class Decomposition {
   /// attaches: the halo then counts distances across the seams too (the minimum image), since a
   /// particle near the far side of the domain is seen across the seam (mirror_walls.hpp).
   virtual void setPeriods(const std::array<double, D>& period) = 0;
+  /// The halo's depth in support radii (1 unless set): with solids the solver sets 2 when it
+  /// attaches, since a solid's boundary particle within h of an owned particle gathers the fluid
+  /// within h of itself (its extrapolated pressure and velocity, its load), up to 2 h from the
+  /// region.
+  virtual void setHaloDepth(double supports) = 0;
   /// Start of a step (the set holds owned particles only): migration, then the ghosts of every
-  /// particle of another rank within ghostRadius(h) of this rank's region. Returns the number of
-  /// owned particles, which come first in the set.
+  /// particle of another rank within the halo depth times ghostRadius(h) of this rank's region.
+  /// Returns the number of owned particles, which come first in the set.
   virtual std::size_t exchange(ParticleSet<D>& particles, Real h) = 0;
   /// Copies the owners' values of a per-particle array into the ghosts (plan of the last
   /// exchange).
@@ -49,6 +54,18 @@ class Decomposition {
   template <class T>
   void refresh(std::vector<T>& field) {
     refreshBytes(field.data(), sizeof(T));
+  }
+
+  /// For an array over points every rank holds alike (a solid's boundary particles), each value
+  /// computed by each rank from the particles it holds (owned and ghosts, the plan of the last
+  /// exchange): every rank gets the value of the lowest rank whose region lies within
+  /// ghostRadius(h) of the point. That rank holds every particle within h of the point (a halo
+  /// of depth 2), so it computed what the serial build computes. A point that no region is that
+  /// close to has no particle within h on any rank, and keeps its value. Collective.
+  virtual void settleBytes(std::span<const Vec<D>> points, Real h, void* data, std::size_t elementSize) = 0;
+  template <class T>
+  void settle(std::span<const Vec<D>> points, Real h, std::vector<T>& values) {
+    settleBytes(points, h, values.data(), sizeof(T));
   }
 
   /// On every rank: the particles `indices` of `particles` on every rank (every State array),

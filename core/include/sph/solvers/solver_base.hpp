@@ -234,10 +234,15 @@ class SolverBase : public Solver<D> {
   /// ranks when decomposed: the exact maximum, percentile and (exact_sum.hpp) mean, the same
   /// bits as the serial build's. `scratch` is reused between calls.
   DensityError measureDensityError(std::vector<Real>& scratch) const;
-  /// What the boundaries SolverBase holds keep from running decomposed, for the solvers'
-  /// decompositionProblem(): "solids" while solids do not run over MPI (docs/mpi.md), else ""
-  /// (box walls and periodic axes do).
-  std::string boundaryDecompositionProblem() const { return solidWalls_.empty() ? "" : "solids"; }
+  /// The halo's depth in support radii with solids (Decomposition::setHaloDepth): 2, since a
+  /// boundary particle within h of an owned particle gathers the fluid within h of itself, with
+  /// the positions of the exchange. A solver whose gathers see positions that move within the
+  /// step (PBF's iterations) adds room for that.
+  virtual double solidHaloDepth() const { return 2; }
+  /// After a solver has filled the boundary particles' force (and pressure and density): when
+  /// decomposed, every rank takes each boundary particle's values from a rank that holds all the
+  /// fluid within h of it (Decomposition::settle); then the loads per solid, solidLoads().
+  void collectSolidLoads();
   /// End of a decomposed step: drops the ghosts (nothing without a decomposition).
   void dropGhosts() {
     if (!ghosts_) return;

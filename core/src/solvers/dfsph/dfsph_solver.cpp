@@ -104,12 +104,6 @@ void DfsphSolver<D>::initialize() {
 }
 
 template <int D>
-requires SupportedDim<D> std::string DfsphSolver<D>::decompositionProblem()
-const {
-  return this->boundaryDecompositionProblem();
-}
-
-template <int D>
 requires SupportedDim<D> Real DfsphSolver<D>::speedLimit()
 const {
   // a particle this fast would need a step below min_dt: flung out by a blow-up
@@ -568,6 +562,11 @@ void DfsphSolver<D>::solidLoadPass(const K& Wk, Real dt) {
   auto& P = this->particles_;
   auto& Wl = this->solidWalls_;
   const Real mb = sampleMass_, invDt = Real(1) / dt, rho0 = this->common_.restDensity, invRho0 = Real(1) / rho0;
+  if (auto* d = this->decomposition_) {
+    // the solves added their last increments to the owned particles' kappa only
+    d->refresh(kappa_);
+    d->refresh(kappaV_);
+  }
   parallelFor(Wl.size(), [&](std::size_t w) {
     Vec<D> own(0), sum(0);
     Real kappaW = 0;
@@ -583,7 +582,7 @@ void DfsphSolver<D>::solidLoadPass(const K& Wk, Real dt) {
     Wl.pressure[w] = rho0 * kappaW;  // what the frames' solids write
     Wl.density[w] = rho0;
   });
-  this->solidLoads_ = Wl.loads();
+  this->collectSolidLoads();
 }
 
 // --- the solves ------------------------------------------------------------------------------

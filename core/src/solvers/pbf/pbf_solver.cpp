@@ -138,12 +138,6 @@ void PbfSolver<D>::solidMasses() {
 }
 
 template <int D>
-requires SupportedDim<D> std::string PbfSolver<D>::decompositionProblem()
-const {
-  return this->boundaryDecompositionProblem();
-}
-
-template <int D>
 requires SupportedDim<D> Real PbfSolver<D>::speedLimit()
 const {
   // a particle this fast would need a step below min_dt: flung out by a blow-up
@@ -576,7 +570,7 @@ requires SupportedDim<D> StepInfo PbfSolver<D>::step(Real dtCap) {
     // the constraint's reaction summed over the iterations is m dx; as a force, over dt^2
     const Real invDt2 = Real(1) / (dt * dt);
     for (std::size_t w = 0; w < Wl.size(); ++w) Wl.force[w] = invDt2 * Wl.force[w] + solidViscousForce_[w];
-    this->solidLoads_ = Wl.loads();
+    this->collectSolidLoads();
   }
   this->checkBoundary();
   clock.lap(stageIds_[kBoundary]);

@@ -217,7 +217,6 @@ template <int D>
 requires SupportedDim<D>
 void WcsphSolver<D>::densityAndPressure() {
   withKernelAndWalls([&](const auto& k, const auto& w) { densityPass(k, w); });
-  if (!this->solidWalls_.empty()) this->withSolverKernel([&](const auto& k) { solidWallPass(k); });
   auto& P = this->particles_;
   lastError_ = this->measureDensityError(selectBuffer_);
   this->checkFinite(kStageNames[kDensity], "density", &P.density, nullptr);
@@ -232,12 +231,9 @@ void WcsphSolver<D>::densityAndPressure() {
       pOverRho2_[g] = P.pressure[g] * invRho_[g] * invRho_[g];
     }
   }
-}
-
-template <int D>
-requires SupportedDim<D> std::string WcsphSolver<D>::decompositionProblem()
-const {
-  return this->boundaryDecompositionProblem();
+  // the solids' boundary particles extrapolate the fluid's pressure around them (the ghosts'
+  // too, when decomposed: refreshed above)
+  if (!this->solidWalls_.empty()) this->withSolverKernel([&](const auto& k) { solidWallPass(k); });
 }
 
 template <int D>
@@ -519,7 +515,7 @@ void WcsphSolver<D>::solidLoadPass(const K& Wk) {
     });
     Wl.force[w] = F;
   });
-  this->solidLoads_ = Wl.loads();
+  this->collectSolidLoads();
 }
 
 template <int D>

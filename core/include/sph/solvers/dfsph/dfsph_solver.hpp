@@ -64,8 +64,8 @@ class DfsphSolver final : public SolverBase<D> {
   void initialize() override;
   StepInfo step(Real dtCap = std::numeric_limits<Real>::infinity()) override;
   Real speedLimit() const override;
-  /// "" : runs decomposed (box walls, periodic axes); else what prevents it (solids).
-  std::string decompositionProblem() const override;
+  /// Runs decomposed with every boundary (box walls, periodic axes, solids: docs/mpi.md).
+  std::string decompositionProblem() const override { return ""; }
   Real nextTimeStep() const override;
   /// The pressure of hydrostatic rest, p = rho0 |g| (surface - height), as the warm start: the
   /// first density solve starts from it instead of from zero.

@@ -51,8 +51,12 @@ class PbfSolver final : public SolverBase<D> {
   void initialize() override;
   StepInfo step(Real dtCap = std::numeric_limits<Real>::infinity()) override;
   Real speedLimit() const override;
-  /// "" : runs decomposed (box walls, periodic axes); else what prevents it (solids).
-  std::string decompositionProblem() const override;
+  /// Runs decomposed with every boundary (box walls, periodic axes, solids: docs/mpi.md).
+  std::string decompositionProblem() const override { return ""; }
+  /// With solids 2.5 support radii: a sample's load gathers the fluid around it at the positions
+  /// each constraint iteration corrected, which have moved from the predicted ones the halo was
+  /// chosen for (at most 0.25 h measured; docs/mpi.md, "Solids").
+  double solidHaloDepth() const override { return 2.5; }
   Real nextTimeStep() const override { return timeStep(std::numeric_limits<Real>::infinity()); }
   /// Nothing to do: the constraint holds the fluid at rest density (calls initialize()).
   void applyHydrostaticInitialState(Real surface) override;

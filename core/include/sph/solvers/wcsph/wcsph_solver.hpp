@@ -64,9 +64,8 @@ class WcsphSolver final : public SolverBase<D> {
   void particleShifting(Real dt);
 
   Real lastMaxCompression() const { return lastError_.max; }
-  /// "" : runs decomposed (summation or continuity density, box walls, periodic axes); else what
-  /// prevents it (solids).
-  std::string decompositionProblem() const override;
+  /// Runs decomposed with every boundary (box walls, periodic axes, solids: docs/mpi.md).
+  std::string decompositionProblem() const override { return ""; }
 
  private:
   Real pressureOf(Real rho) const;
