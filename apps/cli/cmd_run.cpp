@@ -67,7 +67,8 @@ bool isRunFile(const std::string& n) {
   };
   const bool checkpoint = n.rfind("checkpoint_", 0) == 0 || n.rfind("interrupted.", 0) == 0;
   if (n == kMarker || n == "probes.csv" || n == "solid_forces.csv") return true;
-  if (n.rfind("frame_", 0) == 0 && (ends(".vtu") || ends(".ply") || ends(".csv"))) return true;
+  // (an MPI run's frame_NNNNNN.pvtu and its pieces frame_NNNNNN.rankRRRR.vtu too)
+  if (n.rfind("frame_", 0) == 0 && (ends(".vtu") || ends(".pvtu") || ends(".ply") || ends(".csv"))) return true;
   if (n.rfind("solids_", 0) == 0 && ends(".vtu")) return true;
   // serial checkpoints; those of an MPI run: per rank .rankRRRR.sphc and the .json manifest
   if (checkpoint && (ends(".sphc") || ends(".json"))) return true;
@@ -176,11 +177,29 @@ class CliObserver final : public sph::RunObserver {
     sph::withDimension(sim_, [&](auto& s) {
       constexpr int D = std::decay_t<decltype(s)>::kDimension;
       sph::FrameData frame;
+      int pieces = 0;
 #ifdef SPH_HAVE_MPI
       if (dist_) {
-        // every rank's particles, gathered on rank 0, which writes them (the solids' boundary
-        // particles every rank holds, their values settled by the solver: docs/mpi.md)
-        frame = static_cast<const mpi::Distributed*>(dist_)->frame();
+        // docs/mpi.md, "Output layout": with vtk every rank writes its own particles as its piece
+        // of frame_NNNNNN.pvtu, which rank 0 writes once every piece is there; for csv and ply
+        // every rank's particles are gathered on rank 0, which writes them (the solids' boundary
+        // particles every rank holds, their values settled by the solver)
+        const auto* d = static_cast<const mpi::Distributed*>(dist_);
+        const auto& formats = sim_.scene().formats;
+        const bool gathered =
+            std::any_of(formats.begin(), formats.end(), [](const std::string& f) { return f != "vtk"; });
+        if (gathered) frame = d->frame();
+        if (writer_.writesVtk()) {
+          const sph::FrameData mine = d->ownFrame();
+          try {
+            writer_.writePiece(index, mine, mpi::rank());
+          } catch (const std::exception& e) {
+            mpi::abort(std::string("cannot write the frame: ") + e.what(), 1);
+          }
+          mpi::Distributed::barrier();
+          pieces = mpi::size();
+          if (!gathered) frame = mine;  // rank 0's: the layout of the arrays
+        }
         if (mpi::rank() != 0) {
           ++frames_;
           return;
@@ -196,9 +215,9 @@ class CliObserver final : public sph::RunObserver {
         // encoded only when the writer will write them (a static one once)
         sph::SurfaceOutput surfaces{{}, base->solidWalls().moving()};
         if (writer_.needsSurfaces(surfaces.moving)) surfaces.vtp = sph::encodeSurfaceVtp(base->solidWalls(), s.time());
-        writer_.write(index, frame, &solids, &surfaces);
+        writer_.write(index, frame, &solids, &surfaces, pieces);
       } else {
-        writer_.write(index, frame);
+        writer_.write(index, frame, nullptr, nullptr, pieces);
       }
     });
     ++frames_;

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <numeric>
 #include <stdexcept>
 
 #include "checkpoint_manifest.hpp"
@@ -65,17 +66,6 @@ std::vector<std::string> problems(sph::SimulationBase& sim) {
   sph::withDimension(sim, [&](auto& S) {
     if (const std::string why = S.solver().decompositionProblem(); !why.empty())
       p.push_back("/" + s.solver + (why.find(':') != std::string::npos ? "/" : ": ") + why + later);
-    const auto& P = S.particles();
-    for (std::size_t i = 0; i < s.outputFields.size(); ++i) {
-      bool scratch = false;
-      for (const auto& f : P.scalarFields())
-        scratch = scratch || (f->name == s.outputFields[i] && f->role == sph::FieldRole::Scratch);
-      for (const auto& f : P.vectorFields())
-        scratch = scratch || (f->name == s.outputFields[i] && f->role == sph::FieldRole::Scratch);
-      if (scratch)
-        p.push_back("/output/fields/" + std::to_string(i) + ": \"" + s.outputFields[i] +
-                    "\" is a scratch array, not gathered" + later);
-    }
   });
   return p;
 }
@@ -87,6 +77,60 @@ struct Distributed::Impl {
 };
 
 namespace {
+
+/// f's particles in id order (every array of the frame permuted alike).
+sph::FrameData sortedById(const sph::FrameData& f) {
+  std::vector<std::size_t> order(f.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return f.id[a] < f.id[b]; });
+  auto permute = [&](const auto& v, std::size_t width) {
+    std::remove_cvref_t<decltype(v)> out(v.size());
+    for (std::size_t k = 0; k < order.size(); ++k)
+      std::copy_n(v.begin() + static_cast<std::ptrdiff_t>(order[k] * width), width,
+                  out.begin() + static_cast<std::ptrdiff_t>(k * width));
+    return out;
+  };
+  sph::FrameData g = f;
+  g.position = permute(f.position, 3);
+  g.velocity = permute(f.velocity, 3);
+  g.density = permute(f.density, 1);
+  g.pressure = permute(f.pressure, 1);
+  g.id = permute(f.id, 1);
+  for (auto& e : g.extra) e.values = permute(e.values, static_cast<std::size_t>(e.components));
+  return g;
+}
+
+/// The owned particles' values of a scratch array `mine` (not State: not migrated, not in the
+/// gather; the last step computed them for the particles this rank owned then, which it still
+/// owns between steps), gathered on rank 0 into `all`'s array, sorted by id as `all` is.
+template <int D, class T>
+void gatherScratch(const sph::ParticleSet<D>& P, const std::vector<T>& mine, const sph::ParticleSet<D>& all,
+                   std::vector<T>& out) {
+  struct Record {
+    sph::ParticleId id;
+    T value;
+  };
+  std::vector<Record> local(P.size());
+  for (std::size_t i = 0; i < P.size(); ++i) local[i] = {P.id[i], mine[i]};
+  int bytes = static_cast<int>(local.size() * sizeof(Record));
+  std::vector<int> counts(static_cast<std::size_t>(size())), displs(counts.size(), 0);
+  MPI_Gather(&bytes, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  std::size_t total = 0;
+  for (std::size_t r = 0; r < counts.size(); ++r) displs[r] = static_cast<int>(total), total += counts[r];
+  std::vector<Record> every(rank() == 0 ? total / sizeof(Record) : 0);
+  MPI_Gatherv(local.data(), bytes, MPI_BYTE, every.data(), counts.data(), displs.data(), MPI_BYTE, 0, MPI_COMM_WORLD);
+  if (rank() != 0) return;
+  std::sort(every.begin(), every.end(), [](const Record& a, const Record& b) { return a.id < b.id; });
+  if (every.size() != all.size())
+    abort("gathering a scratch array: " + std::to_string(every.size()) + " values for " + std::to_string(all.size()) +
+              " particles",
+          1);
+  out.resize(every.size());
+  for (std::size_t i = 0; i < every.size(); ++i) {
+    if (every[i].id != all.id[i]) abort("gathering a scratch array: the ids differ from the gathered particles'", 1);
+    out[i] = every[i].value;
+  }
+}
 
 std::string broadcast(std::string s, int root) {
   unsigned long long n = s.size();
@@ -120,15 +164,36 @@ sph::FrameData Distributed::frame() const {
   auto& sim = *impl_->sim;
   return sph::withDimension(sim, [&](auto& s) {
     constexpr int D = std::decay_t<decltype(s)>::kDimension;
-    const sph::ParticleSet<D> all = [&] {
+    const auto& P = s.particles();
+    sph::ParticleSet<D> all = [&] {
       if constexpr (D == 2)
-        return impl_->d2->gather(s.particles());
+        return impl_->d2->gather(P);
       else
-        return impl_->d3->gather(s.particles());
+        return impl_->d3->gather(P);
     }();
+    // the scratch arrays output.fields asks for (not in the gather, which moves State arrays)
+    for (const auto& name : sim.scene().outputFields) {
+      for (const auto& f : P.scalarFields())
+        if (f->name == name && f->role == sph::FieldRole::Scratch)
+          gatherScratch(P, f->data, all, all.addScalarField(name, sph::FieldRole::Scratch));
+      for (const auto& f : P.vectorFields())
+        if (f->name == name && f->role == sph::FieldRole::Scratch)
+          gatherScratch(P, f->data, all, all.addVectorField(name, sph::FieldRole::Scratch));
+    }
     if (rank() != 0) return sph::FrameData{};
     return sph::frameOf(all, s.time(), sim.scene().outputFields);
   });
+}
+
+sph::FrameData Distributed::ownFrame() const {
+  auto& sim = *impl_->sim;
+  // (every array, the scratch ones of output.fields too)
+  return sph::withDimension(
+      sim, [&](auto& s) { return sortedById(sph::frameOf(s.particles(), s.time(), sim.scene().outputFields)); });
+}
+
+void Distributed::barrier() {
+  MPI_Barrier(MPI_COMM_WORLD);
 }
 
 std::uint64_t Distributed::migrated() const {

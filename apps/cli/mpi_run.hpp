@@ -1,7 +1,8 @@
 #pragma once
 // What `sphkit run` does differently under mpirun (the SPH_MPI build only; docs/mpi.md): the
-// simulation runs decomposed over the ranks (sph/mpi/zoltan_decomposition.hpp), rank 0 writes
-// the files (frames gathered from every rank, sorted by id) and prints; the other ranks are
+// simulation runs decomposed over the ranks (sph/mpi/zoltan_decomposition.hpp), every rank
+// writes its piece of a .pvtu frame, rank 0 the other files (frames gathered from every rank,
+// sorted by id) and prints; the other ranks are
 // silent (their stdout and stderr go to /dev/null, except a fatal error of their own).
 #include <filesystem>
 #include <memory>
@@ -32,6 +33,10 @@ class Distributed {
   ~Distributed();
   /// The frame of every rank's particles on rank 0, sorted by id (empty elsewhere). Collective.
   sph::FrameData frame() const;
+  /// This rank's own particles as a frame, sorted by id (its piece of a .pvtu).
+  sph::FrameData ownFrame() const;
+  /// Waits for every rank (MPI_Barrier). Collective.
+  static void barrier();
   /// Particles migrated between ranks so far (all ranks). Collective.
   std::uint64_t migrated() const;
   /// Partitions made again for an imbalance (numerics.rebalance_imbalance) so far (the same on

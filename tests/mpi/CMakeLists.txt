@@ -30,7 +30,7 @@ function(sph_mpi_compare_test case n)
 endfunction()
 foreach(case dam_break_2d dam_break_3d two_particles_3d dfsph_2d dfsph_3d pbf_2d pbf_3d poiseuille_2d poiseuille_2d_dfsph
              periodic_2d periodic_3d probes_2d probes_2d_dfsph fountain_3d obstacle_2d obstacle_2d_dfsph obstacle_2d_pbf
-             paddle_2d box_obstacle_3d)
+             paddle_2d box_obstacle_3d scratch_fields_2d)
   foreach(n 1 2 3)
     sph_mpi_compare_test(${case} ${n})
   endforeach()
@@ -50,7 +50,3 @@ foreach(n 2 3)
   set_tests_properties(mpi.resume.np${n} PROPERTIES LABELS mpi TIMEOUT 600 PROCESSORS ${n} SKIP_RETURN_CODE 77
                                                     ENVIRONMENT "${SPH_MPI_ENV}")
 endforeach()
-# what cannot run over MPI yet (a scratch array in output.fields) is refused with exit 2 and the JSON path
-add_test(NAME mpi.run.refused COMMAND ${SPH_MPI_COMPARE} "${SPH_SERIAL_SPHKIT}" $<TARGET_FILE:sphkit> refused 2
-                                      ${CMAKE_CURRENT_BINARY_DIR}/out.refused ${MPIEXEC_EXECUTABLE})
-set_tests_properties(mpi.run.refused PROPERTIES LABELS mpi TIMEOUT 120 PROCESSORS 2 ENVIRONMENT "${SPH_MPI_ENV}")

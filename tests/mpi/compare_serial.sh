@@ -6,9 +6,12 @@
 # the MPI build, and compares every CSV frame byte for byte (9 significant digits read back to
 # the same float, so equal files are equal floats; both list the particles by id).
 # Scenes with solids (obstacle_2d*, paddle_2d, box_obstacle_3d) also compare solid_forces.csv and
-# the solids' boundary particles (solids_NNNNNN.vtu) byte for byte.
-# CASE `refused`: what the MPI build cannot run yet (a scratch array in output.fields) must fail
-# with exit 2 naming the JSON path.
+# the solids' boundary particles (solids_NNNNNN.vtu) byte for byte. These and dam_break_3d,
+# two_particles_3d (an empty rank) and fountain_3d (empty at the start) also write vtk: the MPI
+# run's frame_NNNNNN.pvtu and its per-rank pieces must hold the serial frame_NNNNNN.vtu's
+# particles bit for bit (check_pvtu.py).
+# scratch_fields_2d: DFSPH with scratch arrays in output.fields (gathered beside the State
+# arrays) and vtk.
 # CASE_rebalance (dam_break_2d_rebalance, ...): with numerics.rebalance_imbalance=1, which
 # partitions again whenever a rank holds more than its share; the frames must still be the
 # serial build's.
@@ -21,20 +24,6 @@ rm -rf "$out"
 mkdir -p "$out"
 mpirun=("$mpiexec" --oversubscribe -n "$ranks")
 
-if [[ $case == refused ]]; then
-  set +e
-  "${mpirun[@]}" "$mpi" run "$scenes/dam_break_2d.json" --set solver=dfsph --set wcsph=null \
-    --set 'output.fields=["dfsph_factor"]' --out "$out/run" --quiet >"$out/stdout" 2>"$out/stderr"
-  rc=$?
-  set -e
-  if [[ $rc -ne 2 ]] || ! grep -q '/output/fields/0: "dfsph_factor" is a scratch array, not gathered (not supported with MPI yet' "$out/stderr"; then
-    echo "FAIL: a scratch array in output.fields over MPI: exit $rc (want 2 and the /output/fields/0 path)"
-    cat "$out/stderr"
-    exit 1
-  fi
-  echo "ok: refused with exit 2: $(grep /output/fields "$out/stderr")"
-  exit 0
-fi
 
 if [[ -z $serial || ! -x $serial ]]; then
   echo "SKIP: no serial sphkit (SPH_SERIAL_SPHKIT='$serial'; build the release preset first)"
@@ -42,7 +31,7 @@ if [[ -z $serial || ! -x $serial ]]; then
 fi
 
 args=(--quiet)
-solids=0
+solids=0 vtk=0
 # CASE_rebalance: the same with numerics.rebalance_imbalance=1 (both builds; the serial one ignores
 # it): the MPI run partitions again at every neighbour search where the ranks' counts differ
 rebalance=0
@@ -57,6 +46,7 @@ case $case in
     # 7,500 particles at 8 mm; at 16 mm about 940, to keep the test short
     scene="$scenes/dam_break_3d.json"
     args+=(--end-time 0.2 --fps 20 --set particle_spacing=0.016 --set kernel.support_radius=0.032)
+    vtk=1
     ;;
   dfsph_2d) scene="$scenes/dam_break_2d.json" args+=(--end-time 0.3 --fps 10 --set solver=dfsph --set wcsph=null) ;;
   dfsph_3d)
@@ -121,10 +111,19 @@ case $case in
       --set kernel.support_radius=0.1 --set 'fluids.0.min=[0.9,0,0]' --set 'fluids.0.max=[1.4,1.0,0.4]')
     solids=1
     ;;
+  scratch_fields_2d)
+    # scratch arrays (recomputed every step, not migrated) in the frames: DFSPH's factor and
+    # neighbour count, and 1 / rho (and dfsph_kappa, a State array)
+    scene="$scenes/dam_break_2d.json"
+    args+=(--end-time 0.2 --fps 10 --set solver=dfsph --set wcsph=null
+      --set 'output.fields=["dfsph_factor","dfsph_neighbor_count","inv_density","dfsph_kappa"]')
+    vtk=1
+    ;;
   fountain_3d)
     # emitters and sinks: the jet's layers get the serial build's ids, and the drain removes them
     # on whichever rank holds them
     scene="$scenes/fountain_3d.json" args+=(--end-time 0.6 --fps 10)
+    vtk=1
     ;;
   two_particles_3d)
     # fewer particles than ranks: with 3 ranks one owns nothing
@@ -143,10 +142,11 @@ case $case in
   "output": { "fps": 20, "formats": ["csv"] }
 }
 JSON
+    vtk=1
     ;;
   *) echo "unknown case $case"; exit 2 ;;
 esac
-if ((solids)); then args+=(--format csv,vtk); else args+=(--format csv); fi
+if ((solids || vtk)); then args+=(--format csv,vtk); else args+=(--format csv); fi
 
 "$serial" run "$scene" "${args[@]}" --set numerics.reorder_interval=0 --out "$out/serial" >"$out/serial.txt"
 start=$(date +%s.%N)
@@ -181,6 +181,10 @@ if [[ -f $out/serial/probes.csv ]]; then
   rows=$(($(wc -l <"$out/serial/probes.csv") - 1))
   ((rows >= 50)) || { echo "FAIL: only $rows probe rows"; exit 1; }
   probes=" and $rows probe rows"
+fi
+if ((solids || vtk)); then
+  pvtu=$(python3 "$here/check_pvtu.py" "$out/serial" "$out/mpi" "$ranks") || { echo "$pvtu"; exit 1; }
+  probes+=", $pvtu"
 fi
 if ((solids)); then
   cmp -s "$out/serial/solid_forces.csv" "$out/mpi/solid_forces.csv" || {

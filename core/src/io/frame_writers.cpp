@@ -231,6 +231,28 @@ std::string encodeVtu(const FrameData& f) {
   return out;
 }
 
+std::string encodePvtu(const FrameData& layout, const std::vector<std::string>& pieces) {
+  const char* real = kDoubleReal ? "Float64" : "Float32";
+  auto array = [](const char* type, const std::string& name, int components) {
+    std::string a = "      <PDataArray type=\"" + std::string(type) + "\" Name=\"" + name + "\"";
+    if (components > 1) a += " NumberOfComponents=\"" + std::to_string(components) + "\"";
+    return a + "/>\n";
+  };
+  std::string out;
+  out += "<?xml version=\"1.0\"?>\n";
+  out += "<VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
+  out += "  <PUnstructuredGrid GhostLevel=\"0\">\n";
+  // the same arrays, in the same order, as every piece (encodeVtu)
+  out += "    <PPointData Scalars=\"density\" Vectors=\"velocity\">\n";
+  out += array(real, "velocity", 3) + array(real, "density", 1) + array(real, "pressure", 1) + array("UInt64", "id", 1);
+  for (const auto& e : layout.extra) out += array(real, e.name, e.components);
+  out += "    </PPointData>\n";
+  out += "    <PPoints>\n" + array(real, "Points", 3) + "    </PPoints>\n";
+  for (const auto& p : pieces) out += "    <Piece Source=\"" + p + "\"/>\n";
+  out += "  </PUnstructuredGrid>\n</VTKFile>\n";
+  return out;
+}
+
 std::string encodePly(const FrameData& f) {
   const std::size_t n = f.size();
   const char* real = kDoubleReal ? "double" : "float";
@@ -322,6 +344,18 @@ std::string frameFileName(const std::string& format, std::uint64_t index) {
   return buf + (format == "vtk" ? std::string("vtu") : format);
 }
 
+std::string parallelFrameFileName(std::uint64_t index) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "frame_%06llu.pvtu", static_cast<unsigned long long>(index));
+  return buf;
+}
+
+std::string framePieceFileName(std::uint64_t index, int rank) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "frame_%06llu.rank%04d.vtu", static_cast<unsigned long long>(index), rank);
+  return buf;
+}
+
 std::string solidFrameFileName(std::uint64_t index) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "solids_%06llu.vtu", static_cast<unsigned long long>(index));
@@ -335,8 +369,18 @@ std::string surfaceFileName(bool moving, std::uint64_t index) {
   return buf;
 }
 
+bool FrameWriter::writesVtk() const {
+  return std::find(formats_.begin(), formats_.end(), "vtk") != formats_.end();
+}
+
 bool FrameWriter::needsSurfaces(bool moving) const {
-  return std::find(formats_.begin(), formats_.end(), "vtk") != formats_.end() && (moving || !staticSurfaceWritten_);
+  return writesVtk() && (moving || !staticSurfaceWritten_);
+}
+
+void FrameWriter::writePiece(std::uint64_t index, const FrameData& mine, int rank) const {
+  std::error_code ec;
+  std::filesystem::create_directories(folder_, ec);  // a rank on another node than rank 0's
+  writeFileAtomic(folder_ / framePieceFileName(index, rank), encodeVtu(mine));
 }
 
 FrameWriter::FrameWriter(std::filesystem::path folder, std::vector<std::string> formats, std::string sceneName,
@@ -344,13 +388,17 @@ FrameWriter::FrameWriter(std::filesystem::path folder, std::vector<std::string> 
     : folder_(std::move(folder)), formats_(std::move(formats)), name_(std::move(sceneName)), fps_(fps) {}
 
 void FrameWriter::write(std::uint64_t index, const FrameData& frame, const FrameData* solids,
-                        const SurfaceOutput* surfaces) {
+                        const SurfaceOutput* surfaces, int pieces) {
   if (formats_.empty()) return;
   for (const auto& fmt : formats_) {
     const auto path = folder_ / frameFileName(fmt, index);
-    if (fmt == "vtk")
+    if (fmt == "vtk" && pieces > 0) {
+      std::vector<std::string> names;
+      for (int r = 0; r < pieces; ++r) names.push_back(framePieceFileName(index, r));
+      writeFileAtomic(folder_ / parallelFrameFileName(index), encodePvtu(frame, names));
+    } else if (fmt == "vtk") {
       writeFileAtomic(path, encodeVtu(frame));
-    else if (fmt == "ply")
+    } else if (fmt == "ply")
       writeFileAtomic(path, encodePly(frame));
     else if (fmt == "csv")
       writeFileAtomic(path, encodeCsv(frame));
@@ -373,7 +421,16 @@ void FrameWriter::write(std::uint64_t index, const FrameData& frame, const Frame
     }
     v.emplace_back(frame.time, nameOf(index));
   };
-  list(pvd_, [](std::uint64_t k) { return frameFileName("vtk", k); });
+  // an MPI run's frames are .pvtu files; a resumed run lists the earlier frames in whichever
+  // form they were written (a serial checkpoint resumed over MPI, or the other way round)
+  list(pvd_, [&](std::uint64_t k) {
+    const std::string mine = pieces > 0 ? parallelFrameFileName(k) : frameFileName("vtk", k);
+    const std::string other = pieces > 0 ? frameFileName("vtk", k) : parallelFrameFileName(k);
+    std::error_code ec;
+    return k == index || std::filesystem::exists(folder_ / mine, ec) || !std::filesystem::exists(folder_ / other, ec)
+               ? mine
+               : other;
+  });
   if (solids) list(pvdSolids_, [](std::uint64_t k) { return solidFrameFileName(k); });
   if (surfaces) {
     const bool moving = surfaces->moving;

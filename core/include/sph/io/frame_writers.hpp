@@ -59,6 +59,10 @@ template <int D>
 std::vector<std::string> exportableFields(const ParticleSet<D>& particles);
 
 std::string encodeVtu(const FrameData& f);
+/// A parallel VTK file (.pvtu) for the pieces `pieces` (.vtu file names relative to it), each
+/// holding arrays laid out as in `layout` (its extra arrays' names and components): an MPI run's
+/// frame, one piece per rank.
+std::string encodePvtu(const FrameData& layout, const std::vector<std::string>& pieces);
 std::string encodePly(const FrameData& f);
 std::string encodeCsv(const FrameData& f);
 /// A ParaView collection: (time, file name relative to the .pvd) per frame, as part 0; the
@@ -70,6 +74,10 @@ std::string encodePvd(const std::vector<std::pair<double, std::string>>& frames,
 
 /// File name of frame `index` in a format ("vtk" -> frame_000012.vtu, "ply", "csv").
 std::string frameFileName(const std::string& format, std::uint64_t index);
+/// An MPI run's vtk frame `index`: the .pvtu (frame_000012.pvtu) and rank r's piece that it lists
+/// (frame_000012.rank0003.vtu).
+std::string parallelFrameFileName(std::uint64_t index);
+std::string framePieceFileName(std::uint64_t index, int rank);
 /// File name of the solids' frame `index` (solids_000012.vtu).
 std::string solidFrameFileName(std::uint64_t index);
 /// File name of the solids' surfaces at frame `index` when a solid moves
@@ -93,8 +101,17 @@ class FrameWriter {
   /// With `solids` (a scene with solids), the vtk format also writes solids_NNNNNN.vtu, part 1
   /// of the series, and with `surfaces` their surfaces, part 2 (solid_surfaces.vtp once, or
   /// solid_surfaces_NNNNNN.vtp per frame when a solid moves).
+  /// With `pieces` > 0 (an MPI run of that many ranks, on rank 0) the vtk format writes
+  /// frame_NNNNNN.pvtu listing the ranks' pieces instead of frame_NNNNNN.vtu (`frame` gives only
+  /// the arrays' layout there, and the particles of the other formats): every rank has written
+  /// its piece with writePiece() before.
   void write(std::uint64_t index, const FrameData& frame, const FrameData* solids = nullptr,
-             const SurfaceOutput* surfaces = nullptr);
+             const SurfaceOutput* surfaces = nullptr, int pieces = 0);
+  /// An MPI run with the vtk format: rank `rank`'s particles `mine` as its piece of frame
+  /// `index` (framePieceFileName), atomically.
+  void writePiece(std::uint64_t index, const FrameData& mine, int rank) const;
+  /// Whether the vtk format is among the formats.
+  bool writesVtk() const;
   /// Whether write() would write the solids' surfaces this frame (the vtk format, and a moving
   /// solid or a static surface not written yet): the caller encodes them only then.
   bool needsSurfaces(bool moving) const;
