@@ -11,7 +11,9 @@
 #     A checkpoint of the serial build resumes on RANKS ranks, and the serial build resumes an
 #     MPI checkpoint, bitwise too.
 #  3. a missing, a corrupt, a truncated and a mixed checkpoint, one rank's file instead of the
-#     manifest, and other --set values are refused with exit 2.
+#     manifest, and other --set values are refused with exit 2;
+#  then (5-7) DFSPH, PBF, the fountain (emitter, drain) and the rotating paddle (a moving solid)
+#     resumed on another rank count and across the builds, bitwise.
 # Exit 77 (skipped) when the serial sphkit is missing.
 set -euo pipefail
 serial=$1 mpi=$2 ranks=$3 out=$4 mpiexec=$5
@@ -211,5 +213,34 @@ done
 grep -q "^emitted / removed *$(awk '/^emitted/ {print $4, $5, $6}' "$out/fountain_serial.txt")" "$out/fountain_more.txt" ||
   fail "the fountain resumed: emitted / removed differ"
 echo "  fountain (emitter, drain): a serial checkpoint resumed on $ranks ranks, one of $ranks on $((ranks + 1)): $n frames bitwise"
+# 7. a moving solid (the rotating paddle in a tank cut to 0.4 m, so that a cut crosses it; its
+# pose comes from the clock, the safety net's count from every rank's file): checkpoint 1 of RANKS
+# ranks resumed on RANKS + 1 ranks and by the serial build, and the serial build's checkpoint
+# resumed on RANKS ranks, bitwise
+paddle="$here/../../scenes/wave_paddle_2d.json"
+pargs=(run "$paddle" --format csv --quiet --fps 10 --end-time 0.4 --set numerics.reorder_interval=0
+  --set 'domain.max=[0.4,0.6]' --set 'fluids.0.max=[0.4,0.3]' --set 'probes.points.0.position=[0.3,0]')
+"$serial" "${pargs[@]}" --checkpoint-every 0.2 --out "$out/paddle_serial" >"$out/paddle_serial.txt"
+mpirun "$ranks" "$mpi" "${pargs[@]}" --checkpoint-every 0.2 --out "$out/paddle_full" >"$out/paddle_full.txt"
+mpirun $((ranks + 1)) "$mpi" "${pargs[@]}" --resume "$out/paddle_full/checkpoint_000001.json" \
+  --out "$out/paddle_more" >"$out/paddle_more.txt"
+"$serial" "${pargs[@]}" --resume "$out/paddle_full/checkpoint_000001.json" --out "$out/paddle_back" >"$out/paddle_back.txt"
+mpirun "$ranks" "$mpi" "${pargs[@]}" --resume "$out/paddle_serial/checkpoint_000001.sphc" \
+  --out "$out/paddle_from_serial" >"$out/paddle_from_serial.txt"
+n=0
+for f in "$out"/paddle_more/frame_*.csv; do
+  b=$(basename "$f")
+  cmp -s "$f" "$out/paddle_serial/$b" || fail "the paddle's checkpoint of $ranks ranks resumed on $((ranks + 1)): $b differs"
+  cmp -s "$f" "$out/paddle_full/$b" || fail "the paddle over MPI: $b differs from the serial build's"
+  cmp -s "$f" "$out/paddle_back/$b" || fail "the paddle's MPI checkpoint resumed by the serial build: $b differs"
+  cmp -s "$f" "$out/paddle_from_serial/$b" || fail "the paddle's serial checkpoint resumed on $ranks ranks: $b differs"
+  n=$((n + 1))
+done
+((n >= 1)) || fail "the paddle: the resumed run wrote no frame"
+for run in paddle_full paddle_more paddle_back paddle_from_serial; do
+  [[ "$(grep '^solid pushbacks' "$out/$run.txt")" == "$(grep '^solid pushbacks' "$out/paddle_serial.txt")" ]] ||
+    fail "$run: the safety net's count differs from the serial run's"
+done
+echo "  the paddle (a moving solid): checkpoints resumed on $((ranks + 1)) ranks, by the serial build and from it: $n frames bitwise"
 echo "ok: checkpoints of $ranks ranks resume bitwise on $ranks, 1 and $((ranks + 1)) ranks and in the serial build," \
-  "a serial one on $ranks ranks, DFSPH's and PBF's too; bad checkpoints exit 2"
+  "a serial one on $ranks ranks, DFSPH's, PBF's and a moving solid's too; bad checkpoints exit 2"
