@@ -87,7 +87,7 @@ struct Owned {
 /// lattice's length): distances along it are the minimum image's.
 template <int D>
 void expectGhostsMatchBruteForce(const sph::mpi::ZoltanDecomposition<D>& dec, const sph::ParticleSet<D>& P, Real h,
-                                 bool periodic = false) {
+                                 bool periodic = false, double depth = 1) {
   std::array<double, D> period{};
   if (periodic) period[0] = 1;
   const std::size_t owned = dec.ownedCount();
@@ -101,7 +101,7 @@ void expectGhostsMatchBruteForce(const sph::mpi::ZoltanDecomposition<D>& dec, co
     EXPECT_EQ(dec.cutBox(dec.rank()).template distance2<D>(P.position[i]), 0.0) << "id " << P.id[i];
   }
   const std::vector<Owned> all = allGather(mine);
-  const double rq = sph::Decomposition<D>::ghostRadius(h);
+  const double rq = depth * sph::Decomposition<D>::ghostRadius(h);
   const sph::mpi::Box box = dec.region(dec.rank());
   std::vector<ParticleId> expected, got(P.id.begin() + static_cast<std::ptrdiff_t>(owned), P.id.end());
   for (const Owned& o : all) {
@@ -160,7 +160,7 @@ void expectAllParticlesOnce(const sph::ParticleSet<D>& P, std::size_t owned, std
 }
 
 template <int D>
-void migrationAndGhosts(int n, bool periodic = false) {
+void migrationAndGhosts(int n, bool periodic = false, double depth = 1) {
   std::vector<Real>* tag = nullptr;
   sph::ParticleSet<D> P = lattice<D>(n, &tag);
   const std::size_t total = P.size();
@@ -169,6 +169,7 @@ void migrationAndGhosts(int n, bool periodic = false) {
   std::array<double, D> period{};
   if (periodic) period[0] = 1;
   dec.setPeriods(period);
+  dec.setHaloDepth(depth);
   dec.attach(P);
   EXPECT_EQ(dec.globalCount(), total);
   std::uint64_t exported = 0;
@@ -177,7 +178,7 @@ void migrationAndGhosts(int n, bool periodic = false) {
     const std::size_t owned = dec.exchange(P, h);
     EXPECT_EQ(dec.globalCount(), total);
     expectAllParticlesOnce(P, owned, total, *tag);
-    expectGhostsMatchBruteForce(dec, P, h, periodic);
+    expectGhostsMatchBruteForce(dec, P, h, periodic, depth);
     if (round > 0) {
       const std::uint64_t e = dec.exportedCount();
       std::uint64_t sum = 0;
@@ -218,6 +219,57 @@ TEST(ZoltanDecomposition, PeriodicGhostsMatchBruteForce2D) {
 
 TEST(ZoltanDecomposition, PeriodicGhostsMatchBruteForce3D) {
   migrationAndGhosts<3>(9, true);
+}
+
+// The halo of a scene with solids: every particle within 2 h of the region (and 2.5 h, PBF's).
+TEST(ZoltanDecomposition, DeepHaloGhostsMatchBruteForce) {
+  migrationAndGhosts<2>(24, true, 2);
+  migrationAndGhosts<3>(9, false, 2.5);
+}
+
+// settle(): every rank gets, for each point, the value of the lowest rank whose region is within
+// the ghost radius (brute force over the regions below), and a point no region is that close to
+// keeps this rank's own value. Each rank's value names the rank and the point.
+TEST(ZoltanDecomposition, SettleTakesTheLowestRankThatHoldsThePointsFluid) {
+  std::vector<Real>* tag = nullptr;
+  sph::ParticleSet<2> P = lattice<2>(20, &tag);
+  const Real h = Real(0.1);
+  sph::mpi::ZoltanDecomposition<2> dec;
+  dec.attach(P);
+  dec.exchange(P, h);
+  // points on a grid over [-0.3, 1.3]^2: inside regions, between them, and far outside
+  std::vector<sph::Vec<2>> points;
+  for (int a = 0; a < 17; ++a)
+    for (int b = 0; b < 17; ++b) points.emplace_back(Real(-0.3) + Real(0.1) * a, Real(-0.3) + Real(0.1) * b);
+  struct Value {
+    std::int32_t rank, point;
+  };
+  std::vector<Value> v(points.size());
+  for (std::size_t w = 0; w < v.size(); ++w) v[w] = {dec.rank(), static_cast<std::int32_t>(w)};
+  dec.settle(std::span<const sph::Vec<2>>(points), h, v);
+  const double rq = sph::Decomposition<2>::ghostRadius(h);
+  std::size_t far = 0, others = 0;
+  for (std::size_t w = 0; w < v.size(); ++w) {
+    int want = -1;
+    for (int r = 0; r < worldSize() && want < 0; ++r) {
+      const sph::mpi::Box b = dec.region(r);
+      double d2 = 0;
+      for (int k = 0; k < 2; ++k) {
+        const double x = points[w][k],
+                     d = x < b.lo[std::size_t(k)] ? b.lo[std::size_t(k)] - x : std::max(x - b.hi[std::size_t(k)], 0.0);
+        d2 += d * d;
+      }
+      if (d2 <= rq * rq) want = r;
+    }
+    far += want < 0;
+    others += want >= 0 && want != dec.rank();
+    EXPECT_EQ(v[w].rank, want < 0 ? dec.rank() : want) << "point " << w;
+    EXPECT_EQ(v[w].point, static_cast<std::int32_t>(w));
+  }
+  if (worldSize() > 1) {
+    EXPECT_GT(far, 0u);     // some points keep their own value
+    EXPECT_GT(others, 0u);  // and some come from another rank
+  }
 }
 
 // numerics.rebalance_imbalance: all particles crowd into one corner, which one rank owns under
