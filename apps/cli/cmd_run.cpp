@@ -70,11 +70,13 @@ bool isRunFile(const std::string& n) {
   // (an MPI run's frame_NNNNNN.pvtu and its pieces frame_NNNNNN.rankRRRR.vtu too)
   if (n.rfind("frame_", 0) == 0 && (ends(".vtu") || ends(".pvtu") || ends(".ply") || ends(".csv"))) return true;
   if (n.rfind("solids_", 0) == 0 && ends(".vtu")) return true;
+  // the solids' surfaces: solid_surfaces.vtp, or solid_surfaces_NNNNNN.vtp for a moving solid
+  if (n.rfind("solid_surfaces", 0) == 0 && ends(".vtp")) return true;
   // serial checkpoints; those of an MPI run: per rank .rankRRRR.sphc and the .json manifest
   if (checkpoint && (ends(".sphc") || ends(".json"))) return true;
   if (ends(".pvd")) return true;
   return n.find(".tmp.") != std::string::npos &&
-         (n.rfind("frame_", 0) == 0 || n.rfind("solids_", 0) == 0 || checkpoint);
+         (n.rfind("frame_", 0) == 0 || n.rfind("solids_", 0) == 0 || n.rfind("solid_surfaces", 0) == 0 || checkpoint);
 }
 
 /// Makes `dir` ready for this run. Returns an exit code (0: ready).

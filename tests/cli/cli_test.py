@@ -522,6 +522,20 @@ def test_solid_forces(tmp):
     per = [l for l in out.splitlines() if l.startswith("solid 0   boundary")]
     check(len(total) == 1 and len(per) == 1 and total[0].split()[2] == per[0].split()[3],
           f"info's boundary particles: {total} {per}")
+    # a scene with solids run twice into its default folder (make run twice): the solids' files
+    # (solid_surfaces*.vtp too) are sphkit's, so the second run replaces the first run's, a
+    # moving solid's surface of a frame the second run does not reach included
+    twice = tmp / "twice"
+    twice.mkdir()
+    for scene, sets in (("wave_maker_2d", coarse[:6]), ("dam_break_obstacle_2d", [])):
+        for end in (0.1, 0.05):
+            run_ok("run", SCENES / f"{scene}.json", *sets, "--end-time", end, "--fps", 20, "--format", "vtk", "--quiet",
+                   cwd=twice)
+        folder = twice / "out" / scene
+        check((folder / "frame_000001.vtu").exists() and not (folder / "frame_000002.vtu").exists(),
+              f"{scene} run twice: {sorted(p.name for p in folder.iterdir())}")
+    check(not (twice / "out" / "wave_maker_2d" / "solid_surfaces_000002.vtp").exists() and
+          (twice / "out" / "wave_maker_2d" / "solid_surfaces_000001.vtp").exists(), "the first run's surfaces went")
     # --format none writes nothing, solids or not
     out, _ = run_ok("run", SCENES / "dam_break_obstacle_2d.json", "--max-steps", 3, "--format", "none", "--json",
                     "--quiet", cwd=tmp)
