@@ -100,38 +100,6 @@ sph::FrameData sortedById(const sph::FrameData& f) {
   return g;
 }
 
-/// The owned particles' values of a scratch array `mine` (not State: not migrated, not in the
-/// gather; the last step computed them for the particles this rank owned then, which it still
-/// owns between steps), gathered on rank 0 into `all`'s array, sorted by id as `all` is.
-template <int D, class T>
-void gatherScratch(const sph::ParticleSet<D>& P, const std::vector<T>& mine, const sph::ParticleSet<D>& all,
-                   std::vector<T>& out) {
-  struct Record {
-    sph::ParticleId id;
-    T value;
-  };
-  std::vector<Record> local(P.size());
-  for (std::size_t i = 0; i < P.size(); ++i) local[i] = {P.id[i], mine[i]};
-  int bytes = static_cast<int>(local.size() * sizeof(Record));
-  std::vector<int> counts(static_cast<std::size_t>(size())), displs(counts.size(), 0);
-  MPI_Gather(&bytes, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-  std::size_t total = 0;
-  for (std::size_t r = 0; r < counts.size(); ++r) displs[r] = static_cast<int>(total), total += counts[r];
-  std::vector<Record> every(rank() == 0 ? total / sizeof(Record) : 0);
-  MPI_Gatherv(local.data(), bytes, MPI_BYTE, every.data(), counts.data(), displs.data(), MPI_BYTE, 0, MPI_COMM_WORLD);
-  if (rank() != 0) return;
-  std::sort(every.begin(), every.end(), [](const Record& a, const Record& b) { return a.id < b.id; });
-  if (every.size() != all.size())
-    abort("gathering a scratch array: " + std::to_string(every.size()) + " values for " + std::to_string(all.size()) +
-              " particles",
-          1);
-  out.resize(every.size());
-  for (std::size_t i = 0; i < every.size(); ++i) {
-    if (every[i].id != all.id[i]) abort("gathering a scratch array: the ids differ from the gathered particles'", 1);
-    out[i] = every[i].value;
-  }
-}
-
 std::string broadcast(std::string s, int root) {
   unsigned long long n = s.size();
   MPI_Bcast(&n, 1, MPI_UNSIGNED_LONG_LONG, root, MPI_COMM_WORLD);
@@ -164,24 +132,16 @@ sph::FrameData Distributed::frame() const {
   auto& sim = *impl_->sim;
   return sph::withDimension(sim, [&](auto& s) {
     constexpr int D = std::decay_t<decltype(s)>::kDimension;
-    const auto& P = s.particles();
-    sph::ParticleSet<D> all = [&] {
+    // with the scratch arrays output.fields names (the gather moves State arrays, and those)
+    const auto& fields = sim.scene().outputFields;
+    const sph::ParticleSet<D> all = [&] {
       if constexpr (D == 2)
-        return impl_->d2->gather(P);
+        return impl_->d2->gather(s.particles(), 0, fields);
       else
-        return impl_->d3->gather(P);
+        return impl_->d3->gather(s.particles(), 0, fields);
     }();
-    // the scratch arrays output.fields asks for (not in the gather, which moves State arrays)
-    for (const auto& name : sim.scene().outputFields) {
-      for (const auto& f : P.scalarFields())
-        if (f->name == name && f->role == sph::FieldRole::Scratch)
-          gatherScratch(P, f->data, all, all.addScalarField(name, sph::FieldRole::Scratch));
-      for (const auto& f : P.vectorFields())
-        if (f->name == name && f->role == sph::FieldRole::Scratch)
-          gatherScratch(P, f->data, all, all.addVectorField(name, sph::FieldRole::Scratch));
-    }
     if (rank() != 0) return sph::FrameData{};
-    return sph::frameOf(all, s.time(), sim.scene().outputFields);
+    return sph::frameOf(all, s.time(), fields);
   });
 }
 

@@ -481,14 +481,41 @@ Real ZoltanDecomposition<D>::selectAll(std::span<const Real> values, std::uint64
 }
 
 template <int D>
-ParticleSet<D> ZoltanDecomposition<D>::collect(const ParticleSet<D>& P, std::span<const std::size_t> indices,
-                                               int root) const {
+ParticleSet<D> ZoltanDecomposition<D>::collect(const ParticleSet<D>& P, std::span<const std::size_t> indices, int root,
+                                               std::span<const std::string> scratch) const {
   // root < 0: on every rank
   Impl& I = *impl_;
   I.P = const_cast<ParticleSet<D>*>(&P);
-  const std::size_t rec = I.computeRecordBytes();
+  ParticleSet<D> out(P);
+  // a record: the State arrays (Impl::pack), then the scratch arrays asked for
+  struct Extra {
+    const char* data;  // P's array
+    std::size_t bytes;
+    bool vector;
+    std::string name;
+  };
+  std::vector<Extra> extra;
+  for (const auto& name : scratch) {
+    for (const auto& f : P.scalarFields())
+      if (f->name == name && f->role == FieldRole::Scratch)
+        extra.push_back({reinterpret_cast<const char*>(f->data.data()), sizeof(Real), false, name});
+    for (const auto& f : P.vectorFields())
+      if (f->name == name && f->role == FieldRole::Scratch)
+        extra.push_back({reinterpret_cast<const char*>(f->data.data()), sizeof(Vec<D>), true, name});
+  }
+  const std::size_t state = I.computeRecordBytes();
+  std::size_t rec = state;
+  for (const auto& e : extra) rec += e.bytes;
   std::vector<char> mine(indices.size() * rec);
-  for (std::size_t s = 0; s < indices.size(); ++s) I.pack(indices[s], mine.data() + s * rec);
+  for (std::size_t s = 0; s < indices.size(); ++s) {
+    char* p = mine.data() + s * rec;
+    I.pack(indices[s], p);
+    p += state;
+    for (const auto& e : extra) {
+      std::memcpy(p, e.data + indices[s] * e.bytes, e.bytes);
+      p += e.bytes;
+    }
+  }
   int count = static_cast<int>(mine.size());
   std::vector<int> counts(static_cast<std::size_t>(size_)), displs(static_cast<std::size_t>(size_));
   if (root < 0)
@@ -507,7 +534,6 @@ ParticleSet<D> ZoltanDecomposition<D>::collect(const ParticleSet<D>& P, std::spa
     MPI_Allgatherv(mine.data(), count, MPI_BYTE, all.data(), counts.data(), displs.data(), MPI_BYTE, comm_);
   else
     MPI_Gatherv(mine.data(), count, MPI_BYTE, all.data(), counts.data(), displs.data(), MPI_BYTE, root, comm_);
-  ParticleSet<D> out(P);
   out.resize(0);
   if (!here) return out;
   const std::size_t n = total / rec;
@@ -517,14 +543,23 @@ ParticleSet<D> ZoltanDecomposition<D>::collect(const ParticleSet<D>& P, std::spa
   std::iota(order.begin(), order.end(), 0u);
   std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return out.id[a] < out.id[b]; });
   out.reorder(order);
+  // the scratch arrays straight into their places in id order (reorder() moves State arrays only)
+  std::size_t at = state;
+  for (const auto& e : extra) {
+    char* to = e.vector ? reinterpret_cast<char*>(out.addVectorField(e.name, FieldRole::Scratch).data())
+                        : reinterpret_cast<char*>(out.addScalarField(e.name, FieldRole::Scratch).data());
+    for (std::size_t k = 0; k < n; ++k) std::memcpy(to + k * e.bytes, all.data() + order[k] * rec + at, e.bytes);
+    at += e.bytes;
+  }
   return out;
 }
 
 template <int D>
-ParticleSet<D> ZoltanDecomposition<D>::gather(const ParticleSet<D>& P, int root) const {
+ParticleSet<D> ZoltanDecomposition<D>::gather(const ParticleSet<D>& P, int root,
+                                              std::span<const std::string> scratch) const {
   std::vector<std::size_t> every(P.size());
   std::iota(every.begin(), every.end(), std::size_t(0));
-  return collect(P, every, root);
+  return collect(P, every, root, scratch);
 }
 
 template <int D>

@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "sph/solvers/decomposition.hpp"
@@ -116,15 +117,19 @@ class ZoltanDecomposition final : public Decomposition<D> {
 
   /// Every particle of every rank (the whole set, ghosts not counted: `particles` must hold
   /// owned particles only, as between steps) on `root`, sorted by id, in a copy of `particles`
-  /// (the same registered arrays); other ranks get an empty copy. Collective.
-  ParticleSet<D> gather(const ParticleSet<D>& particles, int root = 0) const;
+  /// (the same registered arrays); other ranks get an empty copy. Collective. The State arrays
+  /// travel, and of the scratch arrays those named in `scratch` (a frame's output.fields; other
+  /// names are ignored): between steps they hold the last step's values of the owned particles.
+  ParticleSet<D> gather(const ParticleSet<D>& particles, int root = 0, std::span<const std::string> scratch = {}) const;
   ParticleSet<D> allGather(const ParticleSet<D>& particles, std::span<const std::size_t> indices) const override;
 
   struct Impl;  // Zoltan callbacks and plans (zoltan_decomposition.cpp)
 
  private:
-  /// The particles `indices` of every rank on `root`, or on every rank for root < 0, sorted by id.
-  ParticleSet<D> collect(const ParticleSet<D>& particles, std::span<const std::size_t> indices, int root) const;
+  /// The particles `indices` of every rank on `root`, or on every rank for root < 0, sorted by id,
+  /// with the scratch arrays named in `scratch` (gather()).
+  ParticleSet<D> collect(const ParticleSet<D>& particles, std::span<const std::size_t> indices, int root,
+                         std::span<const std::string> scratch = {}) const;
   MPI_Comm comm_;
   int rank_ = 0, size_ = 1;
   std::size_t global_ = 0, owned_ = 0, ghosts_ = 0, exported_ = 0;
