@@ -168,79 +168,51 @@ mpirun "$ranks" "$mpi" "${args[@]}" "${every[@]}" --out "$out/nowrite" --force >
 ((rc == 1)) && grep -q "rank 1.*cannot write the checkpoint" "$out/nowrite.err" || { cat "$out/nowrite.err"; fail "a failed checkpoint: exit $rc"; }
 [[ ! -e $out/nowrite/checkpoint_000001.json ]] || fail "a checkpoint with a missing rank file has a manifest"
 echo "  a rank that cannot write its file: exit 1, no manifest ($(grep -m1 'cannot write' "$out/nowrite.err"))"
-# 5. DFSPH and PBF (DFSPH's warm start, kappa and kappa_v, is State and travels with the
-# particles; each solver's own state, the same on every rank, is in every rank's file): checkpoint
-# 1 of a RANKS run resumed on RANKS + 1 ranks and by the serial build, bitwise with the
-# uninterrupted run
-for solver in dfsph pbf; do
-  sargs=("${args[@]}" --set solver=$solver --set wcsph=null)
-  "$serial" "${sargs[@]}" --out "$out/${solver}_serial" >"$out/${solver}_serial.txt"
-  mpirun "$ranks" "$mpi" "${sargs[@]}" "${every[@]}" --out "$out/${solver}_full" >"$out/${solver}_full.txt"
-  mpirun $((ranks + 1)) "$mpi" "${sargs[@]}" --resume "$out/${solver}_full/checkpoint_000001.json" \
-    --out "$out/${solver}_more" >"$out/${solver}_more.txt"
-  "$serial" "${sargs[@]}" --resume "$out/${solver}_full/checkpoint_000001.json" --out "$out/${solver}_back" \
-    >"$out/${solver}_back.txt"
-  n=0
-  for f in "$out/${solver}_more"/frame_*.csv; do
+# NAME EVERY ARGS...: the run ARGS in the serial build and on RANKS ranks, both with a checkpoint
+# every EVERY s; checkpoint 1 of the RANKS ranks resumed on RANKS + 1 ranks and by the serial build,
+# and the serial build's checkpoint 1 on RANKS ranks: every frame they write is the serial run's,
+# and so is the safety net's count (a scene with solids; no such line otherwise)
+resumes_across() {
+  local name=$1 every=$2 n=0 f b run
+  shift 2
+  "$serial" "$@" --checkpoint-every "$every" --out "$out/${name}_serial" >"$out/${name}_serial.txt"
+  mpirun "$ranks" "$mpi" "$@" --checkpoint-every "$every" --out "$out/${name}_full" >"$out/${name}_full.txt"
+  mpirun $((ranks + 1)) "$mpi" "$@" --resume "$out/${name}_full/checkpoint_000001.json" \
+    --out "$out/${name}_more" >"$out/${name}_more.txt"
+  "$serial" "$@" --resume "$out/${name}_full/checkpoint_000001.json" --out "$out/${name}_back" >"$out/${name}_back.txt"
+  mpirun "$ranks" "$mpi" "$@" --resume "$out/${name}_serial/checkpoint_000001.sphc" \
+    --out "$out/${name}_from_serial" >"$out/${name}_from_serial.txt"
+  for f in "$out/${name}_more"/frame_*.csv; do
     b=$(basename "$f")
-    cmp -s "$f" "$out/${solver}_full/$b" || fail "$solver resumed on $((ranks + 1)) ranks: $b differs from the uninterrupted run"
-    cmp -s "$f" "$out/${solver}_serial/$b" || fail "$solver over MPI: $b differs from the serial build's"
-    cmp -s "$f" "$out/${solver}_back/$b" || fail "$solver resumed by the serial build: $b differs"
+    cmp -s "$f" "$out/${name}_serial/$b" || fail "$name: checkpoint 1 of $ranks ranks resumed on $((ranks + 1)): $b differs"
+    cmp -s "$f" "$out/${name}_full/$b" || fail "$name over MPI: $b differs from the serial build's"
+    cmp -s "$f" "$out/${name}_back/$b" || fail "$name: the MPI checkpoint resumed by the serial build: $b differs"
+    cmp -s "$f" "$out/${name}_from_serial/$b" || fail "$name: the serial checkpoint resumed on $ranks ranks: $b differs"
     n=$((n + 1))
   done
-  ((n >= 1)) || fail "$solver: the resumed run wrote no frame"
-  echo "  $solver: checkpoint 1 of $ranks ranks resumed on $((ranks + 1)) ranks and by the serial build: $n frames bitwise"
+  ((n >= 1)) || fail "$name: the resumed run wrote no frame"
+  for run in full more back from_serial; do
+    [[ "$(grep '^solid pushbacks' "$out/${name}_$run.txt")" == "$(grep '^solid pushbacks' "$out/${name}_serial.txt")" ]] ||
+      fail "$name ($run): the safety net's count differs from the serial run's"
+  done
+  echo "  $name: checkpoint 1 of $ranks ranks resumed on $((ranks + 1)) ranks and by the serial build, the serial one" \
+    "on $ranks ranks: $n frames bitwise"
+}
+# 5. DFSPH and PBF (DFSPH's warm start, kappa and kappa_v, is State and travels with the
+# particles; each solver's own state, the same on every rank, is in every rank's file)
+for solver in dfsph pbf; do
+  resumes_across "$solver" 0.025 "${args[@]}" --set solver=$solver --set wcsph=null
 done
-# 6. emitters and sinks: a checkpoint of the serial build's fountain (ids given out by the emitter,
-# some removed by the drain) resumes on RANKS ranks bitwise, and one of RANKS ranks on RANKS + 1
-fountain="$here/../../scenes/fountain_3d.json"
-fargs=(run "$fountain" --format csv --quiet --fps 10 --end-time 0.4 --set numerics.reorder_interval=0)
-"$serial" "${fargs[@]}" --checkpoint-every 0.2 --out "$out/fountain_serial" >"$out/fountain_serial.txt"
-mpirun "$ranks" "$mpi" "${fargs[@]}" --resume "$out/fountain_serial/checkpoint_000001.sphc" \
-  --out "$out/fountain_from_serial" >"$out/fountain_from_serial.txt"
-mpirun "$ranks" "$mpi" "${fargs[@]}" --checkpoint-every 0.2 --out "$out/fountain_full" >"$out/fountain_full.txt"
-mpirun $((ranks + 1)) "$mpi" "${fargs[@]}" --resume "$out/fountain_full/checkpoint_000001.json" \
-  --out "$out/fountain_more" >"$out/fountain_more.txt"
-n=0
-for f in "$out"/fountain_from_serial/frame_*.csv; do
-  b=$(basename "$f")
-  cmp -s "$f" "$out/fountain_serial/$b" || fail "the fountain's serial checkpoint resumed on $ranks ranks: $b differs"
-  cmp -s "$out/fountain_more/$b" "$out/fountain_serial/$b" ||
-    fail "the fountain's checkpoint of $ranks ranks resumed on $((ranks + 1)): $b differs"
-  n=$((n + 1))
-done
-((n >= 1)) || fail "the fountain: the resumed run wrote no frame"
+# 6. emitters and sinks: the fountain (ids given out by the emitter, some removed by the drain),
+# with the same emitted / removed counts
+resumes_across fountain 0.2 run "$here/../../scenes/fountain_3d.json" --format csv --quiet --fps 10 --end-time 0.4 \
+  --set numerics.reorder_interval=0
 grep -q "^emitted / removed *$(awk '/^emitted/ {print $4, $5, $6}' "$out/fountain_serial.txt")" "$out/fountain_more.txt" ||
   fail "the fountain resumed: emitted / removed differ"
-echo "  fountain (emitter, drain): a serial checkpoint resumed on $ranks ranks, one of $ranks on $((ranks + 1)): $n frames bitwise"
 # 7. a moving solid (the rotating paddle in a tank cut to 0.4 m, so that a cut crosses it; its
-# pose comes from the clock, the safety net's count from every rank's file): checkpoint 1 of RANKS
-# ranks resumed on RANKS + 1 ranks and by the serial build, and the serial build's checkpoint
-# resumed on RANKS ranks, bitwise
-paddle="$here/../../scenes/wave_paddle_2d.json"
-pargs=(run "$paddle" --format csv --quiet --fps 10 --end-time 0.4 --set numerics.reorder_interval=0
-  --set 'domain.max=[0.4,0.6]' --set 'fluids.0.max=[0.4,0.3]' --set 'probes.points.0.position=[0.3,0]')
-"$serial" "${pargs[@]}" --checkpoint-every 0.2 --out "$out/paddle_serial" >"$out/paddle_serial.txt"
-mpirun "$ranks" "$mpi" "${pargs[@]}" --checkpoint-every 0.2 --out "$out/paddle_full" >"$out/paddle_full.txt"
-mpirun $((ranks + 1)) "$mpi" "${pargs[@]}" --resume "$out/paddle_full/checkpoint_000001.json" \
-  --out "$out/paddle_more" >"$out/paddle_more.txt"
-"$serial" "${pargs[@]}" --resume "$out/paddle_full/checkpoint_000001.json" --out "$out/paddle_back" >"$out/paddle_back.txt"
-mpirun "$ranks" "$mpi" "${pargs[@]}" --resume "$out/paddle_serial/checkpoint_000001.sphc" \
-  --out "$out/paddle_from_serial" >"$out/paddle_from_serial.txt"
-n=0
-for f in "$out"/paddle_more/frame_*.csv; do
-  b=$(basename "$f")
-  cmp -s "$f" "$out/paddle_serial/$b" || fail "the paddle's checkpoint of $ranks ranks resumed on $((ranks + 1)): $b differs"
-  cmp -s "$f" "$out/paddle_full/$b" || fail "the paddle over MPI: $b differs from the serial build's"
-  cmp -s "$f" "$out/paddle_back/$b" || fail "the paddle's MPI checkpoint resumed by the serial build: $b differs"
-  cmp -s "$f" "$out/paddle_from_serial/$b" || fail "the paddle's serial checkpoint resumed on $ranks ranks: $b differs"
-  n=$((n + 1))
-done
-((n >= 1)) || fail "the paddle: the resumed run wrote no frame"
-for run in paddle_full paddle_more paddle_back paddle_from_serial; do
-  [[ "$(grep '^solid pushbacks' "$out/$run.txt")" == "$(grep '^solid pushbacks' "$out/paddle_serial.txt")" ]] ||
-    fail "$run: the safety net's count differs from the serial run's"
-done
-echo "  the paddle (a moving solid): checkpoints resumed on $((ranks + 1)) ranks, by the serial build and from it: $n frames bitwise"
+# pose comes from the clock, the safety net's count from every rank's file)
+resumes_across paddle 0.2 run "$here/../../scenes/wave_paddle_2d.json" --format csv --quiet --fps 10 --end-time 0.4 \
+  --set numerics.reorder_interval=0 --set 'domain.max=[0.4,0.6]' --set 'fluids.0.max=[0.4,0.3]' \
+  --set 'probes.points.0.position=[0.3,0]'
 echo "ok: checkpoints of $ranks ranks resume bitwise on $ranks, 1 and $((ranks + 1)) ranks and in the serial build," \
   "a serial one on $ranks ranks, DFSPH's, PBF's and a moving solid's too; bad checkpoints exit 2"
