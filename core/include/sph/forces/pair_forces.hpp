@@ -10,11 +10,16 @@ namespace sph {
 template <int D>
 struct PairForces {
   Real h, h2, nu, eta2, alpha, beta, eps, cbar;
+  /// alpha > 0 or beta > 0: the artificial term is evaluated. Without it (DFSPH, PBF, a WCSPH scene
+  /// with alpha = beta = 0) the term is an exact zero, skipped: the pair's cost is the Morris
+  /// term's, with no unpredictable branch on approaching pairs (the sums are the same but for
+  /// the sign of a component that is exactly 0).
+  bool artificial;
 
   /// h the support radius, nu the kinematic viscosity, alpha/beta/eps the artificial viscosity
   /// (alpha = 0: none), cbar the speed of sound it scales with.
   static PairForces make(Real h, Real nu, Real alpha, Real beta, Real eps, Real cbar) {
-    return {h, h * h, nu, Real(0.01) * (h / 2) * (h / 2), alpha, beta, eps, cbar};
+    return {h, h * h, nu, Real(0.01) * (h / 2) * (h / 2), alpha, beta, eps, cbar, alpha > 0 || beta > 0};
   }
 
   /// Viscous acceleration on i from j (or a ghost) of mass mj, density rhoj, velocity vj, at
@@ -36,7 +41,7 @@ struct PairForces {
     Vec<D> acc = (mj * nu * (invRhoi + invRhoj) * rg / (dist2 + eta2)) * vij;
     // Monaghan (1992) artificial viscosity, seed eq. 11, only for approaching particles:
     // -m_j Pi_ij gradW with Pi_ij = (-alpha cbar mu + beta mu^2) / rhoBar, mu = h v.r / (r^2 + eps h^2).
-    if (vr < 0) {
+    if (artificial && vr < 0) {
       const Real mu = h * vr / (dist2 + eps * h2);
       const Real mOverRhoBar = Real(2) * mj / (rhoi + rhoj);
       acc += (mOverRhoBar * mu * (alpha * cbar - beta * mu)) * gradW;
