@@ -16,6 +16,7 @@
 #include "sph/boundary/wall_model.hpp"
 #include "sph/kernels/kernel.hpp"
 #include "sph/neighbors/compact_neighbor_list.hpp"
+#include "sph/neighbors/ghost_neighbor_list.hpp"
 #include "sph/neighbors/uniform_grid.hpp"
 #include "sph/parallel/parallel_for.hpp"
 #include "sph/solvers/density_error.hpp"
@@ -109,6 +110,20 @@ class SolverBase : public Solver<D> {
                             [&](const NeighborInfo<D>& nb) { f(m, static_cast<std::size_t>(nb.particleIndex), nb); });
     });
   }
+  /// Lists the owned particles' ghosts at the current positions (GhostNeighborList), for a solver
+  /// whose stages gather over them several times before the particles move: forEachListedGhost.
+  template <class W>
+  void listGhosts(const W& walls) {
+    ghostList_.build(walls, grid_, particles_.position, ownedCount(), common_.supportRadius);
+  }
+  /// forEachGhost(walls, x_i, f) for owned particle i at the positions of the last listGhosts():
+  /// the same calls, with the same values, in the same order.
+  template <class F>
+  void forEachListedGhost(std::size_t i, F&& f) const {
+    ghostList_.forEachOf(i, std::forward<F>(f));
+  }
+  /// Ghost records of owned particle i in the last listGhosts().
+  std::size_t listedGhostCount(std::size_t i) const { return ghostList_.countOf(i); }
   /// Throws DivergenceError naming `stage` and `field` if a value of s (or v) is not finite
   /// (when the common check_finite is on).
   void checkFinite(const char* stage, const char* field, const std::vector<Real>* s,
@@ -261,6 +276,7 @@ class SolverBase : public Solver<D> {
   ParticleSet<D> particles_;
   UniformGrid<D> grid_;
   CompactNeighborList<D> neighbors_;
+  GhostNeighborList<D> ghostList_;  ///< filled by listGhosts(), for the solvers that use it
   StageTimer timer_;
   double time_ = 0;
   std::uint64_t steps_ = 0;

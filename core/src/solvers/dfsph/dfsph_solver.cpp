@@ -272,9 +272,10 @@ void DfsphSolver<D>::densityAndFactors() {
   withKernelAndWalls([&](const auto& k, const auto& w) {
     countGhosts(w);
     if (!this->solidWalls_.empty()) sampleWeightPass(k);
-    densityPass(k, w);
+    densityPass(k);
     wallFactors(k);
   });
+  rateFresh_ = true;
   auto& P = this->particles_;
   lastError_ = this->measureDensityError(selectBuffer_);
   predictionGap_ = lastError_.mean - lastPredictedError_;
@@ -338,10 +339,12 @@ void DfsphSolver<D>::countGhosts(const W& walls) {
   ghostBegin_.assign(n + 1, 0);
   sampleBegin_.assign(n + 1, 0);
   const auto& Wl = this->solidWalls_;
+  // the ghosts once a step, for the density pass and the viscosity pass (at the same positions)
+  this->listGhosts(walls);
   parallelFor(n, [&](std::size_t i) {
     std::uint32_t c = 0, b = 0;
-    this->forEachGhost(walls, x[i],
-                       [&](const BoundaryImage<D>&, std::size_t, const NeighborInfo<D>& nb) { c += nb.distance > 0; });
+    this->forEachListedGhost(
+        i, [&](const BoundaryImage<D>&, std::size_t, const NeighborInfo<D>& nb) { c += nb.distance > 0; });
     Wl.forEachNeighbor(x[i], [&](const NeighborInfo<D>& nb) { b += nb.distance > 0; });
     ghostBegin_[i + 1] = c;
     sampleBegin_[i + 1] = b;
@@ -353,8 +356,8 @@ void DfsphSolver<D>::countGhosts(const W& walls) {
 
 template <int D>
 requires SupportedDim<D>
-template <class K, class W>
-void DfsphSolver<D>::densityPass(const K& Wk, const W& walls) {
+template <class K>
+void DfsphSolver<D>::densityPass(const K& Wk) {
   auto& P = this->particles_;
   const std::span<const Vec<D>> x = P.position;
   const auto& nbrs = this->neighbors_;
@@ -364,11 +367,15 @@ void DfsphSolver<D>::densityPass(const K& Wk, const W& walls) {
   const Real mb = sampleMass_;
   pairFactor_.resize(std::max(pairFactor_.size(), nbrs.blockCount()));
   for (std::size_t b = 0; b < nbrs.blockCount(); ++b) pairFactor_[b].resize(nbrs.blockSize(b));
+  const std::vector<Vec<D>>& wallVelocity = this->solidWalls_.wallVelocity;
   parallelFor(this->ownedCount(), [&](std::size_t i) {
-    const Vec<D> xi = x[i];
+    const Vec<D> xi = x[i], vi = P.velocity[i];
     Real rho = P.mass[i] * Wk.selfValue();
     Vec<D> sumF(0);
     Real sumSq = 0;
+    // the density rate of the velocities the step starts with, term by term as densityRatePass
+    // adds it: the divergence solve's first (solve())
+    Real rate = 0;
     const auto range = nbrs.rangeOf(i);
     const std::span<const std::uint32_t> js = nbrs.of(i);
     Real* factor = pairFactor_[range.block].data() + range.begin;
@@ -382,11 +389,12 @@ void DfsphSolver<D>::densityPass(const K& Wk, const W& walls) {
       const Vec<D> g = factor[k] * r;
       sumF += g;
       sumSq += dot<D>(g, g);
+      rate += dot<D>(vi - P.velocity[j], g);
     }
     // the ghosts: mirror images beyond the walls, periodic images across the seams; a ghost
     // carries the kappa of the particle it images (the pressure mirrored, as the WCSPH solver's)
     GhostPair* ghost = ghostPairs_.data() + ghostBegin_[i];
-    this->forEachGhost(walls, xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
+    this->forEachListedGhost(i, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
       ++count;
       rho += P.mass[j] * Wk.value(nb.distance);
       if (nb.distance <= 0) return;
@@ -395,6 +403,7 @@ void DfsphSolver<D>::densityPass(const K& Wk, const W& walls) {
       *ghost++ = {static_cast<std::uint32_t>(j), m.sign, g};
       sumF += g;
       sumSq += dot<D>(g, g);
+      rate += dot<D>(vi - m.sign * P.velocity[j], g);
     });
     // the solids' samples: static, of a lattice particle's mass, their kappa_b the fluid's
     // around them (Shepard), so kappa_i enters the pair once as i's own and once with its share
@@ -412,8 +421,10 @@ void DfsphSolver<D>::densityPass(const K& Wk, const W& walls) {
       *sample++ = {b, g, share};
       sumF += g;
       sumB += share * g;
+      rate += dot<D>(vi - wallVelocity[b], g);
     });
     P.density[i] = rho;
+    rate_[i] = rate;
     count_[i] = static_cast<Real>(count);
     invRho_[i] = Real(1) / rho;
     const Real denom = dot<D>(sumF, sumF + sumB) + sumSq;
@@ -489,8 +500,8 @@ void DfsphSolver<D>::pressurePass(std::vector<Real>& kappa, Real dt) {
 
 template <int D>
 requires SupportedDim<D>
-template <class K, class W>
-void DfsphSolver<D>::viscosityPass(const K& Wk, const W& walls) {
+template <class K>
+void DfsphSolver<D>::viscosityPass(const K& Wk) {
   auto& P = this->particles_;
   const std::span<const Vec<D>> x = P.position;
   const auto& nbrs = this->neighbors_;
@@ -515,7 +526,7 @@ void DfsphSolver<D>::viscosityPass(const K& Wk, const W& walls) {
         acc += terms.viscosity(vi, rhoi, invRhoi, P.mass[j], P.density[j], invRho_[j], r, d2, P.velocity[j],
                                r * (dW / d), dW * d);
       }
-    this->forEachGhost(walls, xi, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
+    this->forEachListedGhost(i, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
       if (nb.distance <= 0) return;
       const Vec<D> r = m.linear(nb.radiusVector);
       const Real dW = Wk.derivative(nb.distance);
@@ -612,6 +623,15 @@ int DfsphSolver<D>::solve(bool density, Real dt) {
   const Real apply = density ? dt : Real(1);
   const Real invDt2 = Real(1) / (dt * dt);
   if (everyone == 0) return 0;
+  // The divergence solve follows densityAndFactors, whose density pass left rate_ at the density
+  // rate of the velocities the step starts with (rateFresh_): its first rate pass would give the
+  // same values. Every later one follows a pressure pass, or the predicted velocities.
+  bool rateKnown = !density && rateFresh_;
+  rateFresh_ = false;
+  auto rates = [&] {
+    if (!rateKnown) densityRatePass();
+    rateKnown = false;
+  };
   if (!params_.warmStart) {
     std::fill(total.begin(), total.end(), Real(0));
   } else {
@@ -623,7 +643,7 @@ int DfsphSolver<D>::solve(bool density, Real dt) {
     // (dt_last / dt)^2 there, the impulse of an impact the last step stopped came back ever
     // larger as the steps after it shortened: the 2D bench dam break, 100 rows falling 5 cm onto
     // the floor, blew up at 0.103 s.)
-    densityRatePass();
+    rates();
     const Real rescale =
         density && lastStepDt_ > 0 ? std::min(Real(1), (lastStepDt_ / dt) * (lastStepDt_ / dt)) : Real(1);
     const Real wf = kWarmStartShare * rescale;
@@ -637,7 +657,7 @@ int DfsphSolver<D>::solve(bool density, Real dt) {
   int it = 0;
   Real error = 0;
   while (true) {
-    densityRatePass();
+    rates();
     // Jacobi (Bender & Koschier 2017, algorithms 2 and 3): each particle's own correction of its
     // predicted compression, one-sided: an expanding particle (the free surface, a splash) gets
     // none, so kappa only grows within a step
@@ -690,7 +710,7 @@ int DfsphSolver<D>::densitySolve(Real dt) {
 template <int D>
 requires SupportedDim<D>
 void DfsphSolver<D>::viscosity() {
-  withKernelAndWalls([&](const auto& k, const auto& w) { viscosityPass(k, w); });
+  this->withSolverKernel([&](const auto& k) { viscosityPass(k); });
   this->checkFinite(kStageNames[kViscosity], "acceleration", nullptr, &this->particles_.acceleration);
 }
 

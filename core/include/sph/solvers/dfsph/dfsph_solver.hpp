@@ -83,7 +83,8 @@ class DfsphSolver final : public SolverBase<D> {
   /// rho_i by summation (ghosts included), 1/rho_i, the factors alpha_i and the pairs'
   /// m_j grad W_ij.
   void densityAndFactors();
-  /// Makes D rho/Dt vanish with the current velocities; returns the iterations taken.
+  /// Makes D rho/Dt vanish with the current velocities; returns the iterations taken. Right after
+  /// densityAndFactors (as step() calls it) it starts from the density rate that pass found.
   int divergenceSolve(Real dt);
   /// a_i += the viscous acceleration (the WCSPH solver's Morris term, PairForces) and the walls' fixed
   /// hydrostatic part of the ghost pressure, in one pass over neighbours and ghosts.
@@ -98,17 +99,18 @@ class DfsphSolver final : public SolverBase<D> {
   void withKernelAndWalls(F&& f) const {
     this->withSolverKernel([&](const auto& k) { withWalls<D>(this->walls_, [&](const auto& w) { f(k, w); }); });
   }
-  /// ghostBegin_: where each particle's ghosts (those at a distance > 0) start in ghostPairs_.
+  /// Lists the ghosts once a step (listGhosts, for the density and viscosity passes); ghostBegin_:
+  /// where each particle's ghosts (those at a distance > 0) start in ghostPairs_.
   template <class W>
   void countGhosts(const W& walls);
-  template <class K, class W>
-  void densityPass(const K& kernel, const W& walls);
+  template <class K>
+  void densityPass(const K& kernel);
   /// alpha_i = rho_i / A_ii with the exact diagonal of the solves' operator for the particles
   /// that see wall ghosts (a ghost's kappa and velocity follow its particle's).
   template <class K>
   void wallFactors(const K& kernel);
-  template <class K, class W>
-  void viscosityPass(const K& kernel, const W& walls);
+  template <class K>
+  void viscosityPass(const K& kernel);
   /// rate_i = sum_j m_j (v_i - v_j).grad W_ij over neighbours and ghosts (a wall's ghost moving
   /// with the mirrored velocity): D rho_i/Dt, kg/m^3/s.
   void densityRatePass();
@@ -170,6 +172,9 @@ class DfsphSolver final : public SolverBase<D> {
   std::vector<Real>& step_;                // scratch: kappa of the current iteration
   std::vector<Real> selectBuffer_;         // the percentile's selection buffer (not per-particle data)
   bool initialized_ = false;
+  /// rate_ holds the density rate of the velocities densityAndFactors saw (the divergence solve's
+  /// first; cleared by the first solve after it)
+  bool rateFresh_ = false;
   Real lastDt_ = 0;              // s, the previous nominal step (the divergence solve's dt)
   Real lastStepDt_ = 0;          // s, the previous step as taken (the warm start's scale)
   Real errorShare_ = 1;          // dt / nominal dt of this step (< 1 when the caller shortened it)
