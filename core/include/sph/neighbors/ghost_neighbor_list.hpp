@@ -47,7 +47,9 @@ class GhostNeighborList {
             walls.forEachImage(x[i], h, [&](const BoundaryImage<D>& m) {
               const auto image = static_cast<std::uint32_t>(block.images.size());
               block.images.push_back(m);
-              grid.forEachNeighbor(m.image(x[i]), x, [&](const NeighborInfo<D>& nb) { block.entries.push_back({nb, image}); });
+              grid.forEachNeighbor(m.image(x[i]), x, [&](const NeighborInfo<D>& nb) {
+                block.entries.push_back({nb, image});
+              });
             });
             entryEnd_[i] = static_cast<std::uint32_t>(block.entries.size());
           }

@@ -220,14 +220,13 @@ void DfsphSolver<D>::wallFactors(const K& Wk) {
   parallelFor(this->ownedCount(), [&](std::size_t i) {
     const std::uint32_t g0 = ghostBegin_[i], g1 = ghostBegin_[i + 1];
     if (g1 == g0) return;
-    const Vec<D> xi = x[i];
     const auto range = nbrs.rangeOf(i);
     const std::span<const std::uint32_t> js = nbrs.of(i);
-    const Real* factor = pairFactor_[range.block].data() + range.begin;
+    const Vec<D>* grad = pairGrad_[range.block].data() + range.begin;
     Vec<D> S(0), own(0);
     double a = 0;
     for (std::size_t k = 0; k < js.size(); ++k) {
-      const Vec<D> g = factor[k] * (xi - x[js[k]]);
+      const Vec<D> g = grad[k];
       S += g;
       a += static_cast<double>(P.mass[i] / P.mass[js[k]]) * dot<D>(g, g);  // -(m_i grad W_ji).(m_j grad W_ij)
     }
@@ -365,8 +364,8 @@ void DfsphSolver<D>::densityPass(const K& Wk) {
   Real hPow = h;  // h^(D+1): |m grad W| ~ m / h^(D+1)
   for (int k = 0; k < D; ++k) hPow *= h;
   const Real mb = sampleMass_;
-  pairFactor_.resize(std::max(pairFactor_.size(), nbrs.blockCount()));
-  for (std::size_t b = 0; b < nbrs.blockCount(); ++b) pairFactor_[b].resize(nbrs.blockSize(b));
+  pairGrad_.resize(std::max(pairGrad_.size(), nbrs.blockCount()));
+  for (std::size_t b = 0; b < nbrs.blockCount(); ++b) pairGrad_[b].resize(nbrs.blockSize(b));
   const std::vector<Vec<D>>& wallVelocity = this->solidWalls_.wallVelocity;
   parallelFor(this->ownedCount(), [&](std::size_t i) {
     const Vec<D> xi = x[i], vi = P.velocity[i];
@@ -378,15 +377,16 @@ void DfsphSolver<D>::densityPass(const K& Wk) {
     Real rate = 0;
     const auto range = nbrs.rangeOf(i);
     const std::span<const std::uint32_t> js = nbrs.of(i);
-    Real* factor = pairFactor_[range.block].data() + range.begin;
+    Vec<D>* grad = pairGrad_[range.block].data() + range.begin;
     std::size_t count = js.size();
     for (std::size_t k = 0; k < js.size(); ++k) {
       const std::uint32_t j = js[k];
       const Vec<D> r = xi - x[j];
       const Real d = glm::length(r);
       rho += P.mass[j] * Wk.value(d);
-      factor[k] = d > 0 ? P.mass[j] * Wk.derivative(d) / d : Real(0);
-      const Vec<D> g = factor[k] * r;
+      const Real factor = d > 0 ? P.mass[j] * Wk.derivative(d) / d : Real(0);
+      const Vec<D> g = factor * r;
+      grad[k] = g;
       sumF += g;
       sumSq += dot<D>(g, g);
       rate += dot<D>(vi - P.velocity[j], g);
@@ -437,18 +437,17 @@ template <int D>
 requires SupportedDim<D>
 void DfsphSolver<D>::densityRatePass() {
   auto& P = this->particles_;
-  const std::span<const Vec<D>> x = P.position;
   const auto& nbrs = this->neighbors_;
   const std::vector<Vec<D>>& wallVelocity = this->solidWalls_.wallVelocity;
   parallelFor(this->ownedCount(), [&](std::size_t i) {
-    const Vec<D> xi = x[i], vi = P.velocity[i];
+    const Vec<D> vi = P.velocity[i];
     Real rate = 0;
     const auto range = nbrs.rangeOf(i);
     const std::span<const std::uint32_t> js = nbrs.of(i);
-    const Real* factor = pairFactor_[range.block].data() + range.begin;
+    const Vec<D>* grad = pairGrad_[range.block].data() + range.begin;
     for (std::size_t k = 0; k < js.size(); ++k) {
       const std::uint32_t j = js[k];
-      rate += dot<D>(vi - P.velocity[j], factor[k] * (xi - x[j]));
+      rate += dot<D>(vi - P.velocity[j], grad[k]);
     }
     // a wall's ghost moves with the free-slip image of its particle's velocity
     for (std::uint32_t k = ghostBegin_[i]; k < ghostBegin_[i + 1]; ++k) {
@@ -473,19 +472,17 @@ void DfsphSolver<D>::pressurePass(std::vector<Real>& kappa, Real dt) {
   kappaOverRho_.resize(P.size());
   parallelFor(P.size(), [&](std::size_t i) { kappaOverRho_[i] = kappa[i] * invRho_[i]; });  // ghosts too
   const std::vector<Real>& kr = kappaOverRho_;
-  const std::span<const Vec<D>> x = P.position;
   if (!this->solidWalls_.empty()) this->withSolverKernel([&](const auto& k) { sampleKappaPass(k, kappa); });
   const Real invRho0 = Real(1) / this->common_.restDensity;
   parallelFor(this->ownedCount(), [&](std::size_t i) {
-    const Vec<D> xi = x[i];
     const Real ki = kr[i];
     Vec<D> acc(0);
     const auto range = nbrs.rangeOf(i);
     const std::span<const std::uint32_t> js = nbrs.of(i);
-    const Real* factor = pairFactor_[range.block].data() + range.begin;
+    const Vec<D>* grad = pairGrad_[range.block].data() + range.begin;
     for (std::size_t k = 0; k < js.size(); ++k) {
       const std::uint32_t j = js[k];
-      acc -= (ki + kr[j]) * (factor[k] * (xi - x[j]));
+      acc -= (ki + kr[j]) * grad[k];
     }
     for (std::uint32_t k = ghostBegin_[i]; k < ghostBegin_[i + 1]; ++k) {
       const GhostPair& G = ghostPairs_[k];

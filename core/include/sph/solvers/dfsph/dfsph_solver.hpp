@@ -138,11 +138,14 @@ class DfsphSolver final : public SolverBase<D> {
   std::vector<Real>& kappaV_;  // state: the same for the divergence solve
   std::vector<Real>& factor_;  // scratch: alpha_i
   std::vector<Real>& count_;   // scratch: neighbours within h (fluid and ghosts)
-  // m_j W'(r_ij) / r_ij of every neighbour pair, per block of the neighbour list (found once a
-  // step in densityAndFactors, read by every iteration of both solves as m_j grad W_ij =
-  // f_ij (x_i - x_j): the positions do not move within the solves). A scalar instead of the
-  // gradient vector: 4 instead of 12 bytes a pair, 120 instead of 360 a particle in 3D
-  std::vector<std::vector<Real>> pairFactor_;
+  // m_j grad W_ij = m_j W'(r_ij) / r_ij (x_i - x_j) of every neighbour pair, per block of the
+  // neighbour list (found once a step in densityAndFactors, read by every iteration of both
+  // solves: the positions do not move within the solves). The vector, not the scalar factor and
+  // x_i - x_j again at each read (as before 2026-12-23): 12 instead of 4 bytes a pair, 330
+  // instead of 110 a particle in the 3D bench, for a pass without the neighbour's position and
+  // the subtraction; the solves 16-25 % faster (docs/performance.md). The same bits either way:
+  // the product is the one every pass computed.
+  std::vector<std::vector<Vec<D>>> pairGrad_;
   // The same for the ghosts (the wall images and periodic images within h): found once a step by
   // densityAndFactors, in forEachGhost's order, read by the density-rate and pressure passes
   struct GhostPair {
