@@ -106,5 +106,24 @@ TEST(ExactSum, IsExactAndIndependentOfTheOrder) {
   EXPECT_EQ(ExactSum::of(0).value(), 0.0);
 }
 
+TEST(ExactSum, ATermIsItsValueInUnitsOfTwoToTheMinus64Truncated) {
+  // of(x) = trunc(x 2^64), against the conversion of the scaled double to a 128-bit integer
+  // (libgcc's, exact): terms from 2^-100 to 2^40, doubles and floats, and the edges
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0, 1);
+  auto expectExact = [](double x) {
+    const ExactSum s = ExactSum::of(x);
+    EXPECT_EQ(s.overflow, 0u) << x;
+    EXPECT_TRUE(s.fixed == static_cast<Int128>(std::ldexp(x, 64))) << x;
+  };
+  for (int k = 0; k < 200000; ++k) {
+    const double x = std::ldexp(u(rng), static_cast<int>(rng() % 140) - 100);
+    expectExact(x);
+    expectExact(static_cast<float>(x));
+  }
+  for (double x : {0.0, 0x1p-64, 0x1p-65, 0.5, 1.0 - 0x1p-53, 1.0, 3.0 + 0x1p-40, 0x1p40 - 0x1p-12}) expectExact(x);
+  EXPECT_EQ(ExactSum::of(0x1p40).overflow, 1u);
+}
+
 }  // namespace
 }  // namespace sph

@@ -27,10 +27,16 @@ struct ExactSum {
   /// One term x >= 0 (a negative term counts as overflow: the sum is for non-negative terms).
   static ExactSum of(double x) {
     ExactSum s;
-    if (x >= 0 && x < 0x1p40)
-      s.fixed = static_cast<Int128>(std::ldexp(x, 64));
-    else
+    if (x >= 0 && x < 0x1p40) {
+      // trunc(x 2^64) = whole(x) 2^64 + trunc(frac(x) 2^64), each step exact (x - whole(x) is,
+      // and so is a product by a power of two): two conversions the processor does, not
+      // libgcc's double -> 128-bit one (4 % of a DFSPH step's time went there)
+      const auto whole = static_cast<std::uint64_t>(x);
+      const auto frac = static_cast<std::uint64_t>((x - static_cast<double>(whole)) * 0x1p64);
+      s.fixed = (static_cast<Int128>(whole) << 64) + static_cast<Int128>(frac);
+    } else {
       s.overflow = 1;
+    }
     return s;
   }
   ExactSum& operator+=(const ExactSum& o) {
