@@ -37,8 +37,7 @@ struct PairForces {
     // for a well-sampled kernel: with the 8 neighbours of a 2D lattice at h = 2 dx it rests on the
     // 4 diagonal ones alone and gives 0.65 nu; this form gives 1.002 nu. Measured with a decaying
     // shear wave, see validation/findings.md.)
-    // (rho_i + rho_j)/(rho_i rho_j) = 1/rho_i + 1/rho_j: no division but the one below
-    Vec<D> acc = (mj * nu * (invRhoi + invRhoj) * rg / (dist2 + eta2)) * vij;
+    Vec<D> acc = morris(vij, invRhoi, mj, invRhoj, dist2, rg);
     // Monaghan (1992) artificial viscosity, seed eq. 11, only for approaching particles:
     // -m_j Pi_ij gradW with Pi_ij = (-alpha cbar mu + beta mu^2) / rhoBar, mu = h v.r / (r^2 + eps h^2).
     if (artificial && vr < 0) {
@@ -47,6 +46,13 @@ struct PairForces {
       acc += (mOverRhoBar * mu * (alpha * cbar - beta * mu)) * gradW;
     }
     return acc;
+  }
+
+  /// The physical term of viscosity() alone, for the relative velocity vij = v_i - v_j (a solver
+  /// without artificial viscosity that has r.gradW at hand).
+  Vec<D> morris(const Vec<D>& vij, Real invRhoi, Real mj, Real invRhoj, Real dist2, Real rg) const {
+    // (rho_i + rho_j)/(rho_i rho_j) = 1/rho_i + 1/rho_j: no division but the one below
+    return (mj * nu * (invRhoi + invRhoj) * rg / (dist2 + eta2)) * vij;
   }
 
   /// Pressure acceleration on i from j: symmetric gradient, seed eq. 6 (Monaghan 1992),

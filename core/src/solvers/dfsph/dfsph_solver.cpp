@@ -365,7 +365,11 @@ void DfsphSolver<D>::densityPass(const K& Wk) {
   for (int k = 0; k < D; ++k) hPow *= h;
   const Real mb = sampleMass_;
   pairGrad_.resize(std::max(pairGrad_.size(), nbrs.blockCount()));
-  for (std::size_t b = 0; b < nbrs.blockCount(); ++b) pairGrad_[b].resize(nbrs.blockSize(b));
+  pairRg_.resize(pairGrad_.size());
+  for (std::size_t b = 0; b < nbrs.blockCount(); ++b) {
+    pairGrad_[b].resize(nbrs.blockSize(b));
+    pairRg_[b].resize(nbrs.blockSize(b));
+  }
   const std::vector<Vec<D>>& wallVelocity = this->solidWalls_.wallVelocity;
   parallelFor(this->ownedCount(), [&](std::size_t i) {
     const Vec<D> xi = x[i], vi = P.velocity[i];
@@ -378,13 +382,16 @@ void DfsphSolver<D>::densityPass(const K& Wk) {
     const auto range = nbrs.rangeOf(i);
     const std::span<const std::uint32_t> js = nbrs.of(i);
     Vec<D>* grad = pairGrad_[range.block].data() + range.begin;
+    Real* rg = pairRg_[range.block].data() + range.begin;
     std::size_t count = js.size();
     for (std::size_t k = 0; k < js.size(); ++k) {
       const std::uint32_t j = js[k];
       const Vec<D> r = xi - x[j];
       const Real d = glm::length(r);
       rho += P.mass[j] * Wk.value(d);
-      const Real factor = d > 0 ? P.mass[j] * Wk.derivative(d) / d : Real(0);
+      const Real dW = Wk.derivative(d);
+      rg[k] = dW * d;
+      const Real factor = d > 0 ? P.mass[j] * dW / d : Real(0);
       const Vec<D> g = factor * r;
       grad[k] = g;
       sumF += g;
@@ -514,15 +521,20 @@ void DfsphSolver<D>::viscosityPass(const K& Wk) {
     const Vec<D> xi = x[i], vi = P.velocity[i];
     const Real rhoi = P.density[i], invRhoi = invRho_[i];
     Vec<D> acc(0), hydrostatic(0);
-    if (viscous)
-      for (const std::uint32_t j : nbrs.of(i)) {
+    if (viscous) {
+      // r.grad W = dW/dr |r| of each pair from the density pass (the same bits: |r| there is the
+      // sqrt of the same dot product); no artificial viscosity, so the Morris term alone
+      const auto range = nbrs.rangeOf(i);
+      const std::span<const std::uint32_t> js = nbrs.of(i);
+      const Real* rg = pairRg_[range.block].data() + range.begin;
+      for (std::size_t k = 0; k < js.size(); ++k) {
+        const std::uint32_t j = js[k];
         const Vec<D> r = xi - x[j];
         const Real d2 = dot<D>(r, r);
         if (d2 <= 0) continue;
-        const Real d = std::sqrt(d2), dW = Wk.derivative(d);
-        acc += terms.viscosity(vi, rhoi, invRhoi, P.mass[j], P.density[j], invRho_[j], r, d2, P.velocity[j],
-                               r * (dW / d), dW * d);
+        acc += terms.morris(vi - P.velocity[j], invRhoi, P.mass[j], invRho_[j], d2, rg[k]);
       }
+    }
     this->forEachListedGhost(i, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
       if (nb.distance <= 0) return;
       const Vec<D> r = m.linear(nb.radiusVector);

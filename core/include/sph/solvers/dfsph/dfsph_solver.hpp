@@ -146,6 +146,8 @@ class DfsphSolver final : public SolverBase<D> {
   // the subtraction; the solves 16-25 % faster (docs/performance.md). The same bits either way:
   // the product is the one every pass computed.
   std::vector<std::vector<Vec<D>>> pairGrad_;
+  // W'(r_ij) r_ij (= (x_i - x_j).grad W_ij) of the same pairs, for the viscosity pass
+  std::vector<std::vector<Real>> pairRg_;
   // The same for the ghosts (the wall images and periodic images within h): found once a step by
   // densityAndFactors, in forEachGhost's order, read by the density-rate and pressure passes
   struct GhostPair {
