@@ -5,7 +5,9 @@
 #include <random>
 #include <vector>
 
+#include "sph/neighbors/ghost_neighbor_list.hpp"
 #include "sph/neighbors/uniform_grid.hpp"
+#include "sph/parallel/parallel_for.hpp"
 #include "test_util.hpp"
 
 namespace sph {
@@ -235,6 +237,66 @@ TYPED_TEST(BoundaryTest, PeriodicImagesGiveTheMinimumImageNeighbours) {
     pairs += found.size();
   }
   EXPECT_GT(pairs, x.size() * 3);  // not an empty check
+}
+
+// The ghost list (neighbors/ghost_neighbor_list.hpp) replays the wall model's images and the
+// grid's queries around them: the same images and neighbour records, bit for bit and in the same
+// order, for 1 and 2 threads; and each image's ghosts are the particles within h of the image
+// point (brute force).
+TYPED_TEST(BoundaryTest, GhostListReplaysTheImageQueries) {
+  constexpr int D = TestFixture::D;
+  BoxSpec<D> box;  // walls on every axis but the first, which is periodic
+  box.domain.periodic[0] = true;
+  const Real h = 0.1f;
+  std::mt19937 rng(8);
+  std::vector<Vec<D>> x(D == 2 ? 1500 : 6000);
+  for (auto& xi : x) xi = test::randomVec<D>(rng, 0.0f, 1.0f);
+  UniformGrid<D> grid;
+  grid.build(x, h, 2);
+  struct Record {
+    Vec<D> sign, shift;
+    std::size_t j;
+    NeighborInfo<D> nb;
+  };
+  auto same = [](const Record& a, const Record& b) {
+    return a.sign == b.sign && a.shift == b.shift && a.j == b.j && a.nb.particleIndex == b.nb.particleIndex &&
+           a.nb.distance == b.nb.distance && a.nb.distanceSquared == b.nb.distanceSquared &&
+           a.nb.radiusVector == b.nb.radiusVector;
+  };
+  const std::size_t n = x.size() - 7;  // the list covers the first n (the owned ones)
+  for (int threads : {1, 2}) {
+    setNumThreads(threads);
+    GhostNeighborList<D> list;
+    withWalls<D>(makeWallModel<D>(box.domain, box.walls), [&](const auto& w) { list.build(w, grid, x, n, h); });
+    std::size_t ghosts = 0, imaged = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      std::vector<Record> queried, listed;
+      std::size_t brute = 0;
+      box.forEachImage(x[i], h, [&](const BoundaryImage<D>& m) {
+        grid.forEachNeighbor(m.image(x[i]), x, [&](const NeighborInfo<D>& nb) {
+          queried.push_back({m.sign, m.shift, static_cast<std::size_t>(nb.particleIndex), nb});
+        });
+        const Vec<D> q = m.image(x[i]);
+        for (const Vec<D>& xj : x) {
+          double d2 = 0;
+          for (int k = 0; k < D; ++k) d2 += (double(q[k]) - double(xj[k])) * (double(q[k]) - double(xj[k]));
+          brute += d2 < double(h) * h;
+        }
+      });
+      list.forEachOf(i, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {
+        listed.push_back({m.sign, m.shift, j, nb});
+      });
+      ASSERT_EQ(listed.size(), queried.size()) << "particle " << i;
+      EXPECT_EQ(list.countOf(i), listed.size());
+      for (std::size_t a = 0; a < listed.size(); ++a) EXPECT_TRUE(same(listed[a], queried[a])) << i << " " << a;
+      EXPECT_EQ(listed.size(), brute) << "particle " << i;
+      ghosts += listed.size();
+      imaged += !listed.empty();
+    }
+    EXPECT_GT(imaged, n / 10);  // near the walls and the seams: not an empty check
+    EXPECT_GT(ghosts, imaged * 3);
+  }
+  setNumThreads(0);
 }
 
 }  // namespace
