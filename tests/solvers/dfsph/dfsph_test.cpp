@@ -124,6 +124,16 @@ TYPED_TEST(DfsphTest, OneAndTwoThreadsGiveBitwiseSameState) {
   EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])), 0);
 }
 
+// What the solves keep per neighbour pair (dfsph.pair_cache: the gradient vectors, or the
+// factors they are formed from again at each read) changes speed and memory, not a bit.
+TYPED_TEST(DfsphTest, PairVectorsAndPairFactorsGiveBitwiseSameState) {
+  constexpr int D = TestFixture::D;
+  const auto a = test::movingColumnPositions<D>(2, 40, dfsph({"dfsph.pair_cache=\"vectors\""}));
+  const auto b = test::movingColumnPositions<D>(2, 40, dfsph({"dfsph.pair_cache=\"factors\""}));
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])), 0);
+}
+
 // The warm-start pressures live in particle fields and the step history in the solver state:
 // a resumed run continues bitwise.
 TYPED_TEST(DfsphTest, ResumeFromCheckpointIsBitwise) {

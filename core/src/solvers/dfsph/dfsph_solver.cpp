@@ -217,51 +217,53 @@ void DfsphSolver<D>::wallFactors(const K& Wk) {
     const Real d = glm::length(r);
     return d > 0 && d < h ? (P.mass[i] * Wk.derivative(d) / d) * r : Vec<D>(0);
   };
-  parallelFor(this->ownedCount(), [&](std::size_t i) {
-    const std::uint32_t g0 = ghostBegin_[i], g1 = ghostBegin_[i + 1];
-    if (g1 == g0) return;
-    const auto range = nbrs.rangeOf(i);
-    const std::span<const std::uint32_t> js = nbrs.of(i);
-    const Vec<D>* grad = pairGrad_[range.block].data() + range.begin;
-    Vec<D> S(0), own(0);
-    double a = 0;
-    for (std::size_t k = 0; k < js.size(); ++k) {
-      const Vec<D> g = grad[k];
-      S += g;
-      a += static_cast<double>(P.mass[i] / P.mass[js[k]]) * dot<D>(g, g);  // -(m_i grad W_ji).(m_j grad W_ij)
-    }
-    for (std::uint32_t k = g0; k < g1; ++k) {
-      S += ghostPairs_[k].g;
-      if (ghostPairs_[k].source == i) own += ghostPairs_[k].g;
-    }
-    // a solid's sample: in i's sum, and in i's own term with the share of kappa_i in its kappa_b
-    for (std::uint32_t k = sampleBegin_[i]; k < sampleBegin_[i + 1]; ++k)
-      S += samplePairs_[k].g, own += samplePairs_[k].share * samplePairs_[k].g;
-    const Vec<D> ci = S + own;
-    a += dot<D>(S, ci);
-    // T_si, the g of s's ghosts that image i, from i's own list: the ghost of i that s sees is the
-    // mirror of the ghost of s that i sees, g_s = -(m_i / m_s) sign * g_i
-    auto imagesOfIAt = [&](std::uint32_t s) {
-      Vec<D> t(0);
-      for (std::uint32_t k = g0; k < g1; ++k)
-        if (ghostPairs_[k].source == s) t += ghostPairs_[k].sign * ghostPairs_[k].g;
-      return -(P.mass[i] / P.mass[s]) * t;
-    };
-    for (std::uint32_t k = g0; k < g1; ++k) {
-      const GhostPair& G = ghostPairs_[k];
-      if (G.source == i) {
-        a -= dot<D>(G.sign * ci, G.g);
-        continue;
+  withPairGradients([&](const auto& pairs) {
+    parallelFor(this->ownedCount(), [&](std::size_t i) {
+      const std::uint32_t g0 = ghostBegin_[i], g1 = ghostBegin_[i + 1];
+      if (g1 == g0) return;
+      const Vec<D> xi = x[i];
+      const std::span<const std::uint32_t> js = nbrs.of(i);
+      const auto grad = pairs(nbrs.rangeOf(i));
+      Vec<D> S(0), own(0);
+      double a = 0;
+      for (std::size_t k = 0; k < js.size(); ++k) {
+        const Vec<D> g = grad(k, xi, x[js[k]]);
+        S += g;
+        a += static_cast<double>(P.mass[i] / P.mass[js[k]]) * dot<D>(g, g);  // -(m_i grad W_ji).(m_j grad W_ij)
       }
-      const Vec<D> T = imagesOfIAt(G.source), d = direct(G.source, i);
-      // the neighbour term of s, once per source: -(T_si).(m_s grad W_is)
-      bool first = true;
-      for (std::uint32_t l = g0; l < k && first; ++l) first = ghostPairs_[l].source != G.source;
-      if (first && lengthSquared<D>(d) > 0) a -= dot<D>(T, -(P.mass[G.source] / P.mass[i]) * d);
-      a -= dot<D>(G.sign * (d + T), G.g);
-    }
-    const Real eps = Real(1e-6) * (P.mass[i] / hPow) * (P.mass[i] / hPow);
-    factor_[i] = a > eps ? static_cast<Real>(P.density[i] / a) : Real(0);
+      for (std::uint32_t k = g0; k < g1; ++k) {
+        S += ghostPairs_[k].g;
+        if (ghostPairs_[k].source == i) own += ghostPairs_[k].g;
+      }
+      // a solid's sample: in i's sum, and in i's own term with the share of kappa_i in its kappa_b
+      for (std::uint32_t k = sampleBegin_[i]; k < sampleBegin_[i + 1]; ++k)
+        S += samplePairs_[k].g, own += samplePairs_[k].share * samplePairs_[k].g;
+      const Vec<D> ci = S + own;
+      a += dot<D>(S, ci);
+      // T_si, the g of s's ghosts that image i, from i's own list: the ghost of i that s sees is the
+      // mirror of the ghost of s that i sees, g_s = -(m_i / m_s) sign * g_i
+      auto imagesOfIAt = [&](std::uint32_t s) {
+        Vec<D> t(0);
+        for (std::uint32_t k = g0; k < g1; ++k)
+          if (ghostPairs_[k].source == s) t += ghostPairs_[k].sign * ghostPairs_[k].g;
+        return -(P.mass[i] / P.mass[s]) * t;
+      };
+      for (std::uint32_t k = g0; k < g1; ++k) {
+        const GhostPair& G = ghostPairs_[k];
+        if (G.source == i) {
+          a -= dot<D>(G.sign * ci, G.g);
+          continue;
+        }
+        const Vec<D> T = imagesOfIAt(G.source), d = direct(G.source, i);
+        // the neighbour term of s, once per source: -(T_si).(m_s grad W_is)
+        bool first = true;
+        for (std::uint32_t l = g0; l < k && first; ++l) first = ghostPairs_[l].source != G.source;
+        if (first && lengthSquared<D>(d) > 0) a -= dot<D>(T, -(P.mass[G.source] / P.mass[i]) * d);
+        a -= dot<D>(G.sign * (d + T), G.g);
+      }
+      const Real eps = Real(1e-6) * (P.mass[i] / hPow) * (P.mass[i] / hPow);
+      factor_[i] = a > eps ? static_cast<Real>(P.density[i] / a) : Real(0);
+    });
   });
 }
 
@@ -364,11 +366,24 @@ void DfsphSolver<D>::densityPass(const K& Wk) {
   Real hPow = h;  // h^(D+1): |m grad W| ~ m / h^(D+1)
   for (int k = 0; k < D; ++k) hPow *= h;
   const Real mb = sampleMass_;
-  pairGrad_.resize(std::max(pairGrad_.size(), nbrs.blockCount()));
-  pairRg_.resize(pairGrad_.size());
+  // what is kept per pair (pair_cache): the vectors, or the factors; the other's memory freed
+  const PairCache mode = params_.pairCache;
+  const bool vectors =
+      mode == PairCache::Vectors || (mode == PairCache::Auto && nbrs.totalNeighbors() <= kAutoVectorPairs);
+  if (vectors != pairVectors_) {
+    pairGrad_.clear(), pairRg_.clear(), pairFactor_.clear();
+    pairGrad_.shrink_to_fit(), pairRg_.shrink_to_fit(), pairFactor_.shrink_to_fit();
+    pairVectors_ = vectors;
+  }
+  const std::size_t blocks = std::max(nbrs.blockCount(), vectors ? pairGrad_.size() : pairFactor_.size());
+  (vectors ? pairGrad_.resize(blocks), pairRg_.resize(blocks) : pairFactor_.resize(blocks));
   for (std::size_t b = 0; b < nbrs.blockCount(); ++b) {
-    pairGrad_[b].resize(nbrs.blockSize(b));
-    pairRg_[b].resize(nbrs.blockSize(b));
+    if (vectors) {
+      pairGrad_[b].resize(nbrs.blockSize(b));
+      pairRg_[b].resize(nbrs.blockSize(b));
+    } else {
+      pairFactor_[b].resize(nbrs.blockSize(b));
+    }
   }
   const std::vector<Vec<D>>& wallVelocity = this->solidWalls_.wallVelocity;
   parallelFor(this->ownedCount(), [&](std::size_t i) {
@@ -381,8 +396,9 @@ void DfsphSolver<D>::densityPass(const K& Wk) {
     Real rate = 0;
     const auto range = nbrs.rangeOf(i);
     const std::span<const std::uint32_t> js = nbrs.of(i);
-    Vec<D>* grad = pairGrad_[range.block].data() + range.begin;
-    Real* rg = pairRg_[range.block].data() + range.begin;
+    Vec<D>* grad = vectors ? pairGrad_[range.block].data() + range.begin : nullptr;
+    Real* rg = vectors ? pairRg_[range.block].data() + range.begin : nullptr;
+    Real* factors = vectors ? nullptr : pairFactor_[range.block].data() + range.begin;
     std::size_t count = js.size();
     for (std::size_t k = 0; k < js.size(); ++k) {
       const std::uint32_t j = js[k];
@@ -390,10 +406,14 @@ void DfsphSolver<D>::densityPass(const K& Wk) {
       const Real d = glm::length(r);
       rho += P.mass[j] * Wk.value(d);
       const Real dW = Wk.derivative(d);
-      rg[k] = dW * d;
       const Real factor = d > 0 ? P.mass[j] * dW / d : Real(0);
       const Vec<D> g = factor * r;
-      grad[k] = g;
+      if (vectors) {
+        grad[k] = g;
+        rg[k] = dW * d;
+      } else {
+        factors[k] = factor;
+      }
       sumF += g;
       sumSq += dot<D>(g, g);
       rate += dot<D>(vi - P.velocity[j], g);
@@ -446,25 +466,27 @@ void DfsphSolver<D>::densityRatePass() {
   auto& P = this->particles_;
   const auto& nbrs = this->neighbors_;
   const std::vector<Vec<D>>& wallVelocity = this->solidWalls_.wallVelocity;
-  parallelFor(this->ownedCount(), [&](std::size_t i) {
-    const Vec<D> vi = P.velocity[i];
-    Real rate = 0;
-    const auto range = nbrs.rangeOf(i);
-    const std::span<const std::uint32_t> js = nbrs.of(i);
-    const Vec<D>* grad = pairGrad_[range.block].data() + range.begin;
-    for (std::size_t k = 0; k < js.size(); ++k) {
-      const std::uint32_t j = js[k];
-      rate += dot<D>(vi - P.velocity[j], grad[k]);
-    }
-    // a wall's ghost moves with the free-slip image of its particle's velocity
-    for (std::uint32_t k = ghostBegin_[i]; k < ghostBegin_[i + 1]; ++k) {
-      const GhostPair& G = ghostPairs_[k];
-      rate += dot<D>(vi - G.sign * P.velocity[G.source], G.g);
-    }
-    // a solid's sample moves with its material
-    for (std::uint32_t k = sampleBegin_[i]; k < sampleBegin_[i + 1]; ++k)
-      rate += dot<D>(vi - wallVelocity[samplePairs_[k].sample], samplePairs_[k].g);
-    rate_[i] = rate;
+  const std::span<const Vec<D>> x = P.position;
+  withPairGradients([&](const auto& pairs) {
+    parallelFor(this->ownedCount(), [&](std::size_t i) {
+      const Vec<D> xi = x[i], vi = P.velocity[i];
+      Real rate = 0;
+      const std::span<const std::uint32_t> js = nbrs.of(i);
+      const auto grad = pairs(nbrs.rangeOf(i));
+      for (std::size_t k = 0; k < js.size(); ++k) {
+        const std::uint32_t j = js[k];
+        rate += dot<D>(vi - P.velocity[j], grad(k, xi, x[j]));
+      }
+      // a wall's ghost moves with the free-slip image of its particle's velocity
+      for (std::uint32_t k = ghostBegin_[i]; k < ghostBegin_[i + 1]; ++k) {
+        const GhostPair& G = ghostPairs_[k];
+        rate += dot<D>(vi - G.sign * P.velocity[G.source], G.g);
+      }
+      // a solid's sample moves with its material
+      for (std::uint32_t k = sampleBegin_[i]; k < sampleBegin_[i + 1]; ++k)
+        rate += dot<D>(vi - wallVelocity[samplePairs_[k].sample], samplePairs_[k].g);
+      rate_[i] = rate;
+    });
   });
 }
 
@@ -481,23 +503,26 @@ void DfsphSolver<D>::pressurePass(std::vector<Real>& kappa, Real dt) {
   const std::vector<Real>& kr = kappaOverRho_;
   if (!this->solidWalls_.empty()) this->withSolverKernel([&](const auto& k) { sampleKappaPass(k, kappa); });
   const Real invRho0 = Real(1) / this->common_.restDensity;
-  parallelFor(this->ownedCount(), [&](std::size_t i) {
-    const Real ki = kr[i];
-    Vec<D> acc(0);
-    const auto range = nbrs.rangeOf(i);
-    const std::span<const std::uint32_t> js = nbrs.of(i);
-    const Vec<D>* grad = pairGrad_[range.block].data() + range.begin;
-    for (std::size_t k = 0; k < js.size(); ++k) {
-      const std::uint32_t j = js[k];
-      acc -= (ki + kr[j]) * grad[k];
-    }
-    for (std::uint32_t k = ghostBegin_[i]; k < ghostBegin_[i + 1]; ++k) {
-      const GhostPair& G = ghostPairs_[k];
-      acc -= (ki + kr[G.source]) * G.g;
-    }
-    for (std::uint32_t k = sampleBegin_[i]; k < sampleBegin_[i + 1]; ++k)
-      acc -= (ki + sampleKappa_[samplePairs_[k].sample] * invRho0) * samplePairs_[k].g;
-    P.velocity[i] += dt * acc;
+  const std::span<const Vec<D>> x = P.position;
+  withPairGradients([&](const auto& pairs) {
+    parallelFor(this->ownedCount(), [&](std::size_t i) {
+      const Vec<D> xi = x[i];
+      const Real ki = kr[i];
+      Vec<D> acc(0);
+      const std::span<const std::uint32_t> js = nbrs.of(i);
+      const auto grad = pairs(nbrs.rangeOf(i));
+      for (std::size_t k = 0; k < js.size(); ++k) {
+        const std::uint32_t j = js[k];
+        acc -= (ki + kr[j]) * grad(k, xi, x[j]);
+      }
+      for (std::uint32_t k = ghostBegin_[i]; k < ghostBegin_[i + 1]; ++k) {
+        const GhostPair& G = ghostPairs_[k];
+        acc -= (ki + kr[G.source]) * G.g;
+      }
+      for (std::uint32_t k = sampleBegin_[i]; k < sampleBegin_[i + 1]; ++k)
+        acc -= (ki + sampleKappa_[samplePairs_[k].sample] * invRho0) * samplePairs_[k].g;
+      P.velocity[i] += dt * acc;
+    });
   });
   if (d) d->refresh(P.velocity);  // the next density rate reads the neighbours' new velocities
 }
@@ -522,17 +547,25 @@ void DfsphSolver<D>::viscosityPass(const K& Wk) {
     const Real rhoi = P.density[i], invRhoi = invRho_[i];
     Vec<D> acc(0), hydrostatic(0);
     if (viscous) {
-      // r.grad W = dW/dr |r| of each pair from the density pass (the same bits: |r| there is the
-      // sqrt of the same dot product); no artificial viscosity, so the Morris term alone
+      // no artificial viscosity: the Morris term alone, with r.grad W = dW/dr |r| of each pair
+      // from the density pass where it kept the vectors (the same bits: |r| there is the sqrt of
+      // the same dot product)
       const auto range = nbrs.rangeOf(i);
       const std::span<const std::uint32_t> js = nbrs.of(i);
-      const Real* rg = pairRg_[range.block].data() + range.begin;
+      const Real* rg = pairVectors_ ? pairRg_[range.block].data() + range.begin : nullptr;
       for (std::size_t k = 0; k < js.size(); ++k) {
         const std::uint32_t j = js[k];
         const Vec<D> r = xi - x[j];
         const Real d2 = dot<D>(r, r);
         if (d2 <= 0) continue;
-        acc += terms.morris(vi - P.velocity[j], invRhoi, P.mass[j], invRho_[j], d2, rg[k]);
+        Real rgk;
+        if (rg) {
+          rgk = rg[k];
+        } else {
+          const Real d = std::sqrt(d2);
+          rgk = Wk.derivative(d) * d;
+        }
+        acc += terms.morris(vi - P.velocity[j], invRhoi, P.mass[j], invRho_[j], d2, rgk);
       }
     }
     this->forEachListedGhost(i, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>& nb) {

@@ -1,5 +1,6 @@
 #pragma once
 // The DFSPH solver's own parameters (the scene's `dfsph` section).
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -8,6 +9,20 @@
 #include "sph/solvers/iterative_time_step.hpp"
 
 namespace sph {
+
+/// What the DFSPH solves keep per neighbour pair (the results are the same bits either way).
+enum class PairCache {
+  Auto,     ///< vectors up to kAutoVectorPairs pairs, factors beyond
+  Vectors,  ///< m_j grad W_ij and r.grad W: 16 bytes a pair (3D), no neighbour position read again
+  Factors,  ///< m_j W'(r)/r: 4 bytes a pair, times x_i - x_j again at each read
+};
+inline constexpr Choice kPairCacheChoices[] = {{"auto", static_cast<int>(PairCache::Auto)},
+                                               {"vectors", static_cast<int>(PairCache::Vectors)},
+                                               {"factors", static_cast<int>(PairCache::Factors)}};
+/// pair_cache "auto" keeps vectors up to this many neighbour pairs (64 MB of them in 3D, about
+/// 140,000 particles): measured on the 2-core machine (docs/performance.md), the vectors make a
+/// step 16 % faster at 55,000 particles (1.5 M pairs) and 9 % at 1 M, for 1.8 x the memory.
+inline constexpr std::size_t kAutoVectorPairs = 4'000'000;
 
 struct DfsphParams {
   Real viscosity = 1e-6;           ///< nu, m^2/s (the Morris et al. 1997 Laplacian of the WCSPH solver)
@@ -19,6 +34,7 @@ struct DfsphParams {
   int maxDivergenceIterations = 100;
   bool divergenceSolver = true;  ///< make the velocity field divergence-free every step
   bool warmStart = true;         ///< start each solve from the previous step's pressure
+  PairCache pairCache = PairCache::Auto;
   IterativeStepParams step;
 
   void describe(ParamVisitor& v) {
@@ -50,6 +66,12 @@ struct DfsphParams {
                "allows large steps"},
               divergenceSolver);
     v.boolean({"warm_start", "", "start each solve from the pressure of the previous step"}, warmStart);
+    v.enumeration({"pair_cache", "",
+                   "what the solves keep per neighbour pair: vectors (m_j grad W_ij and r.grad W, 16 "
+                   "bytes a pair in 3D; faster), factors (m_j W'/r, 4 bytes a pair); auto: vectors up to "
+                   "4 million pairs (about 140,000 particles in 3D), factors beyond. The same results "
+                   "either way"},
+                  pairCache, kPairCacheChoices);
     step.describe(v);
   }
 

@@ -140,14 +140,34 @@ class DfsphSolver final : public SolverBase<D> {
   std::vector<Real>& count_;   // scratch: neighbours within h (fluid and ghosts)
   // m_j grad W_ij = m_j W'(r_ij) / r_ij (x_i - x_j) of every neighbour pair, per block of the
   // neighbour list (found once a step in densityAndFactors, read by every iteration of both
-  // solves: the positions do not move within the solves). The vector, not the scalar factor and
-  // x_i - x_j again at each read (as before 2026-12-23): 12 instead of 4 bytes a pair, 330
-  // instead of 110 a particle in the 3D bench, for a pass without the neighbour's position and
-  // the subtraction; the solves 16-25 % faster (docs/performance.md). The same bits either way:
-  // the product is the one every pass computed.
+  // solves: the positions do not move within the solves). With pair_cache vectors (auto: up to
+  // kAutoVectorPairs pairs) the vector: 12 bytes a pair, and a pass reads no neighbour position;
+  // the solves 16-25 % faster in the 3D bench at 55,000 particles, 9 % at 1 M
+  // (docs/performance.md). The same bits as the factor's: the product is the one it forms.
   std::vector<std::vector<Vec<D>>> pairGrad_;
   // W'(r_ij) r_ij (= (x_i - x_j).grad W_ij) of the same pairs, for the viscosity pass
   std::vector<std::vector<Real>> pairRg_;
+  // or, with pair_cache factors (and auto for large runs), m_j W'(r_ij) / r_ij alone: 4 bytes a
+  // pair, multiplied by x_i - x_j again at each read, and the viscosity pass finds W' again
+  std::vector<std::vector<Real>> pairFactor_;
+  bool pairVectors_ = false;  // which of the two the last density pass kept
+  /// Calls f(pairs) where pairs(range) gives, for the particle whose neighbours lie at `range`,
+  /// grad(k, x_i, x_j): m_j grad W_ij of its k-th neighbour j as the density pass kept it.
+  template <class F>
+  void withPairGradients(F&& f) const {
+    using PairRange = typename CompactNeighborList<D>::Range;
+    if (pairVectors_) {
+      f([this](const PairRange& r) {
+        const Vec<D>* g = pairGrad_[r.block].data() + r.begin;
+        return [g](std::size_t k, const Vec<D>&, const Vec<D>&) { return g[k]; };
+      });
+    } else {
+      f([this](const PairRange& r) {
+        const Real* c = pairFactor_[r.block].data() + r.begin;
+        return [c](std::size_t k, const Vec<D>& xi, const Vec<D>& xj) { return c[k] * (xi - xj); };
+      });
+    }
+  }
   // The same for the ghosts (the wall images and periodic images within h): found once a step by
   // densityAndFactors, in forEachGhost's order, read by the density-rate and pressure passes
   struct GhostPair {
