@@ -375,15 +375,16 @@ void DfsphSolver<D>::densityPass(const K& Wk) {
     pairGrad_.shrink_to_fit(), pairRg_.shrink_to_fit(), pairFactor_.shrink_to_fit();
     pairVectors_ = vectors;
   }
-  const std::size_t blocks = std::max(nbrs.blockCount(), vectors ? pairGrad_.size() : pairFactor_.size());
-  (vectors ? pairGrad_.resize(blocks), pairRg_.resize(blocks) : pairFactor_.resize(blocks));
-  for (std::size_t b = 0; b < nbrs.blockCount(); ++b) {
-    if (vectors) {
+  if (vectors) {
+    const std::size_t blocks = std::max(nbrs.blockCount(), pairGrad_.size());
+    pairGrad_.resize(blocks), pairRg_.resize(blocks);
+    for (std::size_t b = 0; b < nbrs.blockCount(); ++b) {
       pairGrad_[b].resize(nbrs.blockSize(b));
       pairRg_[b].resize(nbrs.blockSize(b));
-    } else {
-      pairFactor_[b].resize(nbrs.blockSize(b));
     }
+  } else {
+    pairFactor_.resize(std::max(nbrs.blockCount(), pairFactor_.size()));
+    for (std::size_t b = 0; b < nbrs.blockCount(); ++b) pairFactor_[b].resize(nbrs.blockSize(b));
   }
   const std::vector<Vec<D>>& wallVelocity = this->solidWalls_.wallVelocity;
   parallelFor(this->ownedCount(), [&](std::size_t i) {
