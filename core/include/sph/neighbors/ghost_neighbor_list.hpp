@@ -21,6 +21,21 @@
 
 namespace sph {
 
+/// The ghosts a particle at x sees: for each image of x that `walls` gives (in forEachImage's
+/// order), onImage(image), then onGhost(image, j, nb) for every particle j the grid finds within
+/// h of the image point (in the grid's order), nb its record from there. SolverBase::forEachGhost
+/// and GhostNeighborList::build both walk the ghosts with it, so a list replays what a query gives.
+template <int D, class W, class I, class G>
+void forEachGhostOf(const W& walls, const UniformGrid<D>& grid, std::span<const Vec<D>> positions, const Vec<D>& x,
+                    Real h, I&& onImage, G&& onGhost) {
+  walls.forEachImage(x, h, [&](const BoundaryImage<D>& m) {
+    onImage(m);
+    grid.forEachNeighbor(m.image(x), positions, [&](const NeighborInfo<D>& nb) {
+      onGhost(m, static_cast<std::size_t>(nb.particleIndex), nb);
+    });
+  });
+}
+
 template <int D>
 class GhostNeighborList {
  public:
@@ -28,9 +43,8 @@ class GhostNeighborList {
   /// blocks are small enough that the threads' shares of them even out.
   static constexpr std::size_t kBlock = 256;
 
-  /// Lists, for each of the first n particles, the ghosts within h that `walls` gives: for each
-  /// image of x_i (walls.forEachImage, in its order) the particles the grid finds within h of the
-  /// image point (grid.forEachNeighbor, in its order).
+  /// Lists, for each of the first n particles, the ghosts within h that `walls` gives, in the
+  /// order of forEachGhostOf.
   template <class W>
   void build(const W& walls, const UniformGrid<D>& grid, std::span<const Vec<D>> x, std::size_t n, Real h) {
     const std::size_t blocks = (n + kBlock - 1) / kBlock;
@@ -44,13 +58,11 @@ class GhostNeighborList {
           block.entries.clear();
           const std::size_t last = std::min(n, (b + 1) * kBlock);
           for (std::size_t i = b * kBlock; i < last; ++i) {
-            walls.forEachImage(x[i], h, [&](const BoundaryImage<D>& m) {
-              const auto image = static_cast<std::uint32_t>(block.images.size());
-              block.images.push_back(m);
-              grid.forEachNeighbor(m.image(x[i]), x, [&](const NeighborInfo<D>& nb) {
-                block.entries.push_back({nb, image});
-              });
-            });
+            forEachGhostOf<D>(
+                walls, grid, x, x[i], h, [&](const BoundaryImage<D>& m) { block.images.push_back(m); },
+                [&](const BoundaryImage<D>&, std::size_t, const NeighborInfo<D>& nb) {
+                  block.entries.push_back({nb, static_cast<std::uint32_t>(block.images.size() - 1)});
+                });
             entryEnd_[i] = static_cast<std::uint32_t>(block.entries.size());
           }
         },
@@ -72,13 +84,6 @@ class GhostNeighborList {
 
   /// Ghost records of particle i.
   std::size_t countOf(std::size_t i) const { return entryEnd_[i] - ((i % kBlock == 0) ? 0 : entryEnd_[i - 1]); }
-
-  std::size_t memoryBytes() const {
-    std::size_t t = entryEnd_.capacity() * sizeof(std::uint32_t);
-    for (const Block& b : blocks_)
-      t += b.images.capacity() * sizeof(BoundaryImage<D>) + b.entries.capacity() * sizeof(Entry);
-    return t;
-  }
 
  private:
   struct Entry {

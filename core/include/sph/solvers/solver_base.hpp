@@ -104,11 +104,8 @@ class SolverBase : public Solver<D> {
   /// image.image(x).
   template <class W, class F>
   void forEachGhost(const W& walls, const Vec<D>& x, F&& f) const {
-    const std::span<const Vec<D>> positions = particles_.position;
-    walls.forEachImage(x, common_.supportRadius, [&](const BoundaryImage<D>& m) {
-      grid_.forEachNeighbor(m.image(x), positions,
-                            [&](const NeighborInfo<D>& nb) { f(m, static_cast<std::size_t>(nb.particleIndex), nb); });
-    });
+    forEachGhostOf<D>(
+        walls, grid_, particles_.position, x, common_.supportRadius, [](const BoundaryImage<D>&) {}, f);
   }
   /// Lists the owned particles' ghosts at the current positions (GhostNeighborList), for a solver
   /// whose stages gather over them several times before the particles move: forEachListedGhost.
@@ -122,8 +119,6 @@ class SolverBase : public Solver<D> {
   void forEachListedGhost(std::size_t i, F&& f) const {
     ghostList_.forEachOf(i, std::forward<F>(f));
   }
-  /// Ghost records of owned particle i in the last listGhosts().
-  std::size_t listedGhostCount(std::size_t i) const { return ghostList_.countOf(i); }
   /// Throws DivergenceError naming `stage` and `field` if a value of s (or v) is not finite
   /// (when the common check_finite is on).
   void checkFinite(const char* stage, const char* field, const std::vector<Real>* s,
