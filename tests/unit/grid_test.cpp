@@ -64,6 +64,21 @@ void expectCompactListMatchesBruteForce(std::vector<Vec<D>> pts, Real h, int sub
       total += want.size();
     }
     EXPECT_EQ(list.totalNeighbors(), total);
+    if (reordered) {
+      // The runs of consecutive indices (four candidates at a time where SSE2 is there) give the
+      // same lists in the same order as the scalar loop over sortedIndices(), which a grid built
+      // afresh from the sorted particles takes (its order is the identity, but not marked so).
+      UniformGrid<D> fresh;
+      fresh.build(pts, h, subdivision);
+      ASSERT_FALSE(fresh.identityOrder());
+      CompactNeighborList<D> scalar;
+      scalar.build(fresh, pts);
+      for (std::size_t i = 0; i < pts.size(); ++i) {
+        const std::vector<std::uint32_t> a(list.of(i).begin(), list.of(i).end()),
+            b(scalar.of(i).begin(), scalar.of(i).end());
+        ASSERT_EQ(a, b) << "particle " << i;
+      }
+    }
   }
 }
 
