@@ -5,7 +5,8 @@
 # dt = 5e-4 s, same thread count, one after the other. Prints both figures and their ratio.
 # Then the time to solution with the incompressible solvers (issue 11): 1 s of the same dam break
 # (scenes/bench_dam_break_3d.json) with sphkit DFSPH and SPlisHSPlasH DFSPH at adaptive steps,
-# average density error 0.05 %, one after the other (a few minutes; DFSPH=0 skips it).
+# average density error 0.05 %, one after the other (a few minutes; DFSPH=0 skips it); then sphkit
+# again at the peer's viscosity (dfsph.viscosity=0.01), so that both simulate the same fluid.
 #
 #   scripts/bench-peer.sh [BUILD_DIR] [THREADS] [STEPS]
 set -euo pipefail
@@ -32,17 +33,26 @@ python3 -c "print('ratio sphkit / SPlisHSPlasH = %.2f' % ($ours_pps / $peer_pps)
 
 [[ ${DFSPH:-1} == 0 ]] && exit 0
 echo "# time to 1 s simulated, DFSPH, adaptive steps"
-ours=$("$sphkit" run "$root/scenes/bench_dam_break_3d.json" --set solver=dfsph --set wcsph=null --set time.fixed_dt=0 \
-  --end-time 1 --format none --threads "$threads" --json 2>/dev/null)
-ours_wall=$(printf '%s' "$ours" | python3 -c '
-import json, sys
+# sphkit DFSPH to 1 s: prints its line on stderr and its wall time on stdout; extra --set arguments
+dfsph_run() {
+  local label=$1
+  shift
+  "$sphkit" run "$root/scenes/bench_dam_break_3d.json" --set solver=dfsph --set wcsph=null --set time.fixed_dt=0 \
+    "$@" --end-time 1 --format none --threads "$threads" --json 2>/dev/null | LABEL="$label" python3 -c '
+import json, os, sys
 d = json.load(sys.stdin); g = d["solver_diagnostics"]
-print("sphkit        DFSPH 3D particles=%d steps=%d wall_s=%.1f density_iterations=%.2f divergence_iterations=%.2f "
-      "mean_density_error_pct=%.3f p99_density_error_pct=%.2f max_density_error_pct=%.1f" % (d["particles"], d["steps"],
-      d["wall_time_s"], g["mean_density_iterations"], g["mean_divergence_iterations"], d["mean_density_error_pct"],
-      d["p99_density_error_pct"], d["max_density_error_pct"]), file=sys.stderr)
-print(d["wall_time_s"])')
+print("sphkit        DFSPH 3D%s particles=%d steps=%d wall_s=%.1f density_iterations=%.2f divergence_iterations=%.2f "
+      "mean_density_error_pct=%.3f p99_density_error_pct=%.2f max_density_error_pct=%.1f" % (os.environ["LABEL"],
+      d["particles"], d["steps"], d["wall_time_s"], g["mean_density_iterations"], g["mean_divergence_iterations"],
+      d["mean_density_error_pct"], d["p99_density_error_pct"], d["max_density_error_pct"]), file=sys.stderr)
+print(d["wall_time_s"])'
+}
+ours_wall=$(dfsph_run "")
 peer_line=$(bash "$peers/run_splishsplash.sh" --method DFSPH --radius 0.0131 --cfl 1 --cfl-max-dt 0.005 --time 1.0 2>/dev/null | tail -n 1)
 echo "splishsplash  $peer_line"
 peer_wall=$(printf '%s' "$peer_line" | sed -n 's/.* wall_s=\([0-9.eE+-]*\).*/\1/p')
 python3 -c "print('time to solution sphkit DFSPH / SPlisHSPlasH DFSPH = %.2f (below 0.5 is the goal of issue 11)' % ($ours_wall / $peer_wall))"
+# The peer script gives SPlisHSPlasH its "Standard" viscosity nu = 0.01 m^2/s (its 2 (d + 2) form of
+# nu Laplacian v), the scene water's 1e-6: the same fluid for both is sphkit at dfsph.viscosity=0.01
+visc_wall=$(dfsph_run " nu=0.01" --set dfsph.viscosity=0.01)
+python3 -c "print('the same, sphkit at the peer viscosity 0.01: %.2f' % ($visc_wall / $peer_wall))"
