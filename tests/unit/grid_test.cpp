@@ -77,6 +77,20 @@ void expectCompactListMatchesBruteForce(std::vector<Vec<D>> pts, Real h, int sub
         const std::vector<std::uint32_t> a(list.of(i).begin(), list.of(i).end()),
             b(scalar.of(i).begin(), scalar.of(i).end());
         ASSERT_EQ(a, b) << "particle " << i;
+        // and forEachNeighbor the same records in the same order (queries from the particles,
+        // and from points between them)
+        for (const Vec<D>& q : {pts[i], pts[i] + Real(0.37) * h}) {
+          std::vector<NeighborInfo<D>> ra, rb;
+          grid.forEachNeighbor(q, pts, [&](const NeighborInfo<D>& nb) { ra.push_back(nb); });
+          fresh.forEachNeighbor(q, pts, [&](const NeighborInfo<D>& nb) { rb.push_back(nb); });
+          ASSERT_EQ(ra.size(), rb.size()) << "query near particle " << i;
+          for (std::size_t k = 0; k < ra.size(); ++k) {
+            ASSERT_EQ(ra[k].particleIndex, rb[k].particleIndex);
+            ASSERT_EQ(ra[k].distanceSquared, rb[k].distanceSquared);
+            ASSERT_EQ(ra[k].distance, rb[k].distance);
+            for (int c = 0; c < D; ++c) ASSERT_EQ(ra[k].radiusVector[c], rb[k].radiusVector[c]);
+          }
+        }
       }
     }
   }

@@ -13,81 +13,12 @@
 #include <cassert>
 #include <cstdint>
 #include <span>
-#include <type_traits>
 #include <vector>
 
 #include "sph/neighbors/uniform_grid.hpp"
 #include "sph/parallel/parallel_for.hpp"
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 namespace sph {
-
-namespace detail {
-
-/// Appends to out[size...] every j in [s0, s1) with |xi - x_j|^2 < h2 and j != i, in increasing
-/// j, and returns the new size: the filter of a candidate run of consecutive indices. Writes up
-/// to 3 entries past the returned size (room for them is the caller's).
-template <int D>
-std::size_t appendRun(const Vec<D>& xi, std::span<const Vec<D>> x, std::uint32_t s0, std::uint32_t s1, Real h2,
-                      std::size_t i, std::uint32_t* out, std::size_t size) {
-  std::uint32_t j = s0;
-#if defined(__SSE2__)
-  if constexpr (std::is_same_v<Real, float>) {
-    // Four candidates at a time: the same float operations in the same order as the scalar
-    // loop below, (dx dx + dy dy) + dz dz (glm::dot), so the same pairs; then the lanes that
-    // pass are written in order through a table of lane offsets.
-    static constexpr std::int32_t kLanes[16][4] = {
-        {0, 0, 0, 0}, {0, 0, 0, 0}, {1, 0, 0, 0}, {0, 1, 0, 0}, {2, 0, 0, 0}, {0, 2, 0, 0}, {1, 2, 0, 0}, {0, 1, 2, 0},
-        {3, 0, 0, 0}, {0, 3, 0, 0}, {1, 3, 0, 0}, {0, 1, 3, 0}, {2, 3, 0, 0}, {0, 2, 3, 0}, {1, 2, 3, 0}, {0, 1, 2, 3}};
-    static constexpr std::uint8_t kCount[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
-    const float* p = reinterpret_cast<const float*>(x.data());
-    const std::size_t n = x.size();
-    const __m128 h2v = _mm_set1_ps(h2), cx = _mm_set1_ps(xi[0]), cy = _mm_set1_ps(xi[1]);
-    [[maybe_unused]] const __m128 cz = _mm_set1_ps(xi[D == 3 ? 2 : 0]);
-    for (; j < s1 && j + 4 <= n; j += 4) {
-      const float* q = p + static_cast<std::size_t>(D) * j;
-      __m128 X, Y, d2;
-      if constexpr (D == 3) {
-        const __m128 a = _mm_loadu_ps(q), b = _mm_loadu_ps(q + 4), c = _mm_loadu_ps(q + 8);
-        // a = x0 y0 z0 x1, b = y1 z1 x2 y2, c = z2 x3 y3 z3
-        X = _mm_shuffle_ps(a, _mm_shuffle_ps(b, c, _MM_SHUFFLE(1, 1, 2, 2)), _MM_SHUFFLE(2, 0, 3, 0));
-        Y = _mm_shuffle_ps(_mm_shuffle_ps(a, b, _MM_SHUFFLE(0, 0, 1, 1)), _mm_shuffle_ps(b, c, _MM_SHUFFLE(2, 2, 3, 3)),
-                           _MM_SHUFFLE(2, 0, 2, 0));
-        const __m128 Z = _mm_shuffle_ps(_mm_shuffle_ps(a, b, _MM_SHUFFLE(1, 1, 2, 2)),
-                                        _mm_shuffle_ps(c, c, _MM_SHUFFLE(3, 3, 0, 0)), _MM_SHUFFLE(2, 0, 2, 0));
-        const __m128 rx = _mm_sub_ps(cx, X), ry = _mm_sub_ps(cy, Y), rz = _mm_sub_ps(cz, Z);
-        d2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(rx, rx), _mm_mul_ps(ry, ry)), _mm_mul_ps(rz, rz));
-      } else {
-        const __m128 a = _mm_loadu_ps(q), b = _mm_loadu_ps(q + 4);  // x0 y0 x1 y1, x2 y2 x3 y3
-        X = _mm_shuffle_ps(a, b, _MM_SHUFFLE(2, 0, 2, 0));
-        Y = _mm_shuffle_ps(a, b, _MM_SHUFFLE(3, 1, 3, 1));
-        const __m128 rx = _mm_sub_ps(cx, X), ry = _mm_sub_ps(cy, Y);
-        d2 = _mm_add_ps(_mm_mul_ps(rx, rx), _mm_mul_ps(ry, ry));
-      }
-      unsigned m = static_cast<unsigned>(_mm_movemask_ps(_mm_cmplt_ps(d2, h2v)));
-      const std::uint32_t left = s1 - j;
-      if (left < 4) m &= (1u << left) - 1;  // lanes past the run
-      const std::size_t self = i - j;       // wraps for i < j: never < 4
-      if (self < 4) m &= ~(1u << self);
-      const __m128i lanes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(kLanes[m]));
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(out + size),
-                       _mm_add_epi32(lanes, _mm_set1_epi32(static_cast<int>(j))));
-      size += kCount[m];
-    }
-  }
-#endif
-  for (; j < s1; ++j) {
-    const Vec<D> r = xi - x[j];
-    out[size] = j;
-    size += (dot<D>(r, r) < h2) & (j != i);
-  }
-  return size;
-}
-
-}  // namespace detail
 
 template <int D>
 class CompactNeighborList {
