@@ -47,6 +47,7 @@ std::size_t appendRun(const Vec<D>& xi, std::span<const Vec<D>> x, std::uint32_t
         {0, 0, 0, 0}, {0, 0, 0, 0}, {1, 0, 0, 0}, {0, 1, 0, 0}, {2, 0, 0, 0}, {0, 2, 0, 0}, {1, 2, 0, 0}, {0, 1, 2, 0},
         {3, 0, 0, 0}, {0, 3, 0, 0}, {1, 3, 0, 0}, {0, 1, 3, 0}, {2, 3, 0, 0}, {0, 2, 3, 0}, {1, 2, 3, 0}, {0, 1, 2, 3}};
     static constexpr std::uint8_t kCount[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+    static_assert(sizeof(Vec<D>) == D * sizeof(float), "positions are read as packed floats");
     const float* p = reinterpret_cast<const float*>(x.data());
     const std::size_t n = x.size();
     const __m128 h2v = _mm_set1_ps(h2), cx = _mm_set1_ps(xi[0]), cy = _mm_set1_ps(xi[1]);
