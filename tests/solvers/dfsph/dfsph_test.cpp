@@ -125,7 +125,9 @@ TYPED_TEST(DfsphTest, OneAndTwoThreadsGiveBitwiseSameState) {
 }
 
 // What the solves keep per neighbour pair (dfsph.pair_cache: the gradient vectors, or the
-// factors they are formed from again at each read) changes speed and memory, not a bit.
+// factors they are formed from again at each read) changes speed and memory, not a bit. With
+// vectors the density pass also forms four pairs at a time (SSE2, the cubic spline's
+// valueAndDerivative4), with factors one at a time: this checks that those agree too.
 TYPED_TEST(DfsphTest, PairVectorsAndPairFactorsGiveBitwiseSameState) {
   constexpr int D = TestFixture::D;
   const auto a = test::movingColumnPositions<D>(2, 40, dfsph({"dfsph.pair_cache=\"vectors\""}));

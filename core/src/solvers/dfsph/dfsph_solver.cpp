@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstring>
 #include <stdexcept>
+#include <type_traits>
 
 #include "sph/forces/pair_forces.hpp"
 #include "sph/parallel/parallel_for.hpp"
@@ -401,7 +402,59 @@ void DfsphSolver<D>::densityPass(const K& Wk) {
     Real* rg = vectors ? pairRg_[range.block].data() + range.begin : nullptr;
     Real* factors = vectors ? nullptr : pairFactor_[range.block].data() + range.begin;
     std::size_t count = js.size();
-    for (std::size_t k = 0; k < js.size(); ++k) {
+    std::size_t k0 = 0;
+#if defined(__SSE2__)
+    if constexpr (std::is_same_v<K, CubicSplineKernel<D>> && std::is_same_v<Real, float>) {
+      if (vectors) {
+        // Four pairs at a time: |r|, W, W', the factor and the vector of each pair with the
+        // scalar loop's operations (CubicSplineKernel::valueAndDerivative4), then the sums
+        // below in the same order: the same bits.
+        const std::size_t n = x.size();
+        const __m128 cx = _mm_set1_ps(xi[0]), cy = _mm_set1_ps(xi[1]);
+        [[maybe_unused]] const __m128 cz = _mm_set1_ps(xi[D == 3 ? 2 : 0]);
+        for (; k0 + 4 <= js.size(); k0 += 4) {
+          __m128 p[4];
+          for (int l = 0; l < 4; ++l) {
+            const std::uint32_t j = js[k0 + static_cast<std::size_t>(l)];
+            const Vec<D>& xj = x[j];
+            p[l] = j + 1 < n ? _mm_loadu_ps(&xj[0]) : _mm_setr_ps(xj[0], xj[1], D == 3 ? xj[D - 1] : 0.f, 0.f);
+          }
+          _MM_TRANSPOSE4_PS(p[0], p[1], p[2], p[3]);
+          const __m128 rx = _mm_sub_ps(cx, p[0]), ry = _mm_sub_ps(cy, p[1]);
+          __m128 d2 = _mm_add_ps(_mm_mul_ps(rx, rx), _mm_mul_ps(ry, ry));
+          [[maybe_unused]] __m128 rz = _mm_setzero_ps();
+          if constexpr (D == 3) {
+            rz = _mm_sub_ps(cz, p[2]);
+            d2 = _mm_add_ps(d2, _mm_mul_ps(rz, rz));
+          }
+          const __m128 d = _mm_sqrt_ps(d2);
+          __m128 w, dw;
+          Wk.valueAndDerivative4(d, w, dw);
+          const std::uint32_t* jj = js.data() + k0;
+          const __m128 m = _mm_setr_ps(P.mass[jj[0]], P.mass[jj[1]], P.mass[jj[2]], P.mass[jj[3]]);
+          const __m128 f = _mm_and_ps(_mm_cmpgt_ps(d, _mm_setzero_ps()), _mm_div_ps(_mm_mul_ps(m, dw), d));
+          alignas(16) float mw[4], gx[4], gy[4], gz[4];
+          _mm_store_ps(mw, _mm_mul_ps(m, w));
+          _mm_store_ps(gx, _mm_mul_ps(f, rx));
+          _mm_store_ps(gy, _mm_mul_ps(f, ry));
+          if constexpr (D == 3) _mm_store_ps(gz, _mm_mul_ps(f, rz));
+          _mm_storeu_ps(rg + k0, _mm_mul_ps(dw, d));
+          for (int l = 0; l < 4; ++l) {
+            const std::size_t k = k0 + static_cast<std::size_t>(l);
+            Vec<D> g;
+            g[0] = gx[l], g[1] = gy[l];
+            if constexpr (D == 3) g[2] = gz[l];
+            grad[k] = g;
+            rho += mw[l];
+            sumF += g;
+            sumSq += dot<D>(g, g);
+            rate += dot<D>(vi - P.velocity[jj[l]], g);
+          }
+        }
+      }
+    }
+#endif
+    for (std::size_t k = k0; k < js.size(); ++k) {
       const std::uint32_t j = js[k];
       const Vec<D> r = xi - x[j];
       const Real d = glm::length(r);
