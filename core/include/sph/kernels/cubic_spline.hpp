@@ -52,7 +52,7 @@ class CubicSplineKernel : public RadialKernel<CubicSplineKernel<D>, D> {
     return Real(-6) * this->sigma_ * this->invH_ * t * t;
   }
 
-#if defined(__SSE2__)
+#if SPH_SSE2_EXACT
   /// value(r) and derivative(r) of four distances at once (float builds): the same operations
   /// in the same order as the scalar functions, both branches evaluated and selected, so each
   /// lane's bits are the scalar result's.

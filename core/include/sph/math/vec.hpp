@@ -8,6 +8,14 @@
 
 #include <glm/glm.hpp>
 
+// The SSE2 code paths that must give the scalar code's bits (the neighbour filter, DFSPH's
+// density pass): only where the compiler cannot contract the scalar code's a * b + c into a
+// fused multiply-add, which rounds once. With FMA in the target (SPH_NATIVE on a machine that
+// has it) the scalar code runs everywhere, so that the paths still agree.
+#if defined(__SSE2__) && !defined(__FMA__) && !defined(__FMA4__)
+#define SPH_SSE2_EXACT 1
+#endif
+
 namespace sph {
 
 #ifdef SPH_USE_DOUBLE

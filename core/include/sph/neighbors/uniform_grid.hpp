@@ -38,7 +38,7 @@ template <int D>
 std::size_t appendRun(const Vec<D>& xi, std::span<const Vec<D>> x, std::uint32_t s0, std::uint32_t s1, Real h2,
                       std::size_t i, std::uint32_t* out, std::size_t size) {
   std::uint32_t j = s0;
-#if defined(__SSE2__)
+#if SPH_SSE2_EXACT
   if constexpr (std::is_same_v<Real, float>) {
     // Four candidates at a time: the same float operations in the same order as the scalar
     // loop below, (dx dx + dy dy) + dz dz (glm::dot), so the same pairs; then the lanes that

@@ -403,7 +403,7 @@ void DfsphSolver<D>::densityPass(const K& Wk) {
     Real* factors = vectors ? nullptr : pairFactor_[range.block].data() + range.begin;
     std::size_t count = js.size();
     std::size_t k0 = 0;
-#if defined(__SSE2__)
+#if SPH_SSE2_EXACT
     if constexpr (std::is_same_v<K, CubicSplineKernel<D>> && std::is_same_v<Real, float>) {
       if (vectors) {
         // Four pairs at a time: |r|, W, W', the factor and the vector of each pair with the
