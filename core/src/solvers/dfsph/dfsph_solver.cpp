@@ -402,6 +402,13 @@ void DfsphSolver<D>::densityPass(const K& Wk) {
     Real* rg = vectors ? pairRg_[range.block].data() + range.begin : nullptr;
     Real* factors = vectors ? nullptr : pairFactor_[range.block].data() + range.begin;
     std::size_t count = js.size();
+    // a fluid neighbour j's terms of the sums: m_j W_ij and g = m_j grad W_ij
+    const auto addPair = [&](std::uint32_t j, Real mW, const Vec<D>& g) {
+      rho += mW;
+      sumF += g;
+      sumSq += dot<D>(g, g);
+      rate += dot<D>(vi - P.velocity[j], g);
+    };
     std::size_t k0 = 0;
 #if SPH_SSE2_EXACT
     if constexpr (std::is_same_v<K, CubicSplineKernel<D>> && std::is_same_v<Real, float>) {
@@ -445,10 +452,7 @@ void DfsphSolver<D>::densityPass(const K& Wk) {
             g[0] = gx[l], g[1] = gy[l];
             if constexpr (D == 3) g[2] = gz[l];
             grad[k] = g;
-            rho += mw[l];
-            sumF += g;
-            sumSq += dot<D>(g, g);
-            rate += dot<D>(vi - P.velocity[jj[l]], g);
+            addPair(jj[l], mw[l], g);
           }
         }
       }
@@ -458,7 +462,6 @@ void DfsphSolver<D>::densityPass(const K& Wk) {
       const std::uint32_t j = js[k];
       const Vec<D> r = xi - x[j];
       const Real d = glm::length(r);
-      rho += P.mass[j] * Wk.value(d);
       const Real dW = Wk.derivative(d);
       const Real factor = d > 0 ? P.mass[j] * dW / d : Real(0);
       const Vec<D> g = factor * r;
@@ -468,9 +471,7 @@ void DfsphSolver<D>::densityPass(const K& Wk) {
       } else {
         factors[k] = factor;
       }
-      sumF += g;
-      sumSq += dot<D>(g, g);
-      rate += dot<D>(vi - P.velocity[j], g);
+      addPair(j, P.mass[j] * Wk.value(d), g);
     }
     // the ghosts: mirror images beyond the walls, periodic images across the seams; a ghost
     // carries the kappa of the particle it images (the pressure mirrored, as the WCSPH solver's)
