@@ -205,6 +205,42 @@ TEST(SimulationEmitter, AddsLayersAtTheScheduledRate) {
   EXPECT_EQ(sim.particleCount(), 12u * 10u);  // 10 layers at t = 0, 0.005, ..., 0.045
 }
 
+double soundSpeedOf(const std::vector<Diagnostic>& diagnostics) {
+  for (const auto& d : diagnostics)
+    if (d.key == "sound_speed") return d.value;
+  return -1;
+}
+
+// The automatic sound speed of a scene whose fluid all comes from an emitter counts the speed
+// the jet reaches at the floor, by energy: c0 = 10 sqrt(v^2 + 2 |g| f), f the nozzle's height
+// above the domain's floor. It is the same before the first step (what `sphkit info` reports) and
+// after it (what the run uses). Before, the run saw only the first layers and took 10 v (the
+// fountain: 20 m/s), and `info` took the domain's height (39.6 m/s).
+TEST(SimulationEmitter, AutomaticSoundSpeedCountsTheFall) {
+  struct Case {
+    std::vector<std::string> set;
+    double speed, g, height;  // the nozzle's speed, |g|, and the nozzle's height above the floor
+  };
+  const std::vector<Case> cases = {
+      {{}, 2.0, 9.81, 0.05},                                                            // the fountain as shipped
+      {{"emitters.0.position=[0.3,0.3,0.6]", "emitters.0.speed=0.5"}, 0.5, 9.81, 0.6},  // a slow jet from high up
+      // gravity up: the floor is the lid, 0.2 m above the nozzle
+      {{"emitters.0.position=[0.3,0.3,0.6]", "gravity=[0,0,4]", "sinks=[]"}, 2.0, 4.0, 0.2}};
+  for (const auto& c : cases) {
+    std::vector<std::string> set = c.set;
+    set.push_back("emitters.0.stop=0.05");
+    const SceneDesc s = loadSceneFile(kScenes / "fountain_3d.json", set);
+    const double expected = 10 * std::sqrt(c.speed * c.speed + 2 * c.g * c.height);
+    Simulation<3> before(s);
+    before.solver().initialize();
+    EXPECT_NEAR(soundSpeedOf(before.diagnostics()), expected, 1e-5 * expected) << c.height;
+    Simulation<3> run(s);
+    run.step();
+    ASSERT_GT(run.particleCount(), 0u);
+    EXPECT_NEAR(soundSpeedOf(run.diagnostics()), expected, 1e-5 * expected) << c.height;
+  }
+}
+
 TEST(SimulationSink, RemovesParticlesInside) {
   SceneDesc s = parseScene(kMinimal2D, "test", {"sinks=[{\"min\":[0,0],\"max\":[0.2,0.2]}]"});
   Simulation<2> sim(s);

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -26,6 +27,29 @@ const SolverEntry& SceneDesc::solverEntry() const {
   const SolverEntry* e = findSolver(solver);
   if (!e) throw SceneError("unknown solver \"" + solver + "\" (known: " + knownSolverNames() + ")");
   return *e;
+}
+
+double SceneDesc::emittedSpeedBound() const {
+  const auto D = static_cast<std::size_t>(dimension);
+  double g2 = 0;
+  for (std::size_t k = 0; k < D; ++k) g2 += double(common.gravity[k]) * double(common.gravity[k]);
+  const double g = std::sqrt(g2);
+  double fastest = 0;
+  for (const auto& e : emitters) {
+    double fall = 0;
+    if (g > 0) {
+      // height along up = -g / |g| above the domain's lowest corner along it
+      double lowest = 0, at = 0;
+      for (std::size_t k = 0; k < D; ++k) {
+        const double up = -double(common.gravity[k]) / g;
+        lowest += std::min(up * domainMin[k], up * domainMax[k]);
+        at += up * e.position[k];
+      }
+      fall = std::max(0.0, at - lowest);
+    }
+    fastest = std::max(fastest, std::sqrt(e.speed * e.speed + 2 * g * fall));
+  }
+  return fastest;
 }
 
 double SceneDesc::number(const std::string& pointer) const {

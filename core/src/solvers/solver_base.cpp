@@ -10,7 +10,8 @@ requires SupportedDim<D> SolverBase<D>::SolverBase(const SolverSetup<D>& setup)
       wallParams_(setup.walls),
       walls_(makeWallModel<D>(setup.domain, setup.walls)),
       gravity_(setup.common.template gravityVec<D>()),
-      spacing_(setup.particleSpacing > 0 ? setup.particleSpacing : setup.common.supportRadius / 2) {
+      spacing_(setup.particleSpacing > 0 ? setup.particleSpacing : setup.common.supportRadius / 2),
+      sourceSpeed_(setup.sourceSpeed) {
   if (!setup.solids.empty())
     solidWalls_ = SolidWalls<D>(setup.solids, spacing_, setup.common.supportRadius, setup.domain, setup.motions);
 }

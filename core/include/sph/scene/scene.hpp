@@ -151,8 +151,13 @@ struct SceneDesc {
     for (const auto& d : solids) s.solids.push_back(d.template solid<D>()), moving = moving || d.moves();
     if (moving)
       for (const auto& d : solids) s.motions.push_back(d.template motion<D>());
+    s.sourceSpeed = static_cast<Real>(emittedSpeedBound());
     return s;
   }
+  /// The fastest the emitters' fluid can become, m/s: over the emitters, sqrt(v^2 + 2 |g| f), v
+  /// the nozzle's speed and f its height above the domain's lowest corner along -g (energy: a
+  /// jet that falls to the floor, whichever way it leaves). 0 without emitters.
+  double emittedSpeedBound() const;
   /// The registry entry of `solver` (the loader has checked it exists).
   const SolverEntry& solverEntry() const;
   /// A number of the resolved scene by JSON pointer ("/wcsph/viscosity", "/gravity/1"), as the

@@ -36,6 +36,11 @@ struct SolverSetup {
   std::vector<Solid<D>> solids{};
   /// Their prescribed motions (geometry/motion.hpp), one per solid, or none: all static.
   std::vector<Motion<D>> motions{};
+  /// m/s: the fastest the emitters' fluid can become, sqrt(v^2 + 2 |g| f) over the emitters, v
+  /// the nozzle's speed and f its height above the domain's lowest point (0 without emitters).
+  /// An automatic choice made before or while the first layers leave (the WCSPH sound speed)
+  /// counts it: the fluid that is still to come.
+  Real sourceSpeed = 0;
 };
 
 template <int D>
@@ -82,6 +87,8 @@ class SolverBase : public Solver<D> {
   const Vec<D>& gravity() const { return gravity_; }
   /// m, the scene's particle spacing
   Real particleSpacing() const { return spacing_; }
+  /// m/s, SolverSetup::sourceSpeed: the fastest the emitters' fluid can become (0 without)
+  Real sourceSpeed() const { return sourceSpeed_; }
 
   // Stages every solver shares. Public so tests and tools can run them one at a time.
   /// a_i = g
@@ -268,6 +275,7 @@ class SolverBase : public Solver<D> {
   std::vector<SolidLoad> solidLoads_;  ///< of the last step, filled by a solver with a solid wall model
   Vec<D> gravity_{0};
   Real spacing_ = 0;
+  Real sourceSpeed_ = 0;
   ParticleSet<D> particles_;
   UniformGrid<D> grid_;
   CompactNeighborList<D> neighbors_;

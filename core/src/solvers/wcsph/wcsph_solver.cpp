@@ -91,7 +91,9 @@ void WcsphSolver<D>::initialize() {
     stiffness_ = params_.stiffness;
   } else if (stiffness_ <= 0) {
     // c0 = 10 sqrt(2 |g| H) keeps the Mach number near 0.1 for flows driven by a fall of
-    // height H (Monaghan 1994), i.e. density variations of about 1 %.
+    // height H (Monaghan 1994), i.e. density variations of about 1 %. The emitters' fluid counts
+    // with the speed it can reach, falling from its nozzle to the floor (sourceSpeed): the first
+    // layers, which is all this sees of it, are barely in flight.
     const Real g = glm::length(this->gravity_);
     Real height = 0;
     if (g > 0) {
@@ -105,15 +107,16 @@ void WcsphSolver<D>::initialize() {
         const Real lo =
             -all(parallelMax<Real>(P.size(), -1e30f, [&](std::size_t i) { return -dot<D>(P.position[i], up); }));
         height = hi - lo + h / 2;
-      } else {
+      } else if (this->sourceSpeed() <= 0) {
+        // no fluid yet and none announced: the fall the domain allows
         const Domain<D>& dom = this->domain();
         height = std::abs(dot<D>(dom.max - dom.min, up));
       }
     }
     const Real vmax = std::sqrt(this->maxOverParticles([&](std::size_t i) { return lengthSquared<D>(P.velocity[i]); }));
     // moving solids count with the largest speed of their material over the run (motion.hpp)
-    const Real c0 = std::max(
-        {Real(10) * std::sqrt(Real(2) * g * height), Real(10) * vmax, Real(10) * this->solidWalls_.maxWallSpeed()});
+    const Real c0 = std::max({Real(10) * std::sqrt(Real(2) * g * height), Real(10) * vmax,
+                              Real(10) * this->solidWalls_.maxWallSpeed(), Real(10) * this->sourceSpeed()});
     if (!(c0 > 0))
       throw SetupError("stiffness",
                        "cannot be chosen automatically without gravity or moving fluid; set it (k = c0², m²/s²)");

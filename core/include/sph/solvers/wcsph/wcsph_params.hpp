@@ -58,7 +58,8 @@ inline constexpr Choice kShiftingVelocityChoices[] = {{"particle", static_cast<i
 struct WcsphParams {
   EquationOfState equationOfState = EquationOfState::Linear;
   Real stiffness = 0;                 ///< k, m^2/s^2 (= c0^2). 0: chosen at initialize() so that
-                                      ///< c0 = 10 sqrt(2 |g| H), H the fluid's height (Mach ~0.1, ~1 % compression)
+                                      ///< c0 = 10 sqrt(2 |g| H), H the fluid's height (Mach ~0.1, ~1 % compression),
+                                      ///< or 10 sqrt(v^2 + 2 |g| f) for an emitter (SolverSetup::sourceSpeed)
   Real taitExponent = 7;              ///< gamma, for the Tait equation
   Real viscosity = 1e-6;              ///< nu, m^2/s, kinematic viscosity (water: 1e-6)
   Real alpha = 0.02;                  ///< Monaghan artificial viscosity, linear coefficient (seed eq. 11)
@@ -79,7 +80,9 @@ struct WcsphParams {
     v.enumeration(
         {"equation_of_state", "", "P = k (rho - rho0), or Tait P = B ((rho/rho0)^gamma - 1), B = rho0 k / gamma"},
         equationOfState, kEquationOfStateChoices);
-    v.real({"stiffness", "m²/s²", "k = c0²; 0: automatic, c0 = max(10 sqrt(2 |g| H), 10 max|v|), H the fluid's height",
+    v.real({"stiffness", "m²/s²",
+            "k = c0²; 0: automatic, c0 = max(10 sqrt(2 |g| H), 10 max|v|), H the fluid's height; emitters count with "
+            "sqrt(v² + 2 |g| f), f the nozzle's height above the floor",
             Range::atLeast(0), "", true, "(0: automatic)"},
            stiffness);
     v.real({"tait_exponent", "", "gamma of the Tait equation", Range::atLeast(1)}, taitExponent);
