@@ -137,19 +137,22 @@ TEST(MovingSolidTest, TurningSquareContainerKeepsItsWaterInRigidRotation) {
   setNumThreads(0);
 }
 
-// The wave maker of scenes/wave_maker_2d.json at dx = 0.02: a piston of stroke S = 0.06 m and
-// period 1 s in water 0.3 deep. The wave front travels at the group velocity (0.93 m/s) and
+// The wave maker of scenes/wave_maker_2d.json at its own dx = 0.01: a piston of stroke S = 0.06 m
+// and period 1 s in water 0.3 deep. The wave front travels at the group velocity (0.93 m/s) and
 // reaches the gauge at 1 m after about 1.1 s; the reflection from the far wall comes back at
 // about 3.2 s; between 1.6 and 2.6 s the gauge sees the maker's own waves. Their height from
-// Biesel's transfer function is 0.0779 m; measured 0.0737 (-5.4 %; 0.0738 before the solids' mirror images), at dx =
-// 0.01 0.0723 over 1.0 - 2.0 s. 10 %: linear theory for waves of steepness H / L = 0.057, and the numerical damping
-// over 1 m.
-/// The wave maker scene `file` (scenes/) at dx = 0.02, run to 2.6 s: the wave height (crest to
-/// trough) its gauge at 1 m saw over 1.6 - 2.6 s, and the run.
+// Biesel's transfer function is 0.0779 m; measured 0.0774 (-0.7 %). 10 %: linear theory for waves
+// of steepness H / L = 0.057, and the numerical damping over 1 m. (At dx = 0.02, where this test
+// ran before 2026-12-24: 0.0737, -5.4 %, with the paddle's first wall layer on its face, the
+// lattice plane x = 0.15; with the layer at its depth dx/2 behind the face (Solid::ontoLayer)
+// 0.0683, -12.3 %: 15 particles over the depth damp the wave over 1 m.)
+/// The wave maker scene `file` (scenes/) at spacing dx (support 2 dx), run to 2.6 s: the wave
+/// height (crest to trough) its gauge at 1 m saw over 1.6 - 2.6 s, and the run.
 template <int D>
-std::pair<double, std::unique_ptr<Simulation<D>>> waveHeightRun(const std::string& text) {
-  auto s = test::simulationOf<D>(text, {"particle_spacing=0.02", "kernel.support_radius=0.04", "fluids.0.spacing=0.02",
-                                        "time.end=2.6", "output.formats=[]"});
+std::pair<double, std::unique_ptr<Simulation<D>>> waveHeightRun(const std::string& text, const std::string& dx = "0.02",
+                                                                const std::string& h = "0.04") {
+  auto s = test::simulationOf<D>(text, {"particle_spacing=" + dx, "kernel.support_radius=" + h,
+                                        "fluids.0.spacing=" + dx, "time.end=2.6", "output.formats=[]"});
   s->run();
   const auto& rows = s->probeSamples();  // t, gauge_1m, p_paddle
   double lo = INFINITY, hi = -INFINITY;
@@ -157,11 +160,12 @@ std::pair<double, std::unique_ptr<Simulation<D>>> waveHeightRun(const std::strin
     if (r[0] >= 1.6 && r[0] <= 2.6) lo = std::min(lo, r[1]), hi = std::max(hi, r[1]);
   return {hi - lo, std::move(s)};
 }
-std::pair<double, std::unique_ptr<Simulation<2>>> waveMakerRun(const std::string& file) {
+std::pair<double, std::unique_ptr<Simulation<2>>> waveMakerRun(const std::string& file, const std::string& dx = "0.02",
+                                                               const std::string& h = "0.04") {
   std::ifstream f(std::string(SPH_SCENES_DIR) + "/" + file);
   const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   EXPECT_FALSE(text.empty()) << file;
-  return waveHeightRun<2>(text);
+  return waveHeightRun<2>(text, dx, h);
 }
 
 /// k of the linear dispersion relation w^2 = g k tanh(kh) (Newton from the deep-water k).
@@ -174,7 +178,7 @@ double waveNumber(double w, double h, double g = 9.81) {
 
 TEST(MovingSolidTest, PistonWaveMakerMakesBieselsWaveHeight) {
   setNumThreads(1);
-  auto [height, s] = waveMakerRun("wave_maker_2d.json");
+  auto [height, s] = waveMakerRun("wave_maker_2d.json", "0.01", "0.02");
   const double h = 0.3, S = 0.06, k = waveNumber(2 * M_PI / 1.0, h);
   const double H = S * 2 * (std::cosh(2 * k * h) - 1) / (std::sinh(2 * k * h) + 2 * k * h);
   const auto& solver = dynamic_cast<const SolverBase<2>&>(s->solver());

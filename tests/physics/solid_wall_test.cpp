@@ -290,6 +290,43 @@ TEST(SolidWallTest, PlacedPolygonEqualsWrittenCorners) {
   for (const auto& x : a->particles().position) EXPECT_NEAR(sa.distance(x), sb.distance(x), 1e-5f);
 }
 
+// The walls a scene gets (SolidWalls, Solid::ontoLayer): SPHERIC Test 2's box at dx = 4 cm, its
+// faces off the lattice, standing on the floor. Every boundary particle, its image under the
+// floor reflected back, lies (k + 1/2) dx under the box's nearest face, worked out from the box's
+// corners here (k = 0, 1; the layer k = 2 has no such depth in a box 4 spacings wide and keeps
+// its lattice point), so the fluid is kept off the box's own faces. Before the layers, the front
+// face's first layer stood 0.11 dx inside it, the side faces' 0.04 dx.
+TEST(SolidWallTest, BoxOffTheLatticeGetsItsLayersAtHalfSpacings3D) {
+  auto s = test::simulationOf<3>(R"({"name": "box_off_lattice", "dimension": 3,
+    "domain": {"min": [0, 0, 0], "max": [1.2, 1, 0.6]}, "particle_spacing": 0.04,
+    "fluids": [{"shape": "box", "min": [1.0, 0, 0], "max": [1.2, 1, 0.2]}],
+    "solids": [{"shape": "box", "min": [0.6635, 0.2985, 0], "max": [0.8245, 0.7015, 0.161]}],
+    "kernel": {"support_radius": 0.08}, "time": {"end": 0.01}, "output": {"formats": []}})");
+  const auto& walls = dynamic_cast<const SolverBase<3>&>(s->solver()).solidWalls();
+  const double lo[3] = {0.6635, 0.2985, 0}, hi[3] = {0.8245, 0.7015, 0.161}, dx = 0.04;
+  ASSERT_GT(walls.size(), 100u);
+  int onLayer[2] = {0, 0}, deep = 0;
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    double x[3];
+    for (int k = 0; k < 3; ++k) x[k] = walls.position[w][k];
+    x[2] = std::abs(x[2]);  // an image under the floor, reflected back
+    double depth = 1e300;   // under the nearest face, in spacings (the bottom face is the floor's)
+    for (int k = 0; k < 3; ++k) depth = std::min({depth, (x[k] - lo[k]) / dx, (hi[k] - x[k]) / dx});
+    if (depth > 1.75) {
+      ++deep;
+      continue;
+    }
+    const int layer = depth > 1 ? 1 : 0;
+    EXPECT_NEAR(depth, layer + 0.5, 2e-4) << "boundary particle " << w << " at " << x[0] << " " << x[1] << " " << x[2];
+    ++onLayer[layer];
+  }
+  EXPECT_GT(onLayer[0], 50);
+  EXPECT_GT(onLayer[1], 10);
+  std::printf(
+      "[ measured ] box off the lattice: %zu boundary particles, %d / %d on the layers dx/2 / 3 dx/2, %d deeper\n",
+      walls.size(), onLayer[0], onLayer[1], deep);
+}
+
 // 3D: the same in a box solid (a container inside a larger domain).
 TEST(SolidWallTest, ColumnInBoxSolidStaysAtRest3D) {
   setNumThreads(1);

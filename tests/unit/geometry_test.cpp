@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <string>
 
 #include "geometry_test_util.hpp"
 #include "sph/geometry/shapes.hpp"
@@ -470,6 +471,57 @@ TYPED_TEST(GeometryTest, SampledVolumesApproachTheExactOnes) {
   const Solid<D> box(std::make_shared<Box<D>>(Vec<D>(0), Vec<D>(0.4f)));
   const double inner = std::pow(40 - 6, D), outer = std::pow(40, D);
   EXPECT_EQ(double(box.sampleShell(t, lat).size()), outer - inner);
+}
+
+// Solid::ontoLayer. A box whose faces lie between the lattice's planes (SPHERIC Test 2's box on
+// the 4 cm lattice from 0: its faces 0.09 dx, 0.04 dx, 0.525 dx from the nearest planes): every
+// shell point lands at depth (k + 1/2) dx under its nearest face, the depth worked out here from
+// the box's corners (boxDistance), k the layer floor(depth / dx + 1/4) the lattice point was in;
+// it moves along the axes only, by less than one spacing (a point of a layer deeper than the box's
+// half-thickness stays where it is). A box on the lattice's planes keeps
+// its points bit for bit, and so do a rotated box and a ball (faces at an angle to the lattice).
+TYPED_TEST(GeometryTest, ShellLayersOfFacesNormalToAnAxisLieAtHalfSpacings) {
+  constexpr int D = TestFixture::D;
+  const Real dx = 0.04f, t = 0.08f;
+  const Lattice<D> lat{dx};
+  Vec<D> lo(0.6635f), hi(0.8245f);
+  lo[1] = 0.2985f, hi[1] = 0.7015f;
+  const Solid<D> box(std::make_shared<Box<D>>(lo, hi));
+  const auto shell = box.sampleShell(t, lat);
+  ASSERT_GT(shell.size(), 20u);
+  auto at = [](const Vec<D>& x) {
+    std::string s = "at";
+    for (int k = 0; k < D; ++k) s += " " + std::to_string(x[k]);
+    return s;
+  };
+  double deepest = 1e300;  // the box's half-thickness, in spacings
+  for (int k = 0; k < D; ++k) deepest = std::min(deepest, (double(hi[k]) - lo[k]) / 2 / dx);
+  std::size_t moved = 0;
+  for (const auto& x : shell) {
+    const Vec<D> y = box.ontoLayer(x, dx);
+    const double depth = -boxDistance<D>(x, lo, hi) / dx;  // in spacings, < 0 in the skin
+    const double layer = std::max(0.0, std::floor(depth + 0.25));
+    if (layer + 0.5 > deepest) {  // no such depth in the box: left where it is
+      EXPECT_EQ(y, x) << at(x);
+      continue;
+    }
+    EXPECT_NEAR(-boxDistance<D>(y, lo, hi) / dx, layer + 0.5, 2e-4) << at(x);
+    for (int k = 0; k < D; ++k) EXPECT_LT(std::abs(double(y[k]) - x[k]), dx) << at(x);
+    moved += y != x;
+  }
+  EXPECT_GT(moved, shell.size() / 2);  // the faces are off the lattice: most points move
+
+  const Solid<D> onLattice(std::make_shared<Box<D>>(Vec<D>(0.64f), Vec<D>(0.84f)));
+  Placement<D> turn;
+  turn.angle = 25;
+  turn.axis = {1, 0.2f, 0.4f};
+  const Solid<D> turned(std::make_shared<Box<D>>(lo, hi), turn);
+  const Solid<D> ball(std::make_shared<Sphere<D>>(Vec<D>(0.7123f), 0.2f));
+  for (const Solid<D>* s : {&onLattice, &turned, &ball}) {
+    const auto pts = s->sampleShell(t, lat);
+    ASSERT_GT(pts.size(), 20u);
+    for (const auto& x : pts) EXPECT_EQ(s->ontoLayer(x, dx), x) << at(x);
+  }
 }
 
 TYPED_TEST(GeometryTest, BadSizesAreRefusedWithTheirKey) {

@@ -19,7 +19,8 @@ SolidWalls<D>::SolidWalls(std::vector<Solid<D>> solids, Real dx, Real h, const D
   for (std::size_t s = 0; s < solids_.size(); ++s) {
     const auto shell = solids_[s].sampleShell(h, lattice, region);
     perSolid_.push_back(shell.size());
-    for (const auto& x : shell) {
+    for (const auto& lx : shell) {
+      const Vec<D> x = solids_[s].ontoLayer(lx, dx);  // layers parallel to the surface (Solid::ontoLayer)
       position.push_back(x);
       normal.push_back(solids_[s].normal(x));
       owner.push_back(static_cast<std::uint32_t>(s));
@@ -145,8 +146,9 @@ void SolidWalls<D>::addMirrorImages(std::size_t s, const Lattice<D>& lattice, co
           const Real dOwn = solid.distance(x), dImage = solid.distance(m), skin = kShellSkin * lattice.spacing;
           const bool own = dOwn >= -h_ && dOwn < skin;  // sampled already, as the solid's own shell
           if (!own && dImage >= -h_ && dImage < skin) {
-            position.push_back(x);
-            normal.push_back(reflectVector(across, solid.normal(m)));  // the image's normal, reflected back
+            const Vec<D> onLayer = solid.ontoLayer(m, lattice.spacing);  // as the shell's own points
+            position.push_back(reflectPoint(across, onLayer));
+            normal.push_back(reflectVector(across, solid.normal(onLayer)));  // the image's normal, reflected back
             owner.push_back(static_cast<std::uint32_t>(s));
             mirror_.push_back(across);
             ++added;

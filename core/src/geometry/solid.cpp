@@ -48,6 +48,28 @@ std::vector<Vec<D>> Solid<D>::sampleShell(Real thickness, const Lattice<D>& latt
 }
 
 template <int D>
+Vec<D> Solid<D>::ontoLayer(const Vec<D>& x, Real spacing) const {
+  const Real layer = std::max(Real(0), std::floor(-distance(x) / spacing + kShellSkin));
+  const Real target = -(layer + Real(0.5)) * spacing, tol = Real(1e-4) * spacing;
+  // along a lattice axis only: a face across the lattice's planes at an angle, or curved, would
+  // get the points of a slab one spacing thick in bunches on one layer and gaps on the next
+  auto alongAxis = [](const Vec<D>& n) {
+    int big = 0;
+    for (int k = 0; k < D; ++k) big += std::abs(n[k]) > Real(1) - Real(1e-6);
+    return big == 1;
+  };
+  Vec<D> y = x;
+  for (int it = 0; it < 8; ++it) {
+    const Real off = distance(y) - target;
+    if (!(std::abs(off) > tol)) return y;
+    const Vec<D> n = normal(y);
+    if (!alongAxis(n)) return x;
+    y -= off * n;
+  }
+  return x;
+}
+
+template <int D>
 std::vector<Vec<D>> Solid<D>::fillLattice(const Lattice<D>& lattice, const Aabb<D>& region) const {
   return sample(lattice, region, -std::numeric_limits<Real>::infinity(), 0);
 }

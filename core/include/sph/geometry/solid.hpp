@@ -94,6 +94,18 @@ class Solid {
   std::vector<Vec<D>> sampleShell(Real thickness, const Lattice<D>& lattice, const Aabb<D>& region) const;
   /// The same over the material's own bounds (bounded material only).
   std::vector<Vec<D>> sampleShell(Real thickness, const Lattice<D>& lattice) const;
+  /// A shell point on a face normal to a lattice axis, moved along that axis onto its layer:
+  /// depth (k + 1/2) spacing in the material, k = floor(-distance(x) / spacing + kShellSkin). A
+  /// face that lies on the lattice's planes keeps its points (at dx/2, 3 dx/2, ...); one between
+  /// them gets the same layers. On the lattice alone such a face had its first layer anywhere
+  /// from dx/4 outside to 3 dx/4 inside, and the fluid was kept off by the layer, not the face:
+  /// the box of SPHERIC Test 2 stood 1.55 cm wider on each side than it is at dx = 4 cm, 1.4 cm
+  /// taller at 2.5 cm. Newton steps x -= (distance(x) - target) normal(x), at most 8, to within
+  /// 1e-4 spacing (a box's edge takes one per face). Any other point is returned as it is: on a
+  /// tilted or curved face the points of a slab one spacing thick would land in bunches on one
+  /// layer and leave gaps in the next (3,489 pushbacks in 1 s in the tilted box container of
+  /// solid_wall_test.cpp, tried).
+  Vec<D> ontoLayer(const Vec<D>& x, Real spacing) const;
   /// Lattice points in the material (distance < 0) within `region` (e.g. a shaped fluid block:
   /// Interior::Solid and the shape of the block), in a fixed order.
   std::vector<Vec<D>> fillLattice(const Lattice<D>& lattice, const Aabb<D>& region) const;
