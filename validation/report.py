@@ -332,26 +332,30 @@ for P1: within 20 %), and the RMS deviation of each water height over the run di
 measured height (goal: within 10 %).
 
 Findings (the runs of this section): the water heights follow the experiment (H2-H4 within 10 % at both
-resolutions; H1 12-13 %, the run-up reaching the first gauge about 0.1 s late), the first impact on P1 comes 6 ms late
-and its post-impact level reads +11 % / +16 %: the goals are met except H1. The impact spike (100-120 kPa against the
-measured 11 kPa) is acoustic (c0 = 32 m/s), caught by the 2 ms sampling. P4 (z = 0.141 m, 0.5-0.8 dx below the top
-edge) reads 70 % low: its support reaches over the edge into the air above. P5-P8 on the top read the fluid within h
-of the top face, at 4 cm down the lee face too. At 2.5 cm the safety net fires 225,000 times on the top: the top face
-(z = 0.161 m) lies 0.94 dx above the last row of boundary particles (z = 0.1375 m on the 2.5 cm lattice), so water
-resting on the box sits at the surface and its fluctuations take it inside; those pushbacks make the spikes of P5-P8.
-A shell whose outermost row lies half a spacing inside every face (a lattice per solid) would remove them. At 4 cm
-13,145 pushbacks: splashes onto the lee face (73 %) and the top (27 %).
+resolutions; H1 15 % at 4 cm and 10.2 % at 2.5 cm, its largest errors at 1-3 s, when the flow over and around the box
+reaches the first gauge), the first impact on P1 comes 6 ms late and its post-impact level reads +7 % / +18 %: the
+goals are met except H1. The impact spike (100-120 kPa against the measured 11 kPa) is acoustic (c0 = 32 m/s), caught
+by the 2 ms sampling. P4 (z = 0.141 m, 0.5-0.8 dx below the top edge) reads 49-60 % low: its support reaches over the
+edge into the air above. P5-P8 on the top read the fluid within h of the top face, at 4 cm down the lee face too.
+The box's faces lie between the lattice's planes (at 4 cm its front face is 0.11 dx from one, its sides 0.04 dx); the
+shell's layers are put at depths dx/2 and 3 dx/2 under each face (scene-format.md, "Walls"), so the fluid meets the
+box where it is. Before that (the shell on the lattice alone, commit 65b825f, 2026-12-24) the box stood 1.55 cm
+wider on each side at 4 cm and 1.4 cm taller at 2.5 cm, and read: WCSPH 4 cm P1 +10.7 %, H1 12.6 %, H2 5.6 %, 5
+pushbacks; 2.5 cm P1 +18.5 %, H1 9.95 %, 88 pushbacks; DFSPH P1 +34 %, H1 20 %, H2 11.7 %, 757 pushbacks, largest
+compression 30 %; PBF P1 +177 %, H2 22.6 %. So the box's true size brings P1 nearer the experiment with every solver
+and halves the pushbacks, and at 4 cm (the box four particles across) moves H1 and, with DFSPH and PBF, H2 away
+from it. Pushbacks now: 3 at 4 cm, 43 at 2.5 cm (13,145 and 225,348 in the report of 2026-12-21, before the shell's
+skin of dx/4, kShellSkin).
 
 The other solvers at 4 cm (runs "dfsph", "pbf"; their wall models for solids in docs/scene-format.md): DFSPH
-(static boundary samples carrying the pressure of Adami et al. 2012 extrapolated from the fluid) takes 1,358 steps
-and 34 s against WCSPH's 6,583 and 113 s, 3.3 x less wall time; its first impact comes 15 ms late (goal met), P1's
-post-impact level reads +35 % (goal not met; WCSPH +11 %), the water heights H1-H3 are 20, 13, 13 % off and H4 8 %
-(only H4 within 10 %; the spikes of H1 and H3 at 0.8-1.6 s are jets crossing the gauges), its second wave at H4
-(3.8 s) is higher than WCSPH's and nearer the measured 0.40 m but 0.3 s late; 4,974 pushbacks (WCSPH 13,145),
-largest compression 30 %. PBF (samples in the density constraint, the solids as collision constraints) takes 1,256
-steps and 52 s, 0 pushbacks; its first impact comes 45 ms late, P1 reads +179 % (PBF's pressure output is the
-constraint's multiplier per step, not a pressure field), the heights are 30, 22, 15, 11 % off (its impact splashes
-cross H1 and H2 at 0.9 m). At this resolution WCSPH is the most accurate of the three, DFSPH the fastest.""",
+(static boundary samples carrying the pressure of Adami et al. 2012 extrapolated from the fluid) takes 1,320 steps
+and 24 s against WCSPH's 6,554 and 118 s, 5 x less wall time; its first impact comes 19 ms late (goal met), P1's
+post-impact level reads +26 % (goal not met; WCSPH +7 %), the water heights H1-H4 are 27, 25, 12 and 8 % off (H1
+and H2 53 % and 37 % RMS over the first second: the impact's splash crosses both gauges); 70 pushbacks, largest
+compression 15 %. PBF (samples in the density constraint, the solids as collision constraints) takes 1,269 steps
+and 57 s, 0 pushbacks; its first impact comes 49 ms late, P1 reads +125 % (PBF's pressure output is the
+constraint's multiplier per step, not a pressure field), the heights are 29, 33, 15, 11 % off (its impact splashes
+cross H1 and H2). At this resolution WCSPH is the most accurate of the three, DFSPH the fastest.""",
     "taylor_green": """Taylor–Green vortex, periodic [0, 1]², U = L = ρ0 = 1, ν = 0.01 (Re = 100), c0 = 10 U
 (`validation/scenes/taylor_green_2d.json`: continuity density with δ-SPH diffusion δ = 0.1, Wendland C2
 kernel, α = 0, no background pressure, negative pressures kept, the default particle shifting). The runner sets the analytic velocity
