@@ -179,7 +179,8 @@ TEST(Lobovsky, SurgeArrivesAtTheWallSensorWhenMeasured) {
 // the experiment's P1 says (first P1 >= 1 kPa at 0.394 s) within 0.02 s, and the pressure on the
 // box's face after the impact (mean P1 over 0.5 - 1 s, measured 4.09 kPa) within 20 % (the issue's
 // goals; the 6 s runs of docs/validation/report.md for the water heights). Simulated: 0.4006 s
-// (+0.0066 s), 4.29 kPa (+4.9 %), 0 pushbacks before t = 1 s.
+// (+0.0066 s), 4.09 kPa (-0.1 %), 3 pushbacks before t = 1 s (with the box's layers at their depth,
+// Solid::ontoLayer; on the lattice alone, the box 1.55 cm too wide on each side: 4.29 kPa, +4.9 %).
 TEST(SphericTest2, FirstImpactAndPostImpactPressureOnTheBox) {
   const RunResult r = runSphericTest2({}, 0.04, 1.0);
   record(r);
@@ -195,8 +196,8 @@ TEST(SphericTest2, FirstImpactAndPostImpactPressureOnTheBox) {
 // The same with DFSPH (its solid wall model: static samples carrying Adami's extrapolated
 // pressure): the surge reaches the box within the 0.02 s. Its post-impact level does not
 // meet the 20 % (the 6 s runs in docs/validation/report.md), so it is not held here. Simulated:
-// 0.4093 s (+0.0153 s), mean P1 over 0.5-1 s 5.51 kPa (+35 %), 5 pushbacks, 300 steps, 6.3 s (WCSPH
-// above: 16.6 s).
+// 0.4133 s (+0.0192 s; +0.0153 s with the box on the lattice alone, 1.55 cm too wide on each side),
+// mean P1 over 0.5-1 s 5.08 kPa (+24 %; before, +35 %), 8 pushbacks, 294 steps.
 TEST(SphericTest2, DfsphFirstImpactOnTheBox) {
   const RunResult r = runSphericTest2({}, 0.04, 1.0, "dfsph");
   record(r);
