@@ -403,5 +403,40 @@ TEST(SolidWallTest, OneAndTwoThreadsGiveBitwiseSameStateWithSolid) {
   EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])), 0);
 }
 
+// A block of water dropped 0.2 m onto a box solid's floor (2D, dx = 1 cm; 2 m/s at the impact)
+// spreads in a film one or two particles thick. The wall's pressure comes from the fluid's, which
+// the film does not have (clamped at 0), so without the short-range repulsion
+// (boundary.solid_repulsion, wcsph_solver.cpp) the film sank through the first layer's half
+// spacing and the safety net pushed it back up every few steps. Measured over 0.6 s: 1,299
+// pushbacks with the repulsion off, 6 with r0 = 0.75 dx (the default); the same film poured into
+// glass_3d.json: 1,535 against 56 in 2 s. The bound: a hundredth of the count without it, which
+// this test also measures, so that the scene stays one that needs the repulsion.
+TEST(SolidWallTest, DropOntoASolidFloorIsHeldOffItByTheRepulsion) {
+  const std::string json = R"({"name": "drop", "dimension": 2, "domain": {"min": [0, 0], "max": [1, 0.5]},
+    "particle_spacing": 0.01, "fluids": [{"min": [0.45, 0.3], "max": [0.55, 0.4]}],
+    "solids": [{"shape": "box", "min": [0, 0], "max": [1, 0.1]}],
+    "time": {"end": 0.6}, "output": {"fps": 0, "formats": []}})";
+  auto run = [&](const std::vector<std::string>& overrides) {
+    auto s = test::simulationOf<2>(json, overrides);
+    const auto& solid = s->scene().solids[0].solid<2>();
+    double lowest = INFINITY;
+    while (s->time() < 0.6 - 1e-9) {
+      s->advance();
+      for (const auto& x : s->particles().position) lowest = std::min(lowest, double(solid.distance(x)));
+    }
+    const auto pushbacks = dynamic_cast<const SolverBase<2>&>(s->solver()).solidPushbacks();
+    return std::pair{pushbacks, lowest};
+  };
+  const auto [off, lowestOff] = run({"boundary.solid_repulsion=0"});
+  const auto [on, lowestOn] = run({});
+  std::printf(
+      "[ measured ] drop onto a solid floor: %llu pushbacks with the repulsion off, %llu with it; lowest "
+      "particle %.3g / %.3g dx above the floor\n",
+      static_cast<unsigned long long>(off), static_cast<unsigned long long>(on), lowestOff / 0.01, lowestOn / 0.01);
+  EXPECT_GT(off, 100u);
+  EXPECT_LE(100 * on, off);
+  EXPECT_GE(lowestOn, 0.0);  // the safety net keeps every particle out of the material either way
+}
+
 }  // namespace
 }  // namespace sph

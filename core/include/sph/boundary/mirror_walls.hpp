@@ -52,6 +52,9 @@ struct WallParams {
   Real restitution = 0.5;  ///< [0, 1], share of the normal speed kept when a particle is reflected
   bool ghostWalls = true;  ///< walls act as mirrors for density and forces (MirrorWalls)
   WallSlip slip = WallSlip::FreeSlip;
+  /// r0 / dx of the solids' short-range repulsion (WCSPH; 0: off): a fluid particle closer than
+  /// r0 to a boundary particle of a solid is pushed away (Monaghan 1994), see the key's text.
+  Real solidRepulsion = 0.75f;
 
   void describe(ParamVisitor& v) {
     v.real({"restitution", "", "share of the normal speed kept when a particle is reflected by a wall",
@@ -65,6 +68,13 @@ struct WallParams {
                    "free slip: the ghosts mirror the velocity (no friction); no slip: they carry -v "
                    "(Morris et al. 1997; Adami et al. 2012), so the fluid sticks to the wall"},
                   slip, kWallSlipChoices);
+    v.real({"solid_repulsion", "",
+            "r0 in particle spacings (0: off): a fluid particle closer than r0 to a boundary particle of a solid "
+            "gets D ((r0/r)^4 - (r0/r)^2) r_vec / r^2 (Monaghan 1994), D = 0.01 c0^2 (WCSPH); 0.75 is never "
+            "reached by a particle at rest or on the start lattice, only by one pressed into the wall's first "
+            "layer (a film sliding on a solid's floor at no pressure)",
+            Range::closed(0, 1)},
+           solidRepulsion);
   }
 };
 

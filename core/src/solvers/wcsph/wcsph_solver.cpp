@@ -86,6 +86,8 @@ void WcsphSolver<D>::initialize() {
   if (!this->solidWalls_.empty()) {
     const Real dx = this->solidWalls_.spacing();
     wallVolume_ = cellVolume<D>(dx) / latticeDensitySum<D>(this->common_.kernel, h, dx);
+    const Real r0 = this->wallParams_.solidRepulsion * dx;
+    repulsionR0Sq_ = r0 * r0;
   }
   if (params_.stiffness > 0) {
     stiffness_ = params_.stiffness;
@@ -126,6 +128,7 @@ void WcsphSolver<D>::initialize() {
     stiffness_ = c0 * c0;
   }
   soundSpeed_ = std::sqrt(stiffness_);
+  repulsionD_ = Real(0.01) * stiffness_;  // (0.1 c0)^2: 2 |g| H with the automatic c0
   stiffnessParam_ = params_.stiffness;
   initialized_ = true;
 }
@@ -491,7 +494,20 @@ void WcsphSolver<D>::solidPair(const K& Wk, const PairForces<D>& terms, std::siz
   if constexpr (viscous)
     accV += terms.viscosity(P.velocity[i], P.density[i], invRho_[i], mw, rhow, Real(1) / rhow, nb.radiusVector,
                             nb.distanceSquared, Wl.velocity[w], gradW, dW * nb.distance);
-  if constexpr (pressure) accP += terms.pressure(pOverRho2_[i], mw, Wl.pressure[w] / (rhow * rhow), gradW);
+  if constexpr (pressure) {
+    accP += terms.pressure(pOverRho2_[i], mw, Wl.pressure[w] / (rhow * rhow), gradW);
+    // the short-range repulsion (walls.solid_repulsion, Monaghan 1994 with the exponents 4 and 2):
+    // D ((r0/r)^4 - (r0/r)^2) r_vec / r^2 within r0, zero at r0 and beyond. The wall's pressure
+    // comes from the fluid's (solidWallPass), so a film at no pressure (clamped at 0) sliding
+    // over a solid's floor is held up by the hydrostatic term alone and sinks through the first
+    // layer's half spacing: the safety net then pushed it back every few steps (1,413 of the
+    // 1,535 pushbacks of glass_3d with WCSPH in 1 s were on the glass's bottom, the poured jet
+    // spreading in a film; 56 with r0 = 0.75 dx)
+    if (nb.distanceSquared < repulsionR0Sq_) {
+      const Real q2 = repulsionR0Sq_ / nb.distanceSquared;
+      accP += (repulsionD_ * (q2 * q2 - q2) / nb.distanceSquared) * nb.radiusVector;
+    }
+  }
 }
 
 template <int D>
