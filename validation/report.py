@@ -332,8 +332,8 @@ for P1: within 20 %), and the RMS deviation of each water height over the run di
 measured height (goal: within 10 %).
 
 Findings (the runs of this section): the water heights follow the experiment (H2-H4 within 10 % at both
-resolutions; H1 15 % at 4 cm and 10.2 % at 2.5 cm, its largest errors at 1-3 s, when the flow over and around the box
-reaches the first gauge), the first impact on P1 comes 6 ms late and its post-impact level reads +7 % / +18 %: the
+resolutions; H1 16.4 % at 4 cm and 10.4 % at 2.5 cm, its largest errors at 1-3 s, when the flow over and around the box
+reaches the first gauge), the first impact on P1 comes 6 ms late and its post-impact level reads +7 % / +19 %: the
 goals are met except H1. The impact spike (100-120 kPa against the measured 11 kPa) is acoustic (c0 = 32 m/s), caught
 by the 2 ms sampling. P4 (z = 0.141 m, 0.5-0.8 dx below the top edge) reads 49-60 % low: its support reaches over the
 edge into the air above. P5-P8 on the top read the fluid within h of the top face, at 4 cm down the lee face too.
@@ -344,12 +344,16 @@ wider on each side at 4 cm and 1.4 cm taller at 2.5 cm, and read: WCSPH 4 cm P1 
 pushbacks; 2.5 cm P1 +18.5 %, H1 9.95 %, 88 pushbacks; DFSPH P1 +34 %, H1 20 %, H2 11.7 %, 757 pushbacks, largest
 compression 30 %; PBF P1 +177 %, H2 22.6 %. So the box's true size brings P1 nearer the experiment with every solver
 and halves the pushbacks, and at 4 cm (the box four particles across) moves H1 and, with DFSPH and PBF, H2 away
-from it. Pushbacks now: 3 at 4 cm, 43 at 2.5 cm (13,145 and 225,348 in the report of 2026-12-21, before the shell's
-skin of dx/4, kShellSkin).
+from it. Pushbacks now: 1 at 4 cm, 47 at 2.5 cm (13,145 and 225,348 in the report of 2026-12-21, before the shell's
+skin of dx/4, kShellSkin). These runs have WCSPH's short-range repulsion from the boundary particles
+(`boundary.solid_repulsion`, 0.75 dx); the same runs without it (commit 204be24) read, 4 cm / 2.5 cm: P1 +7.1 / +18.5 %,
+H1 15.0 / 10.2 %, H2 6.4 / 9.7 %, H3 8.4 / 6.3 %, H4 6.4 / 5.2 %, pushbacks 3 / 43. That is the runs' scatter
+under a small change, both ways; the repulsion is for films on a solid's floor (the poured glass, glass_3d.json:
+1,444 pushbacks in 2 s without it, 63 with it).
 
 The other solvers at 4 cm (runs "dfsph", "pbf"; their wall models for solids in docs/scene-format.md): DFSPH
 (static boundary samples carrying the pressure of Adami et al. 2012 extrapolated from the fluid) takes 1,320 steps
-and 24 s against WCSPH's 6,554 and 118 s, 5 x less wall time; its first impact comes 19 ms late (goal met), P1's
+and 24 s against WCSPH's 6,551 and 111 s, 5 x less wall time; its first impact comes 19 ms late (goal met), P1's
 post-impact level reads +26 % (goal not met; WCSPH +7 %), the water heights H1-H4 are 27, 25, 12 and 8 % off (H1
 and H2 53 % and 37 % RMS over the first second: the impact's splash crosses both gauges); 70 pushbacks, largest
 compression 15 %. PBF (samples in the density constraint, the solids as collision constraints) takes 1,269 steps

@@ -179,8 +179,9 @@ TEST(Lobovsky, SurgeArrivesAtTheWallSensorWhenMeasured) {
 // the experiment's P1 says (first P1 >= 1 kPa at 0.394 s) within 0.02 s, and the pressure on the
 // box's face after the impact (mean P1 over 0.5 - 1 s, measured 4.09 kPa) within 20 % (the issue's
 // goals; the 6 s runs of docs/validation/report.md for the water heights). Simulated: 0.4006 s
-// (+0.0066 s), 4.09 kPa (-0.1 %), 3 pushbacks before t = 1 s (with the box's layers at their depth,
-// Solid::ontoLayer; on the lattice alone, the box 1.55 cm too wide on each side: 4.29 kPa, +4.9 %).
+// (+0.0066 s), 4.105 kPa (+0.3 %), 1 pushback before t = 1 s (with the box's layers at their depth,
+// Solid::ontoLayer, and the solids' short-range repulsion; without the repulsion 4.09 kPa, -0.1 %,
+// 3 pushbacks; on the lattice alone, the box 1.55 cm too wide on each side: 4.29 kPa, +4.9 %).
 TEST(SphericTest2, FirstImpactAndPostImpactPressureOnTheBox) {
   const RunResult r = runSphericTest2({}, 0.04, 1.0);
   record(r);
