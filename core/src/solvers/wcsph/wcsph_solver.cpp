@@ -496,12 +496,12 @@ void WcsphSolver<D>::solidPair(const K& Wk, const PairForces<D>& terms, std::siz
                             nb.distanceSquared, Wl.velocity[w], gradW, dW * nb.distance);
   if constexpr (pressure) {
     accP += terms.pressure(pOverRho2_[i], mw, Wl.pressure[w] / (rhow * rhow), gradW);
-    // the short-range repulsion (walls.solid_repulsion, Monaghan 1994 with the exponents 4 and 2):
+    // the short-range repulsion (boundary.solid_repulsion, Monaghan 1994 with the exponents 4 and 2):
     // D ((r0/r)^4 - (r0/r)^2) r_vec / r^2 within r0, zero at r0 and beyond. The wall's pressure
     // comes from the fluid's (solidWallPass), so a film at no pressure (clamped at 0) sliding
     // over a solid's floor is held up by the hydrostatic term alone and sinks through the first
     // layer's half spacing: the safety net then pushed it back every few steps (1,413 of the
-    // 1,535 pushbacks of glass_3d with WCSPH in 1 s were on the glass's bottom, the poured jet
+    // 1,535 pushbacks of glass_3d with WCSPH in 2 s were on the glass's bottom, the poured jet
     // spreading in a film; 56 with r0 = 0.75 dx)
     if (nb.distanceSquared < repulsionR0Sq_) {
       const Real q2 = repulsionR0Sq_ / nb.distanceSquared;

@@ -122,7 +122,7 @@ class WcsphSolver final : public SolverBase<D> {
   Real stiffnessParam_ = 0;         // params_.stiffness when stiffness_ was resolved
   DensityError lastError_;          // of the last densityAndPressure
   Real wallVolume_ = 0;             // V_w of a boundary particle, m^D (solidWallPass)
-  Real repulsionR0Sq_ = 0;          // r0^2 of the solids' repulsion, m^2 (walls.solid_repulsion; 0: off)
+  Real repulsionR0Sq_ = 0;          // r0^2 of the solids' repulsion, m^2 (boundary.solid_repulsion; 0: off)
   Real repulsionD_ = 0;             // its D = 0.01 c0^2, m^2/s^2
   std::vector<Real> selectBuffer_;  // the percentile's selection buffer (not per-particle data)
 };
