@@ -406,7 +406,7 @@ def headline(c):
     if c["name"] == "spheric_test2":
         # the finest WCSPH run (the other solvers' runs are labelled with their name)
         wcsph = [r for r in c["runs"] if "," not in r["label"]]
-        return run_headline(c, wcsph[-1]) + "; DFSPH and PBF at 4 cm in the section"
+        return run_headline(c, wcsph[-1]) + "; DFSPH and PBF at 4 and 2.5 cm in the section"
     return run_headline(c, c["runs"][-1])
 
 

@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
   sphkit::mpi::start(argc, argv);  // docs/mpi.md: ranks > 0 are silent
 #endif
   CLI::App app{
-      "sphkit: 2D and 3D SPH fluid simulation (weakly compressible SPH).\n"
+      "sphkit: 2D and 3D SPH fluid simulation (weakly compressible SPH, divergence-free SPH, position-based fluids).\n"
       "Run `sphkit <command> --help` for the options of a command."};
   app.set_version_flag("--version", std::string("sphkit ") + SPH_VERSION);
   app.require_subcommand(1);

@@ -1018,12 +1018,16 @@ const std::vector<CaseInfo>& cases() {
       {"spheric_test2", "SPHERIC Test 2: 3D dam break onto a box (Kleefsman et al. 2005)",
        [](const Options& o) {
          CaseResult c{"spheric_test2", "SPHERIC Test 2: 3D dam break onto a box (Kleefsman et al. 2005)", {}, {}};
-         // WCSPH at dx = 4 cm (9,750 particles, about 2 min on 2 cores) and 2.5 cm (43,000, about
-         // 12 min); the incompressible solvers at 4 cm (the issue asks what each solver reaches:
-         // about 40 s and 55 s), before the finest run, which heads the report's table
+         // Every solver at dx = 4 cm (9,750 particles; on 2 cores WCSPH about 2 min, DFSPH 20 s, PBF
+         // 1 min) and, at high resolution, at 2.5 cm (43,120; WCSPH about 11 min, DFSPH 3, PBF 8):
+         // the issue asks what each solver reaches at two resolutions. WCSPH's finest run comes last
+         // and heads the report's table.
          c.runs.push_back(runSphericTest2(o, 0.04, 6.0));
          for (const char* solver : {"dfsph", "pbf"}) c.runs.push_back(runSphericTest2(o, 0.04, 6.0, solver));
-         if (o.resolution == Resolution::High) c.runs.push_back(runSphericTest2(o, 0.025, 6.0));
+         if (o.resolution == Resolution::High) {
+           for (const char* solver : {"dfsph", "pbf"}) c.runs.push_back(runSphericTest2(o, 0.025, 6.0, solver));
+           c.runs.push_back(runSphericTest2(o, 0.025, 6.0));
+         }
          return c;
        }},
       {"poiseuille", "Poiseuille start-up 2D (Morris, Fox & Zhu 1997)",
