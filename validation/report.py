@@ -352,28 +352,27 @@ H1 15.0 / 10.2 %, H2 6.4 / 9.7 %, H3 8.4 / 6.3 %, H4 6.4 / 5.2 %, pushbacks 3 / 
 under a small change, both ways; the repulsion is for films on a solid's floor (the poured glass, glass_3d.json:
 1,444 pushbacks in 2 s without it, 63 with it).
 
-The other solvers at 4 and 2.5 cm (runs "dfsph", "pbf"; their wall models for solids in docs/scene-format.md):
-DFSPH (static boundary samples carrying the pressure of Adami et al. 2012 extrapolated from the fluid) takes 1,320 /
-1,984 steps and 20 / 143 s against WCSPH's 6,551 / 10,939 steps and 101 / 661 s, 5 x less wall time. Its first
+The other solvers at 4 and 2.5 cm (runs "dfsph", "pbf"; their wall models for solids in docs/scene-format.md): DFSPH
+(static boundary samples carrying the pressure of Adami et al. 2012 extrapolated from the fluid) takes 1,320 / 1,984
+steps and 20 / 143 s against WCSPH's 6,551 / 10,939 steps and 101 / 661 s: 5 / 4.6 x less wall time. Its first
 impact comes 19 / 14 ms late (goal met), P1's post-impact level reads +26 / +30 % (goal not met; WCSPH +7 / +19 %),
-the water heights H1-H4 are 27, 25, 12, 8 % / 26, 35, 14, 3 % off, 70 / 605 pushbacks, largest compression 15 / 19 %.
-PBF (samples in the density constraint, the solids as collision constraints) takes 1,269 / 1,738 steps and 50 /
+the water heights H1-H4 are 27, 25, 12, 8 % / 26, 35, 14, 3 % off, 70 / 605 pushbacks, largest compression 15 / 19
+%. PBF (samples in the density constraint, the solids as collision constraints) takes 1,269 / 1,738 steps and 50 /
 471 s, 0 pushbacks; its first impact comes 49 / 29 ms late, P1 reads +125 / +146 % (PBF's pressure output is the
 constraint's multiplier per step, not a pressure field), the heights are 29, 33, 15, 11 % / 18, 33, 13, 7 % off.
 Refining brings neither solver's P1 nor DFSPH's heights nearer the experiment (PBF's H1 29 -> 18 %). Their height
-errors come from the
-first 1.5 s, the impact's splash, which crosses H1 and H2 as a sheet thick enough for the gauges' colour function
-(before 1.5 s H2 reads up to 0.7 / 0.94 m with DFSPH, 1.0 m with PBF, 0.23 / 0.22 m with WCSPH; the experiment at
-most 0.2 m). RMS over t < 1.5 s / over
-1.5-6 s (same normalisation): DFSPH 2.5 cm H1 54 / 8.5 %, H2 73 / 10.8 %, H3 25 / 10.0 %, H4 1.1 / 3.6 %; PBF 2.5 cm
-H1 33 / 9.7 %, H2 62 / 10.0 %; WCSPH 2.5 cm H1 16 / 7.6 %, H2 3.8 / 10.3 %. After the splash the three solvers
-agree with the experiment alike. With DFSPH at 4 cm the metrics scatter under small changes of its settings
-(`sphkit validate spheric_test2 --set ...`, 2026-12-24): `dfsph.viscosity` 1e-4 / 1e-3 / 5e-3 m²/s (water's 1e-6
-by default; WCSPH's α = 0.02 is about α h c0 / 10 = 5e-3 at 4 cm, h the support, on approaching pairs only) gives P1
-+26 / +23 / +12 %, first impact 20 / 21 / 30 ms late, H1 24 / 28 / 18 %, H2 24 / 19 / 11 %;
-`time.cfl_factor=0.2` P1 +20 %, H2 46 %; `dfsph.max_density_error=0.01` P1 +32 %, H1 15 %, H2 21 %. The viscosity
-that calms the splash as WCSPH's does delays the impact past the goal (it acts on shear near the floor too), so none
-of these is a default. At both resolutions WCSPH is the most accurate of the three, DFSPH the fastest.""",
+errors come from the first 1.5 s, the impact's splash, which crosses H1 and H2 as a sheet thick enough for the
+gauges' colour function (before 1.5 s H2 reads up to 0.7 / 0.94 m with DFSPH, 1.0 m with PBF, 0.23 / 0.22 m with
+WCSPH; the experiment at most 0.2 m). RMS over t < 1.5 s / over 1.5-6 s (same normalisation): DFSPH 2.5 cm H1 54 /
+8.5 %, H2 73 / 10.8 %, H3 25 / 10.0 %, H4 1.1 / 3.6 %; PBF 2.5 cm H1 33 / 9.7 %, H2 62 / 10.0 %; WCSPH 2.5 cm H1 16
+/ 7.6 %, H2 3.8 / 10.3 %. After the splash the three solvers agree with the experiment alike. With DFSPH at 4 cm the
+metrics scatter under small changes of its settings (`sphkit validate spheric_test2 --set ...`, 2026-12-24):
+`dfsph.viscosity` 1e-4 / 1e-3 / 5e-3 m²/s (water's 1e-6 by default; WCSPH's α = 0.02 is about α h c0 / 10 = 5e-3 at
+4 cm, h the support, on approaching pairs only) gives P1 +26 / +23 / +12 %, first impact 20 / 21 / 30 ms late, H1 24
+/ 28 / 18 %, H2 24 / 19 / 11 %; `time.cfl_factor=0.2` P1 +20 %, H2 46 %; `dfsph.max_density_error=0.01` P1 +32 %, H1
+15 %, H2 21 %. The viscosity that calms the splash as WCSPH's does delays the impact past the goal (it acts on shear
+near the floor too), so none of these is a default. At both resolutions WCSPH is the most accurate of the three,
+DFSPH the fastest.""",
     "taylor_green": """Taylor–Green vortex, periodic [0, 1]², U = L = ρ0 = 1, ν = 0.01 (Re = 100), c0 = 10 U
 (`validation/scenes/taylor_green_2d.json`: continuity density with δ-SPH diffusion δ = 0.1, Wendland C2
 kernel, α = 0, no background pressure, negative pressures kept, the default particle shifting). The runner sets the analytic velocity
