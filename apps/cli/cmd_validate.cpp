@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "sph/parallel/parallel_for.hpp"
+#include "sph/scene/scene.hpp"
 #include "sph/validation/validation.hpp"
 
 namespace fs = std::filesystem;
@@ -66,7 +67,13 @@ int runValidate(const ValidateOptions& o) {
   std::vector<v::CaseResult> results;
   for (const auto* c : chosen) {
     std::cerr << c->name << ": " << c->title << " (" << o.resolution << " resolution)" << std::endl;
-    results.push_back(c->run(opts));
+    try {
+      results.push_back(c->run(opts));
+    } catch (const sph::SceneError& e) {
+      // a --set that the case's scene rejects is bad input, as in `sphkit run`
+      error(std::string("error: ") + e.what());
+      return kBadInput;
+    }
   }
   std::ostringstream cmd;
   cmd << "sphkit validate";
@@ -125,7 +132,9 @@ Command addValidateCommand(CLI::App& app) {
   sub->add_flag("--update-docs", o->updateDocs,
                 "Write the report into docs/validation in the source tree (the committed report; make validate)")
       ->excludes(report);
-  sub->add_option("--set", o->sets, "Override a key of every case's scene (key.path=value), to test a hypothesis");
+  sub->add_option("--set", o->sets,
+                  "Override a key of every case's scene (key.path=value), to test a hypothesis; a solver's section "
+                  "(wcsph.*, dfsph.*, pbf.*) goes to that solver's runs only");
   sub->add_option("--support-ratio", o->supportRatio,
                   "Kernel support radius in particle spacings for the cases that scale it with the resolution (all "
                   "but taylor_green, which runs 4 and 10)")

@@ -16,6 +16,7 @@
 #include "sph/scene/probes.hpp"
 #include "sph/scene/scene_loader.hpp"
 #include "sph/scene/simulation.hpp"
+#include "sph/solvers/registry.hpp"
 #include "sph/solvers/solver_base.hpp"
 
 namespace fs = std::filesystem;
@@ -72,7 +73,20 @@ std::unique_ptr<Simulation<D>> load(const Options& o, const std::string& scene,
                                     const std::vector<std::string>& overrides) {
   const fs::path dir = o.validationDir.empty() ? defaultValidationDir() : o.validationDir;
   std::vector<std::string> all = overrides;
-  all.insert(all.end(), o.overrides.begin(), o.overrides.end());
+  // A run that picks its own solver (SPHERIC Test 2's DFSPH and PBF runs) takes the user's
+  // overrides except those of another solver's section: `--set wcsph.alpha=0.01` is meant for
+  // the WCSPH runs, and would give the DFSPH run a section its solver rejects.
+  std::string runSolver;
+  for (const auto& s : overrides)
+    if (s.rfind("solver=", 0) == 0) runSolver = s.substr(7);
+  for (const auto& s : o.overrides) {
+    const std::string section = s.substr(0, s.find_first_of(".="));
+    if (!runSolver.empty() && section != runSolver && findSolver(section)) {
+      logLine(o, "  (--set " + s + " is not applied to this run: its solver is " + runSolver + ")");
+      continue;
+    }
+    all.push_back(s);
+  }
   AnySimulation any = loadSimulation(dir / "scenes" / scene, all);
   if (any->dimension() != D) throw std::runtime_error(scene + ": expected a " + std::to_string(D) + "D scene");
   return std::unique_ptr<Simulation<D>>(static_cast<Simulation<D>*>(any.release()));
