@@ -210,21 +210,30 @@ TEST(SphericTest2, DfsphFirstImpactOnTheBox) {
   EXPECT_LT(std::abs(r.metric("p1_arrival_dev")), 0.02);
 }
 
-// `sphkit validate --set wcsph.alpha=...` on a case that also runs DFSPH: the DFSPH run leaves the
-// WCSPH section out (before, its scene was rejected: "/wcsph: parameters of solver "wcsph", but
-// /solver is "dfsph"", after the WCSPH run had taken its minutes), and the WCSPH run takes it.
+// `sphkit validate --set wcsph.alpha=... --set dfsph.viscosity=...` on a case that runs both
+// solvers: each run takes its own solver's section and leaves the other's out (before, the scene
+// of the run of the other solver was rejected: "/wcsph: parameters of solver "wcsph", but /solver
+// is "dfsph"", after the runs before it had taken their minutes).
 TEST(SphericTest2, ASolverSectionOverrideGoesToThatSolversRunsOnly) {
   Options o;
-  o.overrides = {"wcsph.alpha=0.04"};
+  o.overrides = {"wcsph.alpha=0.04", "dfsph.viscosity=0.001"};
   const RunResult dfsphSet = runSphericTest2(o, 0.04, 0.2, "dfsph");
   const RunResult dfsph = runSphericTest2({}, 0.04, 0.2, "dfsph");
-  EXPECT_EQ(dfsphSet.steps, dfsph.steps);
-  EXPECT_EQ(dfsphSet.metric("max_compression"), dfsph.metric("max_compression"));
   const RunResult wcsphSet = runSphericTest2(o, 0.04, 0.2);
   const RunResult wcsph = runSphericTest2({}, 0.04, 0.2);
-  std::printf("[ measured ] largest compression to 0.2 s, WCSPH alpha 0.02 / 0.04: %.4f / %.4f %%\n",
-              wcsph.metric("max_compression"), wcsphSet.metric("max_compression"));
+  std::printf(
+      "[ measured ] largest compression to 0.2 s, WCSPH alpha 0.02 / 0.04: %.4f / %.4f %%; DFSPH nu 1e-6 / "
+      "1e-3: %.4f / %.4f %%\n",
+      wcsph.metric("max_compression"), wcsphSet.metric("max_compression"), dfsph.metric("max_compression"),
+      dfsphSet.metric("max_compression"));
   EXPECT_NE(wcsphSet.metric("max_compression"), wcsph.metric("max_compression"));
+  EXPECT_NE(dfsphSet.metric("max_compression"), dfsph.metric("max_compression"));
+  // and without its own solver's key, a run is the plain one, bit for bit
+  Options onlyWcsph;
+  onlyWcsph.overrides = {"wcsph.alpha=0.04"};
+  const RunResult dfsphOther = runSphericTest2(onlyWcsph, 0.04, 0.2, "dfsph");
+  EXPECT_EQ(dfsphOther.steps, dfsph.steps);
+  EXPECT_EQ(dfsphOther.metric("max_compression"), dfsph.metric("max_compression"));
 }
 
 // Poiseuille start-up (Morris, Fox & Zhu 1997): the analytic reference first. The series the

@@ -73,21 +73,29 @@ std::unique_ptr<Simulation<D>> load(const Options& o, const std::string& scene,
                                     const std::vector<std::string>& overrides) {
   const fs::path dir = o.validationDir.empty() ? defaultValidationDir() : o.validationDir;
   std::vector<std::string> all = overrides;
-  // A run that picks its own solver (SPHERIC Test 2's DFSPH and PBF runs) takes the user's
-  // overrides except those of another solver's section: `--set wcsph.alpha=0.01` is meant for
-  // the WCSPH runs, and would give the DFSPH run a section its solver rejects.
-  std::string runSolver;
-  for (const auto& s : overrides)
-    if (s.rfind("solver=", 0) == 0) runSolver = s.substr(7);
+  // Each run takes the user's overrides except those of another solver's section: in a case that
+  // runs several solvers (SPHERIC Test 2), `--set wcsph.alpha=0.01` is meant for the WCSPH runs
+  // and `--set dfsph.viscosity=1e-3` for the DFSPH ones, and either would give the other solver's
+  // run a section it rejects. A removal (`wcsph=null`) always applies. The run's solver: its own
+  // `solver=` override, else the user's, else the scene file's (the default when it names none).
+  const fs::path file = dir / "scenes" / scene;
+  std::string runSolver = SceneDesc{}.solver;
+  if (std::ifstream in(file); in) {
+    const auto j = nlohmann::json::parse(in, nullptr, false);
+    if (j.is_object() && j.contains("solver") && j["solver"].is_string()) runSolver = j["solver"].get<std::string>();
+  }
+  for (const auto* list : {&o.overrides, &overrides})
+    for (const auto& s : *list)
+      if (s.rfind("solver=", 0) == 0) runSolver = s.substr(7);
   for (const auto& s : o.overrides) {
     const std::string section = s.substr(0, s.find_first_of(".="));
-    if (!runSolver.empty() && section != runSolver && findSolver(section)) {
+    if (section != runSolver && s != section + "=null" && findSolver(section)) {
       logLine(o, "  (--set " + s + " is not applied to this run: its solver is " + runSolver + ")");
       continue;
     }
     all.push_back(s);
   }
-  AnySimulation any = loadSimulation(dir / "scenes" / scene, all);
+  AnySimulation any = loadSimulation(file, all);
   if (any->dimension() != D) throw std::runtime_error(scene + ": expected a " + std::to_string(D) + "D scene");
   return std::unique_ptr<Simulation<D>>(static_cast<Simulation<D>*>(any.release()));
 }
