@@ -498,7 +498,7 @@ TYPED_TEST(GeometryTest, ShellLayersOfFacesNormalToAnAxisLieAtHalfSpacings) {
   for (int k = 0; k < D; ++k) deepest = std::min(deepest, (double(hi[k]) - lo[k]) / 2 / dx);
   std::size_t moved = 0;
   for (const auto& x : shell) {
-    const Vec<D> y = box.ontoLayer(x, dx);
+    const Vec<D> y = box.ontoLayer(x, dx, t);
     const double depth = -boxDistance<D>(x, lo, hi) / dx;  // in spacings, < 0 in the skin
     const double layer = std::max(0.0, std::floor(depth + 0.25));
     if (layer + 0.5 > deepest) {  // no such depth in the box: left where it is
@@ -520,8 +520,54 @@ TYPED_TEST(GeometryTest, ShellLayersOfFacesNormalToAnAxisLieAtHalfSpacings) {
   for (const Solid<D>* s : {&onLattice, &turned, &ball}) {
     const auto pts = s->sampleShell(t, lat);
     ASSERT_GT(pts.size(), 20u);
-    for (const auto& x : pts) EXPECT_EQ(s->ontoLayer(x, dx), x) << at(x);
+    for (const auto& x : pts) EXPECT_EQ(s->ontoLayer(x, dx, t), x) << at(x);
   }
+}
+
+// The same box on SPHERIC Test 2's own lattice, dx = 2 cm (its faces 0.225, 0.075, 0.05 dx from
+// the nearest planes; the front face's lattice points 0.725 dx deep): a shell point lies on a
+// layer of every face normal to an axis that it is within the shell's thickness t of, not only
+// of its nearest one, so along the box's edges the layers of both faces meet. Worked out per
+// axis from the box's planes: under the nearer face along axis a the point's depth becomes
+// (k + 1/2) dx, k = floor(depth / dx + 1/4) of the lattice point's depth. No two points come
+// closer than 1 - 1/4.05 spacings: between the two faces' shells (8.05 - 4 spacings apart
+// along x and z) the moves, at most 3/4 spacing apart, are interpolated.
+TYPED_TEST(GeometryTest, ShellLayersAlongAnEdgeLieUnderBothFaces) {
+  constexpr int D = TestFixture::D;
+  const Real dx = 0.02f, t = 0.04f;
+  const Lattice<D> lat{dx};
+  Vec<D> lo(0.6635f), hi(0.8245f);
+  lo[D - 1] = 0.0f, hi[D - 1] = 0.161f;
+  if constexpr (D == 3) lo[1] = 0.2985f, hi[1] = 0.7015f;
+  const Solid<D> box(std::make_shared<Box<D>>(lo, hi));
+  const auto shell = box.sampleShell(t, lat);
+  ASSERT_GT(shell.size(), 40u);
+  std::vector<Vec<D>> moved;
+  int edgePoints = 0;
+  for (const auto& x : shell) {
+    const Vec<D> y = box.ontoLayer(x, dx, t);
+    moved.push_back(y);
+    int faces = 0;
+    for (int a = 0; a < D; ++a) {
+      const double below = (double(x[a]) - lo[a]) / dx, above = (double(hi[a]) - x[a]) / dx;  // < 0 outside
+      const double depth = std::min(below, above);
+      if (depth > 2.0) continue;  // farther than t from both faces along a
+      ++faces;
+      const double layer = std::max(0.0, std::floor(depth + 0.25)) + 0.5;
+      const double now = below <= above ? (double(y[a]) - lo[a]) / dx : (double(hi[a]) - y[a]) / dx;
+      EXPECT_NEAR(now, layer, 2e-4) << "axis " << a << " at " << x[0] << " " << x[1];
+    }
+    edgePoints += faces >= 2;
+  }
+  EXPECT_GT(edgePoints, 10);
+  double closest = 1e300;
+  for (std::size_t i = 0; i < moved.size(); ++i)
+    for (std::size_t j = i + 1; j < moved.size(); ++j)
+      closest = std::min(closest, double(glm::length(moved[i] - moved[j])));
+  EXPECT_GT(closest / dx, 1 - 1 / 4.05 - 1e-4);
+  std::printf(
+      "[ measured ] %dD box at dx = 2 cm: %zu shell points, %d within t of two faces or more, closest %.3f dx\n", D,
+      shell.size(), edgePoints, closest / dx);
 }
 
 TYPED_TEST(GeometryTest, BadSizesAreRefusedWithTheirKey) {

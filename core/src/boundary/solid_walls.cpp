@@ -20,7 +20,7 @@ SolidWalls<D>::SolidWalls(std::vector<Solid<D>> solids, Real dx, Real h, const D
     const auto shell = solids_[s].sampleShell(h, lattice, region);
     perSolid_.push_back(shell.size());
     for (const auto& lx : shell) {
-      const Vec<D> x = solids_[s].ontoLayer(lx, dx);  // layers parallel to the surface (Solid::ontoLayer)
+      const Vec<D> x = solids_[s].ontoLayer(lx, dx, h);  // layers parallel to the surface (Solid::ontoLayer)
       position.push_back(x);
       normal.push_back(solids_[s].normal(x));
       owner.push_back(static_cast<std::uint32_t>(s));
@@ -146,7 +146,7 @@ void SolidWalls<D>::addMirrorImages(std::size_t s, const Lattice<D>& lattice, co
           const Real dOwn = solid.distance(x), dImage = solid.distance(m), skin = kShellSkin * lattice.spacing;
           const bool own = dOwn >= -h_ && dOwn < skin;  // sampled already, as the solid's own shell
           if (!own && dImage >= -h_ && dImage < skin) {
-            const Vec<D> onLayer = solid.ontoLayer(m, lattice.spacing);  // as the shell's own points
+            const Vec<D> onLayer = solid.ontoLayer(m, lattice.spacing, h_);  // as the shell's own points
             position.push_back(reflectPoint(across, onLayer));
             normal.push_back(reflectVector(across, solid.normal(onLayer)));  // the image's normal, reflected back
             owner.push_back(static_cast<std::uint32_t>(s));

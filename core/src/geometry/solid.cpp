@@ -1,6 +1,8 @@
 #include "sph/geometry/solid.hpp"
 
+#include <algorithm>
 #include <array>
+#include <limits>
 
 #include "checks.hpp"
 #include "sph/parallel/parallel_for.hpp"
@@ -48,25 +50,97 @@ std::vector<Vec<D>> Solid<D>::sampleShell(Real thickness, const Lattice<D>& latt
 }
 
 template <int D>
-Vec<D> Solid<D>::ontoLayer(const Vec<D>& x, Real spacing) const {
-  const Real layer = std::max(Real(0), std::floor(-distance(x) / spacing + kShellSkin));
-  const Real target = -(layer + Real(0.5)) * spacing, tol = Real(1e-4) * spacing;
-  // along a lattice axis only: a face across the lattice's planes at an angle, or curved, would
-  // get the points of a slab one spacing thick in bunches on one layer and gaps on the next
-  auto alongAxis = [](const Vec<D>& n) {
-    int big = 0;
-    for (int k = 0; k < D; ++k) big += std::abs(n[k]) > Real(1) - Real(1e-6);
-    return big == 1;
+Vec<D> Solid<D>::ontoLayer(const Vec<D>& x, Real spacing, Real reach) const {
+  const Real tol = Real(1e-4) * spacing;
+  // the depth (k + 1/2) spacing of the layer a lattice point at depth t under a face is in
+  auto layerDepth = [&](Real t) {
+    return (std::max(Real(0), std::floor(t / spacing + kShellSkin)) + Real(0.5)) * spacing;
   };
+  // the lattice axis a normal lies along, or -1: a face across the lattice's planes at an angle,
+  // or curved, would get the points of a slab one spacing thick in bunches on one layer and gaps
+  // on the next
+  auto axisOf = [](const Vec<D>& n) {
+    int axis = -1, big = 0;
+    for (int k = 0; k < D; ++k)
+      if (std::abs(n[k]) > Real(1) - Real(1e-6)) axis = k, ++big;
+    return big == 1 ? axis : -1;
+  };
+  // 1. onto the layer of the nearest face
+  const Real target = -layerDepth(-distance(x));
   Vec<D> y = x;
+  bool on = false;
   for (int it = 0; it < 8; ++it) {
     const Real off = distance(y) - target;
-    if (!(std::abs(off) > tol)) return y;
+    if (!(std::abs(off) > tol)) {
+      on = true;
+      break;
+    }
     const Vec<D> n = normal(y);
-    if (!alongAxis(n)) return x;
+    if (axisOf(n) < 0) break;
     y -= off * n;
   }
-  return x;
+  if (!on) {
+    // A point of the skin beside an edge or a corner (outside two or three faces, its normal
+    // between theirs): onto the first layer of each of those faces, if they are normal to the
+    // axes. The nearest surface point p lies on the edge, in every such face's plane.
+    const Real d = distance(x);
+    if (!(d > 0)) return x;
+    const Vec<D> n = normal(x), p = x - d * n;
+    y = x;
+    for (int a = 0; a < D; ++a) {
+      if (!(std::abs(n[a]) > Real(1e-6))) continue;
+      const Real sa = n[a] > 0 ? Real(1) : Real(-1);
+      Vec<D> q = p;  // on face a, half a spacing from the others
+      for (int b = 0; b < D; ++b)
+        if (b != a && std::abs(n[b]) > Real(1e-6)) q[b] -= (n[b] > 0 ? Real(1) : Real(-1)) * Real(0.5) * spacing;
+      const Vec<D> nq = normal(q);
+      if (axisOf(nq) != a || !(nq[a] * sa > 0)) return x;
+      y[a] = p[a] - sa * layerDepth(sa * (p[a] - x[a]));
+    }
+    if (!(distance(y) < 0)) return x;
+  }
+  // 2. onto the layers of the other faces normal to an axis that y lies within reach of (the
+  // lattice points along a box's edge, nearest to one face, were the other face's layer off
+  // by up to 3/4 spacing: at SPHERIC Test 2's front face at dx = 2 cm, 0.225 dx deeper than its
+  // own layer, and the fluid pressed into the box along the edges, 2,682 safety-net pushbacks
+  // in 0.44-0.7 s, 106 after). The depth of y under the face a walk along s e_a meets (sphere tracing: steps
+  // of the distance never pass the surface); infinity when what it meets is not such a face.
+  const Real limit = reach + 64 * spacing, fade = 2 * spacing;
+  const Real inf = std::numeric_limits<Real>::infinity();
+  auto faceAlong = [&](int a, Real s) {
+    Real t = 0;
+    for (int it = 0; it < 256 && t <= limit; ++it) {
+      Vec<D> q = y;
+      q[a] += s * t;
+      const Real dq = distance(q);
+      if (dq > -tol) return normal(q)[a] * s > Real(1) - Real(1e-6) ? t : inf;
+      t -= dq;
+    }
+    return inf;
+  };
+  Vec<D> shift(0);
+  for (int a = 0; a < D; ++a) {
+    const Real up = faceAlong(a, 1), down = faceAlong(a, -1);
+    // the move along +e_a that puts y on the layers of the face above (dUp) or below (dDown)
+    const Real dUp = std::isfinite(up) ? up - layerDepth(up) : 0,
+               dDown = std::isfinite(down) ? layerDepth(down) - down : 0;
+    Real s = 0;
+    if (up <= down && up <= reach) {
+      s = layerDepth(up) <= down + dUp ? dUp : 0;  // not past the middle of a thin solid
+    } else if (down < up && down <= reach) {
+      s = layerDepth(down) <= up - dDown ? dDown : 0;
+    } else if (std::isfinite(up) && std::isfinite(down)) {
+      // between the two faces' shells: from one's move to the other's, linearly
+      const Real u = (up - reach) / ((up - reach) + (down - reach));
+      s = (1 - u) * dUp + u * dDown;
+    } else if (std::isfinite(up)) {
+      s = dUp * std::clamp(1 - (up - reach) / fade, Real(0), Real(1));
+    } else if (std::isfinite(down)) {
+      s = dDown * std::clamp(1 - (down - reach) / fade, Real(0), Real(1));
+    }
+    shift[a] = std::abs(s) > tol ? s : 0;  // (a face on the lattice's planes keeps its points bit for bit)
+  }
+  return y + shift;
 }
 
 template <int D>
