@@ -1042,13 +1042,15 @@ const std::vector<CaseInfo>& cases() {
          CaseResult c{"spheric_test2", "SPHERIC Test 2: 3D dam break onto a box (Kleefsman et al. 2005)", {}, {}};
          // Every solver at dx = 4 cm (9,750 particles; on 2 cores WCSPH about 2 min, DFSPH 20 s, PBF
          // 1 min) and, at high resolution, at 2.5 cm (43,120; WCSPH about 11 min, DFSPH 3, PBF 8):
-         // the issue asks what each solver reaches at two resolutions. WCSPH's finest run comes last
-         // and heads the report's table.
+         // the issue asks what each solver reaches at two resolutions. WCSPH also at the scene's own
+         // 2 cm (82,350 particles, about 17 min), what `sphkit run scenes/spheric_test2_3d.json`
+         // gives; its finest run comes last and heads the report's table.
          c.runs.push_back(runSphericTest2(o, 0.04, 6.0));
          for (const char* solver : {"dfsph", "pbf"}) c.runs.push_back(runSphericTest2(o, 0.04, 6.0, solver));
          if (o.resolution == Resolution::High) {
            for (const char* solver : {"dfsph", "pbf"}) c.runs.push_back(runSphericTest2(o, 0.025, 6.0, solver));
            c.runs.push_back(runSphericTest2(o, 0.025, 6.0));
+           c.runs.push_back(runSphericTest2(o, 0.02, 6.0));
          }
          return c;
        }},
