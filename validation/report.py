@@ -197,7 +197,7 @@ def plot_spheric_test2(case, indir, outdir):
                                            ("P3_Pa", "P3", "P3 (box face, z = 0.101 m)"),
                                            ("P5_Pa", "P5", "P5 (box top, x = 0.8035 m)"),
                                            ("P7_Pa", "P7", "P7 (box top, x = 0.7235 m)")]):
-        # the experiment drawn over the six runs, so that it stays visible
+        # the experiment drawn over the runs, so that it stays visible
         ax[k].plot(e["time_s"], e[col] / 1000, color="k", lw=0.8, zorder=5, label="Kleefsman et al. 2005")
         for r, d in runs:
             ax[k].plot(d["t"], d[sim] / 1000, lw=0.9, label=f"sphkit {r['label']}")

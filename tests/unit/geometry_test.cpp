@@ -525,13 +525,13 @@ TYPED_TEST(GeometryTest, ShellLayersOfFacesNormalToAnAxisLieAtHalfSpacings) {
 }
 
 // The same box on SPHERIC Test 2's own lattice, dx = 2 cm (its faces 0.225, 0.075, 0.05 dx from
-// the nearest planes; the front face's lattice points 0.725 dx deep): a shell point lies on a
-// layer of every face normal to an axis that it is within the shell's thickness t of, not only
-// of its nearest one, so along the box's edges the layers of both faces meet. Worked out per
-// axis from the box's planes: under the nearer face along axis a the point's depth becomes
-// (k + 1/2) dx, k = floor(depth / dx + 1/4) of the lattice point's depth. No two points come
-// closer than 1 - 1/4.05 spacings: between the two faces' shells (8.05 - 4 spacings apart
-// along x and z) the moves, at most 3/4 spacing apart, are interpolated.
+// the nearest planes; the front face's lattice points 0.725 dx deep): under every face normal to
+// an axis that a shell point is within the shell's thickness t of, not only its nearest one, the
+// point lies no deeper than its layer (k + 1/2) dx, k = floor(depth / dx + 1/4) of the lattice
+// point's depth, so that along the box's edges no column of points stands back from a face and
+// leaves the fluid a gap to the surface: it is either on that layer or, shallower, where the
+// lattice put it (it stands out of the face at the edge). Worked out per axis from the box's
+// planes. No two points come closer than the lattice's spacing less the largest move.
 TYPED_TEST(GeometryTest, ShellLayersAlongAnEdgeLieUnderBothFaces) {
   constexpr int D = TestFixture::D;
   const Real dx = 0.02f, t = 0.04f;
@@ -543,7 +543,7 @@ TYPED_TEST(GeometryTest, ShellLayersAlongAnEdgeLieUnderBothFaces) {
   const auto shell = box.sampleShell(t, lat);
   ASSERT_GT(shell.size(), 40u);
   std::vector<Vec<D>> moved;
-  int edgePoints = 0;
+  int edgePoints = 0, deeperBefore = 0;
   for (const auto& x : shell) {
     const Vec<D> y = box.ontoLayer(x, dx, t);
     moved.push_back(y);
@@ -555,19 +555,24 @@ TYPED_TEST(GeometryTest, ShellLayersAlongAnEdgeLieUnderBothFaces) {
       ++faces;
       const double layer = std::max(0.0, std::floor(depth + 0.25)) + 0.5;
       const double now = below <= above ? (double(y[a]) - lo[a]) / dx : (double(hi[a]) - y[a]) / dx;
-      EXPECT_NEAR(now, layer, 2e-4) << "axis " << a << " at " << x[0] << " " << x[1];
+      EXPECT_LT(now, layer + 2e-4) << "axis " << a << " at " << x[0] << " " << x[1];
+      if (!(std::abs(now - layer) < 2e-4))
+        EXPECT_NEAR(now, depth, 2e-4) << "axis " << a << " at " << x[0] << " " << x[1];
+      deeperBefore += depth > layer + 2e-4;
     }
     edgePoints += faces >= 2;
   }
   EXPECT_GT(edgePoints, 10);
+  EXPECT_GT(deeperBefore, 10);  // the lattice alone left points deeper than their layer
   double closest = 1e300;
   for (std::size_t i = 0; i < moved.size(); ++i)
     for (std::size_t j = i + 1; j < moved.size(); ++j)
       closest = std::min(closest, double(glm::length(moved[i] - moved[j])));
-  EXPECT_GT(closest / dx, 1 - 1 / 4.05 - 1e-4);
+  EXPECT_GT(closest / dx, 0.75 - 1e-4);  // a move is at most 1/4 spacing towards a face
   std::printf(
-      "[ measured ] %dD box at dx = 2 cm: %zu shell points, %d within t of two faces or more, closest %.3f dx\n", D,
-      shell.size(), edgePoints, closest / dx);
+      "[ measured ] %dD box at dx = 2 cm: %zu shell points, %d within t of two faces or more, %d times deeper "
+      "than a face's layer on the lattice, closest %.3f dx\n",
+      D, shell.size(), edgePoints, deeperBefore, closest / dx);
 }
 
 TYPED_TEST(GeometryTest, BadSizesAreRefusedWithTheirKey) {

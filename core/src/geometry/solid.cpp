@@ -79,32 +79,11 @@ Vec<D> Solid<D>::ontoLayer(const Vec<D>& x, Real spacing, Real reach) const {
     if (axisOf(n) < 0) break;
     y -= off * n;
   }
-  if (!on) {
-    // A point of the skin beside an edge or a corner (outside two or three faces, its normal
-    // between theirs): onto the first layer of each of those faces, if they are normal to the
-    // axes. The nearest surface point p lies on the edge, in every such face's plane.
-    const Real d = distance(x);
-    if (!(d > 0)) return x;
-    const Vec<D> n = normal(x), p = x - d * n;
-    y = x;
-    for (int a = 0; a < D; ++a) {
-      if (!(std::abs(n[a]) > Real(1e-6))) continue;
-      const Real sa = n[a] > 0 ? Real(1) : Real(-1);
-      Vec<D> q = p;  // on face a, half a spacing from the others
-      for (int b = 0; b < D; ++b)
-        if (b != a && std::abs(n[b]) > Real(1e-6)) q[b] -= (n[b] > 0 ? Real(1) : Real(-1)) * Real(0.5) * spacing;
-      const Vec<D> nq = normal(q);
-      if (axisOf(nq) != a || !(nq[a] * sa > 0)) return x;
-      y[a] = p[a] - sa * layerDepth(sa * (p[a] - x[a]));
-    }
-    if (!(distance(y) < 0)) return x;
-  }
-  // 2. onto the layers of the other faces normal to an axis that y lies within reach of (the
-  // lattice points along a box's edge, nearest to one face, were the other face's layer off
-  // by up to 3/4 spacing: at SPHERIC Test 2's front face at dx = 2 cm, 0.225 dx deeper than its
-  // own layer, and the fluid pressed into the box along the edges, 2,682 safety-net pushbacks
-  // in 0.44-0.7 s, 106 after). The depth of y under the face a walk along s e_a meets (sphere tracing: steps
-  // of the distance never pass the surface); infinity when what it meets is not such a face.
+  if (!on) return x;
+  // 2. along the other axes, towards the layer of a face normal to the axis within reach, where
+  // y lies deeper than that layer (solid.hpp). The depth of y under the face a walk along s e_a
+  // meets (sphere tracing: steps of the distance never pass the surface); infinity when what it
+  // meets is not such a face.
   const Real limit = reach + 64 * spacing, fade = 2 * spacing;
   const Real inf = std::numeric_limits<Real>::infinity();
   auto faceAlong = [&](int a, Real s) {
@@ -138,7 +117,10 @@ Vec<D> Solid<D>::ontoLayer(const Vec<D>& x, Real spacing, Real reach) const {
     } else if (std::isfinite(down)) {
       s = dDown * std::clamp(1 - (down - reach) / fade, Real(0), Real(1));
     }
-    shift[a] = std::abs(s) > tol ? s : 0;  // (a face on the lattice's planes keeps its points bit for bit)
+    // only towards the face: a point deeper than its layer leaves a gap (the fluid reaches the
+    // face), one shallower stands out of the face at the edge and shields it
+    if (!(s * (up <= down ? Real(1) : Real(-1)) > tol)) s = 0;
+    shift[a] = s;  // (a face on the lattice's planes keeps its points bit for bit)
   }
   return y + shift;
 }

@@ -101,19 +101,22 @@ class Solid {
   /// from dx/4 outside to 3 dx/4 inside, and the fluid was kept off by the layer, not the face:
   /// the box of SPHERIC Test 2 stood 1.55 cm wider on each side than it is at dx = 4 cm, 1.4 cm
   /// taller at 2.5 cm. Newton steps x -= (distance(x) - target) normal(x), at most 8, to within
-  /// 1e-4 spacing, onto the nearest face's layer; a skin point beside an edge or corner (outside
-  /// two or three faces normal to the axes) goes onto the first layer of each. Then along every
-  /// other axis, onto the layer of the face normal to it that the point lies within `reach` (the
-  /// shell's thickness) of: along a box's edge each point lies on a layer of both faces. (With
-  /// the nearest face alone, the points along SPHERIC Test 2's edges at dx = 2 cm stood 0.225 dx
-  /// deeper than the front face's layer, and the fluid pressed into the box there: 14,559
-  /// safety-net pushbacks in 6 s with WCSPH, 2,682 of them in 0.44-0.7 s; 106 with both.) Farther
+  /// 1e-4 spacing, onto the nearest face's layer. Then along every other axis, towards the face
+  /// normal to it that the point lies within `reach` (the shell's thickness) of, if the point lies
+  /// deeper than its layer there: along a box's edge no column of points stands back from a face.
+  /// (With the nearest face alone, the points along SPHERIC Test 2's edges at dx = 2 cm stood
+  /// 0.225 dx deeper than the front face's layer and the fluid pressed into the box there:
+  /// 14,559 safety-net pushbacks in 6 s with WCSPH.) A point shallower than its layer stays: at
+  /// the edge it stands out of the face and shields the edge (moved onto the layer too, the
+  /// pushbacks at the convex edges rose at 4 and 2.5 cm, 1 -> 98 and 47 -> 168, tried). Farther
   /// than `reach` from both faces across the solid, a point moves by the two faces' moves
-  /// interpolated linearly between their shells; from one face alone, by its move faded out over
-  /// 2 spacings; a point of a thin solid never past its middle. Any other point is returned as it
-  /// is: on a tilted or curved face the points of a slab one spacing thick would land in bunches
-  /// on one layer and leave gaps in the next (3,489 pushbacks in 1 s in the tilted box container
-  /// of solid_wall_test.cpp, tried).
+  /// interpolated linearly between their shells, from one face alone by its move faded out over
+  /// 2 spacings, and only if that takes it towards the nearer face; a point of a thin solid never
+  /// past its middle. Any other point (a skin point
+  /// outside two faces, one on a tilted or curved face) is returned as it is: on a tilted or
+  /// curved face the points of a slab one spacing thick would land in bunches on one layer and
+  /// leave gaps in the next (3,489 pushbacks in 1 s in the tilted box container of
+  /// solid_wall_test.cpp, tried).
   Vec<D> ontoLayer(const Vec<D>& x, Real spacing, Real reach) const;
   /// Lattice points in the material (distance < 0) within `region` (e.g. a shaped fluid block:
   /// Interior::Solid and the shape of the block), in a fixed order.
