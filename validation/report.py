@@ -332,40 +332,39 @@ box (first t with P1 ≥ 1 kPa; goal: within 0.02 s), the mean pressure over 0.5
 for P1: within 20 %), and the RMS deviation of each water height over the run divided by that gauge's largest
 measured height (goal: within 10 %).
 
-Findings (the runs of this section): the water heights follow the experiment (H2-H4 within 10 % at both
-resolutions; H1 16.4 % at 4 cm and 10.4 % at 2.5 cm, its largest errors at 1-3 s, when the flow over and around the box
-reaches the first gauge), the first impact on P1 comes 6 ms late and its post-impact level reads +7 % / +19 %: the
-goals are met except H1. The impact spike (100-120 kPa against the measured 11 kPa) is acoustic (c0 = 32 m/s), caught
-by the 2 ms sampling. P4 (z = 0.141 m, 0.5-0.8 dx below the top edge) reads 49-60 % low: its support reaches over the
-edge into the air above. P5-P8 on the top read the fluid within h of the top face, at 4 cm down the lee face too.
-The box's faces lie between the lattice's planes (at 4 cm its front face is 0.11 dx from one, its sides 0.04 dx); the
-shell's layers are put at depths dx/2 and 3 dx/2 under each face (scene-format.md, "Walls"), so the fluid meets the
-box where it is. Before that (the shell on the lattice alone, commit 65b825f, 2026-12-24) the box stood 1.55 cm
-wider on each side at 4 cm and 1.4 cm taller at 2.5 cm, and read: WCSPH 4 cm P1 +10.7 %, H1 12.6 %, H2 5.6 %, 5
-pushbacks; 2.5 cm P1 +18.5 %, H1 9.95 %, 88 pushbacks; DFSPH P1 +34 %, H1 20 %, H2 11.7 %, 757 pushbacks, largest
-compression 30 %; PBF P1 +177 %, H2 22.6 %. So the box's true size brings P1 nearer the experiment with every solver
-and halves the pushbacks, and at 4 cm (the box four particles across) moves H1 and, with DFSPH and PBF, H2 away
-from it. Pushbacks now: 1 at 4 cm, 47 at 2.5 cm (13,145 and 225,348 in the report of 2026-12-21, before the shell's
-skin of dx/4, kShellSkin). These runs have WCSPH's short-range repulsion from the boundary particles
-(`boundary.solid_repulsion`, 0.75 dx); the same runs without it (commit 204be24) read, 4 cm / 2.5 cm: P1 +7.1 / +18.5 %,
-H1 15.0 / 10.2 %, H2 6.4 / 9.7 %, H3 8.4 / 6.3 %, H4 6.4 / 5.2 %, pushbacks 3 / 43. That is the runs' scatter
-under a small change, both ways; the repulsion is for films on a solid's floor (the poured glass, glass_3d.json:
-1,444 pushbacks in 2 s without it, 63 with it).
+Findings (the runs of this section): WCSPH's water heights follow the experiment (H2-H4 within 10 % at every
+resolution; H1 16.6 % at 4 cm, 10.1 % at 2.5 cm, 11.1 % at the scene's own 2 cm, its largest errors at 1-3 s, when
+the flow over and around the box reaches the first gauge late), the first impact on P1 comes 6-8 ms late and its
+post-impact level reads +8 / +18 / +18 %: the goals are met except H1. The impact spike (100-150 kPa against the
+measured 11 kPa) is acoustic (c0 = 32 m/s), caught by the 2 ms sampling. P4 (z = 0.141 m, 0.5-0.8 dx below the top
+edge) reads 48-58 % low: its support reaches over the edge into the air above. P5-P8 on the top read the fluid within
+h of the top face, at 4 cm down the lee face too. The box's faces lie between the lattice's planes (at 2 cm its front
+face is 0.225 dx from one); the shell's layers are put at depths dx/2 and 3 dx/2 under each face (scene-format.md,
+"Walls"), so the fluid meets the box where it is. Along the box's edges a point nearest to one face is also moved
+towards the other face's layer where it lies deeper than that layer (Solid::ontoLayer, 2026-12-24): before, at 2 cm
+the columns along the front face's edges stood 0.225 dx back from it and the fluid pressed into the box there, 14,559
+safety-net pushbacks in 6 s (140 now; the other runs' figures are within their scatter: WCSPH 4 / 2.5 cm 1 -> 0 and
+47 -> 58, H1 16.4 -> 16.6 % and 10.4 -> 10.1 %). Moving the points that stand out of a face onto its layer as well
+(so that every edge is exactly on both layers) exposed the convex edges: 98 and 168 pushbacks at 4 and 2.5 cm, H1 at
+2.5 cm 21.8 %; not kept. Pushbacks now: 0 at 4 cm, 58 at 2.5 cm, 140 at 2 cm. These runs have WCSPH's short-range
+repulsion from the boundary particles (`boundary.solid_repulsion`, 0.75 dx), for films on a solid's floor (the poured
+glass, glass_3d.json: 1,444 pushbacks in 2 s without it, 63 with it).
 
 The other solvers at 4 and 2.5 cm (runs "dfsph", "pbf"; their wall models for solids in docs/scene-format.md): DFSPH
-(static boundary samples carrying the pressure of Adami et al. 2012 extrapolated from the fluid) takes 1,320 / 1,984
-steps and 20 / 143 s against WCSPH's 6,551 / 10,939 steps and 101 / 661 s: 5 / 4.6 x less wall time. Its first
-impact comes 19 / 14 ms late (goal met), P1's post-impact level reads +26 / +30 % (goal not met; WCSPH +7 / +19 %),
-the water heights H1-H4 are 27, 25, 12, 8 % / 26, 35, 14, 3 % off, 70 / 605 pushbacks, largest compression 15 / 19
-%. PBF (samples in the density constraint, the solids as collision constraints) takes 1,269 / 1,738 steps and 50 /
-471 s, 0 pushbacks; its first impact comes 49 / 29 ms late, P1 reads +125 / +146 % (PBF's pressure output is the
-constraint's multiplier per step, not a pressure field), the heights are 29, 33, 15, 11 % / 18, 33, 13, 7 % off.
-Refining brings neither solver's P1 nor DFSPH's heights nearer the experiment (PBF's H1 29 -> 18 %). Their height
-errors come from the first 1.5 s, the impact's splash, which crosses H1 and H2 as a sheet thick enough for the
-gauges' colour function (before 1.5 s H2 reads up to 0.7 / 0.94 m with DFSPH, 1.0 m with PBF, 0.23 / 0.22 m with
-WCSPH; the experiment at most 0.2 m). RMS over t < 1.5 s / over 1.5-6 s (same normalisation): DFSPH 2.5 cm H1 54 /
-8.5 %, H2 73 / 10.8 %, H3 25 / 10.0 %, H4 1.1 / 3.6 %; PBF 2.5 cm H1 33 / 9.7 %, H2 62 / 10.0 %; WCSPH 2.5 cm H1 16
-/ 7.6 %, H2 3.8 / 10.3 %. After the splash the three solvers agree with the experiment alike. With DFSPH at 4 cm the
+(static boundary samples carrying the pressure of Adami et al. 2012 extrapolated from the fluid) takes 1,330 / 1,996
+steps and 12 / 76 s against WCSPH's 6,586 / 10,929 steps and 54 / 334 s: 4.6 / 4.4 x less wall time. Its first
+impact comes 19 / 14 ms late (goal met), P1's post-impact level reads +29 / +29 % (goal not met; WCSPH +8 / +18 %),
+the water heights H1-H4 are 26, 21, 11, 8 % / 31, 42, 14, 3 % off, 48 / 597 pushbacks, largest compression 18 / 22
+%. PBF (samples in the density constraint, the solids as collision constraints) takes 1,267 / 1,760 steps and 28 /
+225 s, 0 pushbacks; its first impact comes 49 / 29 ms late, P1 reads +123 / +137 % (PBF's pressure output is the
+constraint's multiplier per step, not a pressure field), the heights are 19, 28, 15, 11 % / 23, 36, 13, 7 % off.
+Refining brings neither solver nearer the experiment. Their height errors come from the first 1.5 s, the impact's
+splash, which crosses H1 and H2 as a sheet thick enough for the gauges' colour function (in the runs before the edge
+change, before 1.5 s H2 read up to 0.7 / 0.94 m with DFSPH, 1.0 m with PBF, 0.23 / 0.22 m with WCSPH; the experiment
+at most 0.2 m; RMS over t < 1.5 s / over 1.5-6 s, same normalisation: DFSPH 2.5 cm H1 54 / 8.5 %, H2 73 / 10.8 %, H3
+25 / 10.0 %, H4 1.1 / 3.6 %; PBF 2.5 cm H1 33 / 9.7 %, H2 62 / 10.0 %; WCSPH 2.5 cm H1 16 / 7.6 %, H2 3.8 / 10.3 %).
+After the splash the three solvers agree with the experiment alike. The heights of DFSPH and PBF scatter by 5-15
+points between runs that differ by a shell point moved a fraction of a spacing. With DFSPH at 4 cm (before the edge change) the
 metrics scatter under small changes of its settings (`sphkit validate spheric_test2 --set ...`, 2026-12-24):
 `dfsph.viscosity` 1e-4 / 1e-3 / 5e-3 m²/s (water's 1e-6 by default; WCSPH's α = 0.02 is about α h c0 / 10 = 5e-3 at
 4 cm, h the support, on approaching pairs only) gives P1 +26 / +23 / +12 %, first impact 20 / 21 / 30 ms late, H1 24
