@@ -32,10 +32,19 @@ void addRows(ParticleSet<D>& P, int row0, int row1, int half) {
       }
 }
 
+/// probeGauge's one scan gives both readings bit for bit as the two single readings do.
+template <int D>
+void expectOneScanReadsBoth(const ParticleSet<D>& P, const Vec<D>& foot) {
+  const GaugeReadings both = probeGauge<D>(P, foot, kH, kDx);
+  EXPECT_EQ(both.top, probeWaterHeight<D>(P, foot, kH, kDx));
+  EXPECT_EQ(both.wetted, probeWettedHeight<D>(P, foot, kH, kDx));
+}
+
 template <int D>
 void checkGauges() {
   const Vec<D> foot(0);  // the gauge's line through the middle, bed at 0
   ParticleSet<D> P;
+  expectOneScanReadsBoth<D>(P, foot);
   EXPECT_EQ(probeWaterHeight<D>(P, foot, kH, kDx), 0.0);  // dry
   EXPECT_EQ(probeWettedHeight<D>(P, foot, kH, kDx), 0.0);
   // a column of water 20 rows deep: both read its height, and the same
@@ -44,6 +53,7 @@ void checkGauges() {
   const double top = probeWaterHeight<D>(P, foot, kH, kDx), wet = probeWettedHeight<D>(P, foot, kH, kDx);
   EXPECT_NEAR(top, H, kDx / 4);
   EXPECT_NEAR(wet, top, 1e-12);
+  expectOneScanReadsBoth<D>(P, foot);
   // a lone droplet above it counts for neither (its colour is m W(0) / rho < 1/2); the scan now
   // starts above the droplet, so its points, and the interpolated crossing, move a little
   // (1e-9 m here; counting the droplet would add centimetres)
@@ -54,17 +64,20 @@ void checkGauges() {
   P.add(drop);
   EXPECT_NEAR(probeWaterHeight<D>(P, foot, kH, kDx), top, 1e-3 * kDx);
   EXPECT_NEAR(probeWettedHeight<D>(P, foot, kH, kDx), top, 1e-3 * kDx);
+  expectOneScanReadsBoth<D>(P, foot);
   // a sheet 4 rows thick in the air, 0.3 m above the bed (30 rows: 10 above the column's top, far
   // beyond the support): the top-down gauge reads the sheet's top, the wetted length adds its
   // thickness to the column's
   addRows<D>(P, 30, 34, 10);
   EXPECT_NEAR(probeWaterHeight<D>(P, foot, kH, kDx), 34 * double(kDx), kDx / 4);
   EXPECT_NEAR(probeWettedHeight<D>(P, foot, kH, kDx), H + 4 * double(kDx), kDx / 2);
+  expectOneScanReadsBoth<D>(P, foot);
   // the column removed: the sheet alone, which a wire gauge sees as 4 spacings of water
   ParticleSet<D> sheet;
   addRows<D>(sheet, 30, 34, 10);
   EXPECT_NEAR(probeWaterHeight<D>(sheet, foot, kH, kDx), 34 * double(kDx), kDx / 4);
   EXPECT_NEAR(probeWettedHeight<D>(sheet, foot, kH, kDx), 4 * double(kDx), kDx / 2);
+  expectOneScanReadsBoth<D>(sheet, foot);
 }
 
 TEST(GaugeReading, TopDownAndWettedLengthOnColumnsAndSheets2D) {

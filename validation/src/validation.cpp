@@ -656,14 +656,13 @@ RunResult runSphericTest2(const Options& o, double dx, double endTime, const std
       row.push_back(p[k].back());
     }
     for (int k = 0; k < 4; ++k) {
-      g[k].push_back(probeWaterHeight<3>(P, Vec<3>(static_cast<Real>(gx[k]), Real(0.5), 0), h, static_cast<Real>(dx)));
-      row.push_back(g[k].back());
+      const GaugeReadings gauge =
+          probeGauge<3>(P, Vec<3>(static_cast<Real>(gx[k]), Real(0.5), 0), h, static_cast<Real>(dx));
+      g[k].push_back(gauge.top);
+      gw[k].push_back(gauge.wetted);
     }
-    for (int k = 0; k < 4; ++k) {
-      gw[k].push_back(
-          probeWettedHeight<3>(P, Vec<3>(static_cast<Real>(gx[k]), Real(0.5), 0), h, static_cast<Real>(dx)));
-      row.push_back(gw[k].back());
-    }
+    row.insert(row.end(), {g[0].back(), g[1].back(), g[2].back(), g[3].back()});
+    row.insert(row.end(), {gw[0].back(), gw[1].back(), gw[2].back(), gw[3].back()});
     csv.row(row);
   });
   csv.save(caseDir(o, "spheric_test2"), "probes_" + tag + ".csv", r.csv);

@@ -145,6 +145,16 @@ class Obj {
     }
     return s;
   }
+  /// One of the names of `choices` (def when absent or not one of them, the problem recorded):
+  /// its value.
+  int choice(const std::string& key, int def, std::span<const Choice> choices) {
+    std::vector<std::string> names;
+    for (const Choice& c : choices) names.emplace_back(c.name);
+    const std::string name = string(key, std::string(choiceName(choices, def)), names);
+    for (const Choice& c : choices)
+      if (c.name == name) return c.value;
+    return def;
+  }
   /// An array of exactly `dim` numbers, each in r.
   Vec3d vec(const std::string& key, int dim, const Vec3d& def, const Range& r, bool required = false) {
     const json* v = get(key);

@@ -404,6 +404,11 @@ void readSinks(Obj& root, SceneDesc& s, Problems& p) {
   });
 }
 
+/// A probe's "type" and the kind it names.
+constexpr Choice kProbeKinds[] = {{"pressure", static_cast<int>(ProbeDesc::Kind::Pressure)},
+                                  {"water_height", static_cast<int>(ProbeDesc::Kind::WaterHeight)},
+                                  {"wetted_height", static_cast<int>(ProbeDesc::Kind::WettedHeight)}};
+
 void readProbes(Obj& root, SceneDesc& s, Problems& p) {
   Obj o(p, root.get("probes"), "/probes");
   s.probeInterval = o.number("interval", 0, Range::atLeast(0));
@@ -411,10 +416,7 @@ void readProbes(Obj& root, SceneDesc& s, Problems& p) {
     Obj q(p, &f, fp);
     ProbeDesc d;
     d.name = q.string("name", "probe" + std::to_string(s.probes.size()));
-    const std::string type = q.string("type", "pressure", {"pressure", "water_height", "wetted_height"});
-    d.kind = type == "water_height"    ? ProbeDesc::Kind::WaterHeight
-             : type == "wetted_height" ? ProbeDesc::Kind::WettedHeight
-                                       : ProbeDesc::Kind::Pressure;
+    d.kind = static_cast<ProbeDesc::Kind>(q.choice("type", static_cast<int>(ProbeDesc::Kind::Pressure), kProbeKinds));
     d.position = q.vec("position", s.dimension, {}, Range::any(), true);
     s.probes.push_back(d);
   });
@@ -786,9 +788,7 @@ std::string resolvedScene(SceneDesc& s, const json& doc) {
   r["probes"] = {{"interval", s.probeInterval}, {"points", json::array()}};
   for (const auto& q : s.probes)
     r["probes"]["points"].push_back({{"name", q.name},
-                                     {"type", q.kind == ProbeDesc::Kind::Pressure      ? "pressure"
-                                              : q.kind == ProbeDesc::Kind::WaterHeight ? "water_height"
-                                                                                       : "wetted_height"},
+                                     {"type", choiceName(kProbeKinds, static_cast<int>(q.kind))},
                                      {"position", vecJson(q.position, dim)}});
   r["output"] = {{"fps", s.fps}, {"formats", s.formats}, {"fields", s.outputFields}, {"folder", s.outputFolder}};
   return r.dump(2);

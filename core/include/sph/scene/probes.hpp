@@ -28,6 +28,12 @@
 
 namespace sph {
 
+/// A gauge's two readings, m: the top of the highest water on its line and the line's wetted
+/// length (see above); both 0 on a dry line.
+struct GaugeReadings {
+  double top = 0, wetted = 0;
+};
+
 namespace detail {
 
 template <int D, class K>
@@ -92,43 +98,50 @@ struct GaugeLine {
 // Both readings scan the line downwards from a support radius above the highest particle, in
 // steps of dx/4, to a quarter of a support radius above the bed: on the bed itself c is about
 // 1/2 (half the kernel lies below it). A lone droplet has c <= m W(0) / rho < 1/2 and is not
-// counted. `wetted`: sum the wet parts of every step (and the quarter radius under the scan when
-// its end is wet) instead of stopping at the first crossing.
+// counted. The top is the first crossing; the wetted length sums the wet parts of every step
+// (and the quarter radius under the scan when its end is wet). `topOnly`: stop at the first
+// crossing (the wetted length is then not found).
 template <int D, class K>
-double gaugeReading(const ParticleSet<D>& P, const Vec<D>& x, Real dx, const K& W, bool wetted) {
+GaugeReadings gaugeReadings(const ParticleSet<D>& P, const Vec<D>& x, Real dx, const K& W, bool topOnly) {
+  GaugeReadings out;
   const GaugeLine<D, K> line(P, x, W);
-  if (line.near.empty()) return 0.0;
+  if (line.near.empty()) return out;
   const double h = double(W.supportRadius()), bed = x[D - 1];
   const double step = double(dx) / 4;
   const double stop = bed + h / 4;
   double y = line.top + h;
   double cPrev = line.colour(y);
   double wet = 0;
+  bool crossed = false;
   while (y > stop) {
     const double next = std::max(stop, y - step);
     const double cy = line.colour(next);
     // the part of [next, y] where c >= 1/2, c linear in between
     if (cy >= 0.5) {
       const double f = cy > cPrev ? (cy - 0.5) / (cy - cPrev) : 0.0;
-      if (!wetted) return next + f * (y - next) - bed;  // the highest crossing: the top surface
+      if (!crossed) {
+        out.top = next + f * (y - next) - bed;  // the highest crossing: the top surface
+        crossed = true;
+        if (topOnly) return out;
+      }
       wet += cPrev >= 0.5 ? y - next : f * (y - next);
     } else if (cPrev >= 0.5) {
       wet += (cPrev - 0.5) / (cPrev - cy) * (y - next);
     }
     y = next, cPrev = cy;
   }
-  if (!wetted) return 0.0;  // no crossing: dry
-  return cPrev >= 0.5 ? wet + (stop - bed) : wet;
+  if (crossed) out.wetted = cPrev >= 0.5 ? wet + (stop - bed) : wet;
+  return out;
 }
 
 template <int D, class K>
 double probeWaterHeight(const ParticleSet<D>& P, const Vec<D>& x, Real dx, const K& W) {
-  return gaugeReading<D>(P, x, dx, W, false);
+  return gaugeReadings<D>(P, x, dx, W, true).top;
 }
 
 template <int D, class K>
 double probeWettedHeight(const ParticleSet<D>& P, const Vec<D>& x, Real dx, const K& W) {
-  return gaugeReading<D>(P, x, dx, W, true);
+  return gaugeReadings<D>(P, x, dx, W, false).wetted;
 }
 
 }  // namespace detail
@@ -153,6 +166,14 @@ template <int D>
 double probeWettedHeight(const ParticleSet<D>& P, const Vec<D>& x, Real h, Real dx,
                          KernelType kernel = KernelType::CubicSpline) {
   return withKernel<D>(kernel, h, [&](const auto& W) { return detail::probeWettedHeight<D>(P, x, dx, W); });
+}
+
+/// Both readings of the gauge at `x` from one scan of its line (the same values as
+/// probeWaterHeight and probeWettedHeight). The same arguments.
+template <int D>
+GaugeReadings probeGauge(const ParticleSet<D>& P, const Vec<D>& x, Real h, Real dx,
+                         KernelType kernel = KernelType::CubicSpline) {
+  return withKernel<D>(kernel, h, [&](const auto& W) { return detail::gaugeReadings<D>(P, x, dx, W, false); });
 }
 
 /// The surge front of a dam break flowing along +axis 0 on a bed at height `bed`: the largest
