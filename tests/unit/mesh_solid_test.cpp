@@ -313,6 +313,15 @@ TEST(MeshSolidTest, BadFilesAreRefusedWithTheirProblem) {
   EXPECT_GEOMETRY_ERROR(load("garbage.ply"), "file", "cannot read mesh file");
   write("points.xyz", "1 2 3\n");
   EXPECT_GEOMETRY_ERROR(load("points.xyz"), "file", "cannot read mesh file");
+  // files cut short: assimp reads them, and its triangulation crashed on what it read (faces
+  // without vertices, indices past the vertices read)
+  write("short.ply",
+        "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty float z\n"
+        "element face 12\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n");
+  EXPECT_GEOMETRY_ERROR(load("short.ply"), "file", "(a truncated file?)");
+  test::writeMesh(test::boxMesh(dvec3(0), dvec3(1)), dir.file("cut.ply"), MeshFormat::PlyBinary);
+  std::filesystem::resize_file(dir.file("cut.ply"), std::filesystem::file_size(dir.file("cut.ply")) * 2 / 3);
+  EXPECT_GEOMETRY_ERROR(load("cut.ply"), "file", "cannot read mesh file");
   test::writeMesh(test::openCube(), dir.file("open.stl"), MeshFormat::StlAscii);
   EXPECT_GEOMETRY_ERROR(load("open.stl"), "file", "is not closed: 4 open edges");
   test::writeMesh(test::flippedCube(), dir.file("flipped.obj"), MeshFormat::Obj);

@@ -4,6 +4,7 @@
 #include <assimp/Importer.hpp>
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 #include "sph/geometry/geometry_error.hpp"
 #include "sph/geometry/mesh_solid.hpp"
@@ -45,7 +46,26 @@ TriangleMesh readMeshFile(const std::string& path) {
   Assimp::Importer importer;
   // No JoinIdenticalVertices: it compares every vertex attribute, so STL corners (each with
   // its facet's normal) are never merged; weldVertices merges by position instead.
-  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate);
+  // Read without post-processing first: on a truncated or corrupt file (a PLY whose faces name
+  // vertices it does not hold) assimp's Triangulate crashes, so the faces are checked before it.
+  const aiScene* scene = importer.ReadFile(path, 0);
+  if (!scene) throw GeometryError("file", what + importer.GetErrorString());
+  for (unsigned k = 0; k < scene->mNumMeshes; ++k) {
+    const aiMesh* m = scene->mMeshes[k];
+    if (!m || (m->mNumVertices > 0 && !m->mVertices) || (m->mNumFaces > 0 && !m->mFaces))
+      throw GeometryError("file", what + "mesh " + std::to_string(k) + " is incomplete (a truncated file?)");
+    for (unsigned i = 0; i < m->mNumFaces; ++i) {
+      const aiFace& f = m->mFaces[i];
+      if (f.mNumIndices == 0 || !f.mIndices)
+        throw GeometryError("file", what + "face " + std::to_string(i) + " has no vertices (a truncated file?)");
+      for (unsigned c = 0; c < f.mNumIndices; ++c)
+        if (f.mIndices[c] >= m->mNumVertices)
+          throw GeometryError("file", what + "face " + std::to_string(i) + " names vertex " +
+                                          std::to_string(f.mIndices[c]) + " of " + std::to_string(m->mNumVertices) +
+                                          " (a truncated or corrupt file?)");
+    }
+  }
+  scene = importer.ApplyPostProcessing(aiProcess_Triangulate);
   if (!scene) throw GeometryError("file", what + importer.GetErrorString());
   TriangleMesh mesh;
   // a text file read as OBJ "succeeds" with no meshes: validateMesh reports "no triangles"
