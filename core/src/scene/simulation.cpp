@@ -326,6 +326,14 @@ StepInfo Simulation<D>::step(double dtCap) {
                   static_cast<double>(info.maxSpeed), std::string(solver_->name()).c_str(), static_cast<double>(limit));
     throw DivergenceError("guard", b, time(), stepCount());
   }
+  // A step too short to move the clock (accelerations so large, e.g. a gravity of 1e30 m/s^2,
+  // that the time step underflows) would repeat for ever.
+  if (!(time() > before)) {
+    char b[160];
+    std::snprintf(b, sizeof b, "no progress: the %s solver's time step (%.3g s) does not advance the clock from %.9g s",
+                  std::string(solver_->name()).c_str(), static_cast<double>(info.dt), before);
+    throw DivergenceError("guard", b, time(), stepCount());
+  }
   if (!scene_.solids.empty()) accumulateSolidLoads(solver_->solidLoads(), before, time() - before);
   sink();
   if (!scene_.probes.empty() && time() >= nextProbe_ - 1e-12 * std::max(1.0, nextProbe_)) sampleProbes();

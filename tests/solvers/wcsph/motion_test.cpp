@@ -172,5 +172,21 @@ TYPED_TEST(MotionTest, BlowUpIsReportedWithStageAndParticle) {
   }
 }
 
+// A gravity that fits a float but makes every step underflow to 0 s (1e30 m/s^2 with the
+// stiffness given, so that the scene is valid) stopped nothing: the run repeated its zero step
+// for ever. The runner now stops it as a divergence (exit 3) after the first step.
+TYPED_TEST(MotionTest, AStepThatCannotAdvanceTheClockIsADivergence) {
+  constexpr int D = TestFixture::D;
+  const std::string g = D == 2 ? "gravity=[0,-1e30]" : "gravity=[0,0,-1e30]";
+  auto s = test::hydrostaticColumn<D>(0.1f, 0.1f, 0.01f, {g, "wcsph.stiffness=1e6", "initial_pressure=\"none\""});
+  try {
+    s->step();
+    FAIL() << "no DivergenceError; dt = " << s->time();
+  } catch (const DivergenceError& e) {
+    EXPECT_NE(std::string(e.what()).find("no progress"), std::string::npos) << e.what();
+    EXPECT_EQ(e.step, 1u);  // the zero step counted
+  }
+}
+
 }  // namespace
 }  // namespace sph
