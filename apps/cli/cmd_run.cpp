@@ -518,7 +518,8 @@ Command addRunCommand(CLI::App& app) {
                   "Write a checkpoint every T simulated seconds (and at the end)")
       ->check(sphkit::positiveNumber());
   sub->add_option("--resume", o->resume, "Continue from a checkpoint written with the same scene and --set values");
-  sub->add_option("--max-steps", o->maxSteps, "Stop after this many steps (before the end time; for quick checks)");
+  sub->add_option("--max-steps", o->maxSteps, "Stop after this many steps (before the end time; for quick checks)")
+      ->check(sphkit::positiveNumber());
   sub->add_flag("--force", o->force, "Overwrite the sphkit files in a non-empty output folder");
   sub->add_flag("--json", o->json, "Print the summary as one JSON object");
   sub->add_flag("--quiet", o->quiet, "No progress on stderr");

@@ -145,7 +145,8 @@ def test_version_help_usage(tmp):
         check(what in (out + err), f"sphkit {args}: message should name {what!r}: {err}")
     # a value out of an option's range: the rule and the value, in one short line
     for args, text in [(["run", "--fps", "-1"], "--fps: must be >= 0, got -1"),
-                       (["run", "--end-time", "0"], "--end-time: must be > 0, got 0")]:
+                       (["run", "--end-time", "0"], "--end-time: must be > 0, got 0"),
+                       (["run", "--max-steps", "0"], "--max-steps: must be > 0, got 0")]:
         rc, out, err = sphkit(*args)
         check(rc == 2 and text in err and len(err) < 200, f"sphkit {args}: exit 2 with {text!r}, got {rc}: {err}")
 

@@ -166,6 +166,9 @@ TEST(SceneLoader, GeometryProblems) {
   EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"dimension=4"}), "/dimension: must be 2 or 3"));
   EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"fluids.0.shape=\"sphere\""}), "/fluids/0/shape: must be one of"));
   EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"output.fps=1e7"}), "/output/fps: gives 10000001 frames"));
+  // a name names the output folder: a NUL or a newline in it cannot
+  EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"name=\"b\\u0000d\""}), "/name: must be a non-empty name"));
+  EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"name=\"a\\nb\""}), "control characters, got \"a\\nb\""));
 }
 
 TEST(SceneLoader, ParseErrorGivesLineAndColumn) {

@@ -59,6 +59,11 @@ TEST(RenderOffscreen, BadOptionsAreErrors) {
   o.width = 64;
   o.fps = 0;
   EXPECT_EQ(renderOffscreen(o), 1);
+  o.fps = 1e9;  // a billion frames: refused before any is written
+  o.endTime = 1;
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(renderOffscreen(o), 1);
+  EXPECT_NE(testing::internal::GetCapturedStderr().find("more than 1000000 frames"), std::string::npos);
   o.fps = 10;
   o.outDir.clear();
   EXPECT_EQ(renderOffscreen(o), 1);

@@ -141,6 +141,11 @@ int renderOffscreen(const RenderOptions& o) {
     std::cerr << "sphkit render: --fps must be > 0 and --end-time >= 0\n";
     return 1;
   }
+  if (o.fps * o.endTime > 1e6) {  // as sphkit run caps a scene's frames
+    std::cerr << "sphkit render: --fps " << o.fps << " over --end-time " << o.endTime
+              << " s gives more than 1000000 frames; lower --fps\n";
+    return 1;
+  }
   try {
     std::filesystem::create_directories(o.outDir);
     auto sim = openScene(o.scene, o.overrides, o.builtin, o.builtinParticles);

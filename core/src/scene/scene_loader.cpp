@@ -115,8 +115,11 @@ struct ReadState {
 
 void readHeader(Obj& root, SceneDesc& s, Problems& p, const std::string& defaultName) {
   s.name = root.string("name", defaultName);
-  if (s.name.empty() || s.name.find_first_of("/\\") != std::string::npos || s.name == "." || s.name == "..")
-    p.add("/name", "must be a non-empty name without '/', got \"" + s.name + "\"");
+  const bool control = std::any_of(s.name.begin(), s.name.end(), [](char c) {
+    return static_cast<unsigned char>(c) < 0x20 || c == 0x7f;  // NUL, newline, ...: no file name
+  });
+  if (s.name.empty() || s.name.find_first_of("/\\") != std::string::npos || s.name == "." || s.name == ".." || control)
+    p.add("/name", "must be a non-empty name without '/' or control characters, got " + json(s.name).dump());
   s.description = root.string("description", "");
   const json* dj = root.get("dimension");
   if (!dj)
