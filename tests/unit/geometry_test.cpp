@@ -158,6 +158,13 @@ TYPED_TEST(GeometryTest, PlaneIsAHalfSpaceBehindItsNormal) {
   const Solid<D> floor(std::make_shared<HalfSpace<D>>(Vec<D>(0.25f), up));
   EXPECT_EQ(floor.bounds().max[D - 1], 0.25f);
   EXPECT_TRUE(std::isinf(floor.bounds().min[D - 1]));
+  // a normal of any finite non-zero length is a direction (normalised in float, 1e20 overflowed
+  // |n|^2 and gave NaN, 1e-25 underflowed)
+  for (const Real length : {Real(1e20), Real(1e-25), Real(3e38)}) {
+    const HalfSpace<D> scaled(Vec<D>(0.25f), length * up);
+    EXPECT_EQ(scaled.normal(Vec<D>(0)), up) << length;
+    EXPECT_EQ(scaled.distance(Vec<D>(0)), floor.distance(Vec<D>(0))) << length;
+  }
 }
 
 TEST(GeometryTest3, CylinderMatchesTheClosedFormAlongAnyAxis) {
@@ -643,6 +650,12 @@ TYPED_TEST(GeometryTest, BadSizesAreRefusedWithTheirKey) {
 TEST(GeometryTest3, CylinderAndAxisErrors) {
   EXPECT_GEOMETRY_ERROR(Cylinder(Vec<3>(0), 1, -1, Vec<3>(0, 0, 1)), "height", "> 0");
   EXPECT_GEOMETRY_ERROR(Cylinder(Vec<3>(0), 1, 1, Vec<3>(0)), "axis", "non-zero");
+  // an axis of any finite non-zero length (normalised in double)
+  for (const Real length : {Real(1e20), Real(1e-25)}) {
+    const Cylinder c(Vec<3>(0), 1, 2, Vec<3>(0, 0, length));
+    EXPECT_FLOAT_EQ(c.distance(Vec<3>(0, 0, 3)), 2.0f) << length;  // 2 above the cap at z = 1
+    EXPECT_FLOAT_EQ(c.distance(Vec<3>(3, 0, 0)), 2.0f) << length;  // 2 beside the wall
+  }
   Placement<3> p;
   p.axis = {0, 0, 0};
   EXPECT_GEOMETRY_ERROR(Solid<3>(std::make_shared<Sphere<3>>(Vec<3>(0), 1), p), "rotation/axis", "non-zero");

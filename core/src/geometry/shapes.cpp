@@ -160,7 +160,7 @@ Cylinder::Cylinder(const Vec<3>& center, Real radius, Real height, const Vec<3>&
   requirePositive(height, "height");
   requireDirection(axis, "axis");
   center_ = center;
-  axis_ = glm::normalize(axis);
+  axis_ = unitDirection(axis);
   radius_ = radius;
   halfHeight_ = height / 2;
 }
@@ -218,7 +218,7 @@ HalfSpace<D>::HalfSpace(const Vec<D>& point, const Vec<D>& normal) {
   requireFinite(point, "point");
   requireDirection(normal, "normal");
   point_ = point;
-  normal_ = glm::normalize(normal);
+  normal_ = unitDirection(normal);
 }
 
 template <int D>
