@@ -467,6 +467,14 @@ int runScene(const RunOptions& o) {
       return kBadInput;
     }
 #endif
+    if (sim->finished()) {
+      // nothing would run: say so rather than exit 0 with no step (the end is --end-time or /time/end)
+      char b[200];
+      std::snprintf(b, sizeof b, "nothing to resume: the checkpoint is at t = %.9g s, at or past the end time %.9g s",
+                    sim->time(), sim->endTime());
+      error(std::string(b) + " (give a later --end-time)");
+      return kBadInput;
+    }
   }
   const bool isDefault = o.out.empty() && scene->outputFolder.empty();
   const fs::path outDir = !o.out.empty()                 ? fs::path(o.out)

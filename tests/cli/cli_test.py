@@ -422,6 +422,10 @@ def test_interrupt_and_output_folder(tmp):
     out, _ = run_ok("run", "--end-time", 5, "--format", "none", "--resume", tmp / "i" / "interrupted.sphc", "--max-steps", 3,
                     "--out", tmp / "i", "--json", "--quiet")
     check(json.loads(out)["sim_time"] > t, "resumed after the interruption")
+    # resuming to an end the checkpoint has already passed would run nothing: exit 2, saying so
+    rc, _, err = sphkit("run", "--end-time", t / 2, "--format", "none", "--resume", tmp / "i" / "interrupted.sphc",
+                        "--out", tmp / "i", "--quiet")
+    check(rc == 2 and "nothing to resume" in err, f"resume past --end-time: exit 2, got {rc}: {err}")
 
     # the default output folder: two default runs in a row both work (make run twice)
     for _ in range(2):
