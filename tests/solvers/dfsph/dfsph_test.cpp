@@ -10,6 +10,7 @@
 #include "../../unit/test_util.hpp"
 #include "sph/parallel/parallel_for.hpp"
 #include "sph/scene/builtin_scenes.hpp"
+#include "sph/solvers/dfsph/dfsph_params.hpp"
 
 namespace sph {
 namespace {
@@ -161,7 +162,12 @@ TYPED_TEST(DfsphTest, ResumeFromCheckpointIsBitwise) {
 // inelastic, nothing drives the fluid): kinetic + potential energy at 0.3 s must be below the
 // initial potential energy. Measured: 0.93 E0 (the energy overshoots by up to 9 % for a few
 // steps at the impact, then drops).
-TEST(DfsphImpact, ColumnLandingOnTheFloorLosesEnergy) {
+// Every step's mean compression, as measured after its move, stays within the tolerance (to the
+// 10 % the resting column is allowed, above): the solve's prediction is linear in dt, and the
+// landing steps, taken on it alone, left 0.57-0.77 % (2,500 and 10,000 particles) for the 0.05 %
+// asked; the step now checks the density its move gives (DfsphSolver::movedCompression) and
+// solves on, or is taken again shorter. Measured: 0.0508 %.
+TEST(DfsphImpact, ColumnLandingOnTheFloorLosesEnergyAndKeepsTheTolerance) {
   auto s = test::simulationOf<2>(benchDamBreakSceneJson(2, 10000), dfsph({"time.fixed_dt=0"}));
   const auto energy = [&] {
     const auto& P = s->particles();
@@ -173,6 +179,8 @@ TEST(DfsphImpact, ColumnLandingOnTheFloorLosesEnergy) {
   const double e0 = energy();
   while (s->time() < 0.3f) s->step();
   EXPECT_LT(energy(), e0);
+  EXPECT_LE(s->counters().maxMeanCompression, 1.1 * DfsphParams{}.maxDensityError / 100)
+      << "the worst step's mean compression after its move";
 }
 
 }  // namespace

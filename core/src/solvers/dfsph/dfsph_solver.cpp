@@ -25,6 +25,14 @@ constexpr Real kGapMargin = 1.25f;
 /// taken again (at most kMaxRetries times) with a shorter step.
 constexpr Real kMaxReach = 1.5;
 constexpr int kMaxRetries = 3;
+/// A step whose move would leave the fluid's mean compression above kMaxMovedCompression x the
+/// tolerance (or x the part of the compression it started from that a step shortened by the
+/// caller leaves, when that is larger) is taken again with half the step. The solve's prediction of the density is
+/// linear in dt: where a column lands on the floor at 1 m/s in a 5 ms step it predicted 0.05 % and the move gave 0.27 %
+/// (3D bench dam break), 0.77 % in 2D.
+constexpr Real kMaxMovedCompression = 2;
+/// At most this many continuations of a density solve towards a lower target (above).
+constexpr int kMaxExtraSolves = 4;
 
 enum Stage : std::size_t {
   kReset,
@@ -40,6 +48,37 @@ enum Stage : std::size_t {
 const char* const kStageNames[] = {"resetAcceleration", "gridSearch", "densityAndFactors",
                                    "divergenceSolve",   "viscosity",  "predictVelocity",
                                    "densitySolve",      "moveStep",   "checkBoundary"};
+
+#if SPH_SSE2_EXACT
+/// x_i - x_j of four neighbours j = jj[0..3] of the particle at xi (one lane each) and their
+/// squared lengths, with the scalar operations in their order ((dx dx + dy dy) + dz dz, as
+/// glm::dot): x holds the positions (a position is read as 4 floats where one follows it).
+template <int D>
+struct Offsets4 {
+  __m128 rx, ry, rz, d2;
+};
+template <int D>
+Offsets4<D> offsets4(const Vec<D>& xi, std::span<const Vec<D>> x, const std::uint32_t* jj) {
+  static_assert(std::is_same_v<Real, float>, "positions are read as packed floats");
+  __m128 p[4];
+  for (int l = 0; l < 4; ++l) {
+    const std::uint32_t j = jj[l];
+    const Vec<D>& xj = x[j];
+    p[l] = j + 1 < x.size() ? _mm_loadu_ps(&xj[0]) : _mm_setr_ps(xj[0], xj[1], D == 3 ? xj[D - 1] : 0.f, 0.f);
+  }
+  _MM_TRANSPOSE4_PS(p[0], p[1], p[2], p[3]);
+  Offsets4<D> o;
+  o.rx = _mm_sub_ps(_mm_set1_ps(xi[0]), p[0]);
+  o.ry = _mm_sub_ps(_mm_set1_ps(xi[1]), p[1]);
+  o.rz = _mm_setzero_ps();
+  o.d2 = _mm_add_ps(_mm_mul_ps(o.rx, o.rx), _mm_mul_ps(o.ry, o.ry));
+  if constexpr (D == 3) {
+    o.rz = _mm_sub_ps(_mm_set1_ps(xi[2]), p[2]);
+    o.d2 = _mm_add_ps(o.d2, _mm_mul_ps(o.rz, o.rz));
+  }
+  return o;
+}
+#endif
 
 /// What saveState() writes: the solver's state that is not a particle field.
 struct SavedState {
@@ -166,19 +205,21 @@ template <int D>
 requires SupportedDim<D> std::vector<Diagnostic> DfsphSolver<D>::diagnostics()
 const {
   const double n = solves_ ? static_cast<double>(solves_) : 1.0;
-  std::vector<Diagnostic> d = {{"mean_density_iterations", static_cast<double>(densityIterations_) / n, "",
-                                "density-solve iterations per step, mean over the run"},
-                               {"mean_divergence_iterations", static_cast<double>(divergenceIterations_) / n, "",
-                                "divergence-solve iterations per step, mean over the run"},
-                               {"unconverged_density_steps", static_cast<double>(unconvergedDensity_), "",
-                                "steps whose density solve stopped at max_iterations"},
-                               {"unconverged_divergence_steps", static_cast<double>(unconvergedDivergence_), "",
-                                "steps whose divergence solve stopped at max_divergence_iterations"},
-                               {"rejected_steps", static_cast<double>(rejectedSteps_), "",
-                                "steps taken again, shorter, because their solve made the fluid too fast for them"},
-                               {"predicted_density_error_pct", 100.0 * lastPredictedError_, "%",
-                                "mean predicted compression at the end of the last density solve"},
-                               {"time_step", lastDt_, "s", "the last step"}};
+  std::vector<Diagnostic> d = {
+      {"mean_density_iterations", static_cast<double>(densityIterations_) / n, "",
+       "density-solve iterations per step, mean over the run"},
+      {"mean_divergence_iterations", static_cast<double>(divergenceIterations_) / n, "",
+       "divergence-solve iterations per step, mean over the run"},
+      {"unconverged_density_steps", static_cast<double>(unconvergedDensity_), "",
+       "steps whose density solve stopped at max_iterations"},
+      {"unconverged_divergence_steps", static_cast<double>(unconvergedDivergence_), "",
+       "steps whose divergence solve stopped at max_divergence_iterations"},
+      {"rejected_steps", static_cast<double>(rejectedSteps_), "",
+       "steps taken again, shorter, because their solve made the fluid too fast for them or its move would "
+       "have compressed it more than twice the tolerance"},
+      {"predicted_density_error_pct", 100.0 * lastPredictedError_, "%",
+       "mean predicted compression at the end of the last density solve"},
+      {"time_step", lastDt_, "s", "the last step"}};
   this->appendSolidDiagnostics(d);
   return d;
 }
@@ -416,24 +457,10 @@ void DfsphSolver<D>::densityPass(const K& Wk) {
         // Four pairs at a time: |r|, W, W', the factor and the vector of each pair with the
         // scalar loop's operations (CubicSplineKernel::valueAndDerivative4), then the sums
         // below in the same order: the same bits.
-        const std::size_t n = x.size();
-        const __m128 cx = _mm_set1_ps(xi[0]), cy = _mm_set1_ps(xi[1]);
-        [[maybe_unused]] const __m128 cz = _mm_set1_ps(xi[D == 3 ? 2 : 0]);
         for (; k0 + 4 <= js.size(); k0 += 4) {
-          __m128 p[4];
-          for (int l = 0; l < 4; ++l) {
-            const std::uint32_t j = js[k0 + static_cast<std::size_t>(l)];
-            const Vec<D>& xj = x[j];
-            p[l] = j + 1 < n ? _mm_loadu_ps(&xj[0]) : _mm_setr_ps(xj[0], xj[1], D == 3 ? xj[D - 1] : 0.f, 0.f);
-          }
-          _MM_TRANSPOSE4_PS(p[0], p[1], p[2], p[3]);
-          const __m128 rx = _mm_sub_ps(cx, p[0]), ry = _mm_sub_ps(cy, p[1]);
-          __m128 d2 = _mm_add_ps(_mm_mul_ps(rx, rx), _mm_mul_ps(ry, ry));
-          [[maybe_unused]] __m128 rz = _mm_setzero_ps();
-          if constexpr (D == 3) {
-            rz = _mm_sub_ps(cz, p[2]);
-            d2 = _mm_add_ps(d2, _mm_mul_ps(rz, rz));
-          }
+          const Offsets4<D> o = offsets4<D>(xi, x, js.data() + k0);
+          const __m128 rx = o.rx, ry = o.ry, d2 = o.d2;
+          [[maybe_unused]] const __m128 rz = o.rz;
           const __m128 d = _mm_sqrt_ps(d2);
           __m128 w, dw;
           Wk.valueAndDerivative4(d, w, dw);
@@ -693,11 +720,59 @@ void DfsphSolver<D>::solidLoadPass(const K& Wk, Real dt) {
   this->collectSolidLoads();
 }
 
+template <int D>
+requires SupportedDim<D>
+template <class K>
+Real DfsphSolver<D>::movedCompression(const K& Wk, Real dt) {
+  // A pair that comes within h during the step is not in the lists: it enters at the kernel's
+  // edge, where W is small. The decomposed run's ghosts carry their owners' velocities (the
+  // pressure passes refresh them).
+  const auto& P = this->particles_;
+  const auto& nbrs = this->neighbors_;
+  const auto& Wl = this->solidWalls_;
+  const std::span<const Vec<D>> x = P.position;
+  const Real rho0 = this->common_.restDensity, mb = sampleMass_;
+  std::vector<Vec<D>>& moved = movedPosition_;  // x + dt v of every particle (the ghosts too)
+  moved.resize(P.size());
+  parallelFor(P.size(), [&](std::size_t j) { moved[j] = x[j] + dt * P.velocity[j]; });
+  const ExactSum local = parallelSum<ExactSum>(this->ownedCount(), [&](std::size_t i) {
+    const Vec<D> xi = moved[i];
+    Real rho = P.mass[i] * Wk.selfValue();
+    const std::span<const std::uint32_t> js = nbrs.of(i);
+    std::size_t k0 = 0;
+#if SPH_SSE2_EXACT
+    if constexpr (std::is_same_v<K, CubicSplineKernel<D>> && std::is_same_v<Real, float>) {
+      // four pairs at a time with the scalar loop's operations (as densityPass), added in order
+      for (; k0 + 4 <= js.size(); k0 += 4) {
+        __m128 w, dw;
+        Wk.valueAndDerivative4(_mm_sqrt_ps(offsets4<D>(xi, moved, js.data() + k0).d2), w, dw);
+        const std::uint32_t* jj = js.data() + k0;
+        alignas(16) float mw[4];
+        _mm_store_ps(mw, _mm_mul_ps(_mm_setr_ps(P.mass[jj[0]], P.mass[jj[1]], P.mass[jj[2]], P.mass[jj[3]]), w));
+        rho += mw[0], rho += mw[1], rho += mw[2], rho += mw[3];
+      }
+    }
+#endif
+    for (std::size_t k = k0; k < js.size(); ++k) rho += P.mass[js[k]] * Wk.value(glm::length(xi - moved[js[k]]));
+    this->forEachListedGhost(i, [&](const BoundaryImage<D>& m, std::size_t j, const NeighborInfo<D>&) {
+      rho += P.mass[j] * Wk.value(glm::length(xi - m.image(moved[j])));
+    });
+    Wl.forEachNeighbor(x[i], [&](const NeighborInfo<D>& nb) {
+      const auto b = static_cast<std::size_t>(nb.particleIndex);
+      rho += mb * Wk.value(glm::length(xi - (Wl.position[b] + dt * Wl.wallVelocity[b])));
+    });
+    return ExactSum::of(static_cast<double>(std::max((rho - rho0) / rho0, Real(0))));
+  });
+  const auto* dec = this->decomposition_;
+  const double total = static_cast<double>(this->globalParticleCount());
+  return total > 0 ? static_cast<Real>((dec ? dec->sumAll(local) : local).value() / total) : Real(0);
+}
+
 // --- the solves ------------------------------------------------------------------------------
 
 template <int D>
 requires SupportedDim<D>
-int DfsphSolver<D>::solve(bool density, Real dt) {
+int DfsphSolver<D>::solve(bool density, Real dt, Real target) {
   auto& P = this->particles_;
   const std::size_t n = this->ownedCount();
   const auto* dec = this->decomposition_;
@@ -710,8 +785,13 @@ int DfsphSolver<D>::solve(bool density, Real dt) {
   // the 2D resting column: the per-step mean then stays within 0.049-0.052 % for
   // max_density_error 0.05 %.
   const Real tolerance = (density ? params_.maxDensityError : params_.maxDivergenceError) / 100;
-  const Real eta = density ? tolerance - std::clamp(kGapMargin * predictionGap_, Real(0), tolerance / 2) : tolerance;
-  const int minIt = density ? params_.minIterations : params_.minDivergenceIterations;
+  // target >= 0: the density solve goes on from where it stopped (its kappa, the velocities and
+  // rate_ as its last iteration left them), to that mean predicted compression
+  const bool resume = density && target >= 0;
+  const Real eta = resume    ? target
+                   : density ? tolerance - std::clamp(kGapMargin * predictionGap_, Real(0), tolerance / 2)
+                             : tolerance;
+  const int minIt = resume ? 0 : density ? params_.minIterations : params_.minDivergenceIterations;
   const int maxIt = density ? params_.maxIterations : params_.maxDivergenceIterations;
   // The density solve works on kappa = p / rho (m^2/s^2), applied as dv = -dt a(kappa); the
   // divergence solve on psi = kappa_v dt (m^2/s), applied as dv = -a(psi): its velocity change
@@ -723,13 +803,15 @@ int DfsphSolver<D>::solve(bool density, Real dt) {
   // The divergence solve follows densityAndFactors, whose density pass left rate_ at the density
   // rate of the velocities the step starts with (rateFresh_): its first rate pass would give the
   // same values. Every later one follows a pressure pass, or the predicted velocities.
-  bool rateKnown = !density && rateFresh_;
+  bool rateKnown = resume || (!density && rateFresh_);
   rateFresh_ = false;
   auto rates = [&] {
     if (!rateKnown) densityRatePass();
     rateKnown = false;
   };
-  if (!params_.warmStart) {
+  if (resume) {
+    // nothing to start from: the solve's own state
+  } else if (!params_.warmStart) {
     std::fill(total.begin(), total.end(), Real(0));
   } else {
     // Warm start: half the previous step's pressure, only where the fluid is headed for
@@ -883,12 +965,41 @@ requires SupportedDim<D> StepInfo DfsphSolver<D>::step(Real dtCap) {
     clock.lap(stageIds_[kDensitySolve]);
     if (!retry) break;
     const Real vmax = this->maxSpeed();
-    if (!(vmax * dt > reach)) break;
+    const bool tooFast = vmax * dt > reach;
+    if (!tooFast) {
+      // The mean compression the move will leave, against the tolerance (a step the caller
+      // shortened also leaves (1 - errorShare_) of the compression it started from). Where it
+      // is above, the solve goes on, aiming below the tolerance by this step's gap between the
+      // move and its prediction; where that gap alone exceeds the tolerance, or the move is still
+      // more than kMaxMovedCompression x above, the step is taken again with half the step.
+      const Real allowed = std::max(params_.maxDensityError / 100, (1 - errorShare_) * lastError_.mean);
+      const auto moved = [&] {
+        Real m = 0;
+        this->withSolverKernel([&](const auto& k) { m = movedCompression(k, dt); });
+        return m;
+      };
+      Real after = moved();
+      bool fixable = true;
+      for (int extra = 0; after > allowed && extra < kMaxExtraSolves; ++extra) {
+        const Real target = allowed - (after - lastPredictedError_);
+        if (!(target > 0)) {
+          fixable = false;
+          break;
+        }
+        const int more = solve(true, dt, target);
+        this->checkFinite(kStageNames[kDensitySolve], "velocity", nullptr, &P.velocity);
+        lastDensityIterations_ += more;
+        densityIterations_ += static_cast<std::uint64_t>(more);
+        after = moved();
+      }
+      clock.lap(stageIds_[kDensitySolve]);
+      if (!(after > allowed && (!fixable || after > kMaxMovedCompression * allowed))) break;
+    }
     ++rejectedSteps_;
     std::copy(savedVelocity_.begin(), savedVelocity_.end(), P.velocity.begin());
     std::copy(savedKappa_.begin(), savedKappa_.end(), kappa_.begin());
-    nominal =
-        std::max(params_.step.minTimeStep, std::min(nominal / 2, this->common_.cflFactor * this->spacing_ / vmax));
+    nominal = std::max(params_.step.minTimeStep,
+                       tooFast ? std::min(nominal / 2, this->common_.cflFactor * this->spacing_ / vmax) : nominal / 2);
   }
   // The pressure written: both solves' (p = rho (kappa + psi / dt); the divergence solve's
   // impulse psi acts over this step). The density solve's alone missed the impact pressure the

@@ -129,8 +129,15 @@ class DfsphSolver final : public SolverBase<D> {
   /// Each solid sample's kappa_b of the fluid's `kappa`, for a pressure pass.
   template <class K>
   void sampleKappaPass(const K& kernel, const std::vector<Real>& kappa);
-  /// The Jacobi iterations of one solve; `density` true for the density solve.
-  int solve(bool density, Real dt);
+  /// The Jacobi iterations of one solve; `density` true for the density solve. A `target` >= 0
+  /// continues the density solve where it stopped, until its mean predicted compression is at
+  /// most `target`.
+  int solve(bool density, Real dt, Real target = -1);
+  /// The mean compression max(rho / rho0 - 1, 0) over all particles at the positions the move
+  /// of a step dt gives them (x + dt v, the solids' samples with their material), summed over
+  /// this step's neighbour, ghost and sample lists: what densityAndFactors will measure next.
+  template <class K>
+  Real movedCompression(const K& kernel, Real dt);
 
   Params params_;
   // per-particle arrays registered in the particle set
@@ -191,6 +198,7 @@ class DfsphSolver final : public SolverBase<D> {
   std::vector<Real> sampleKappa_;          // per solid boundary particle: the fluid's part of kappa_b (a pass's)
   std::vector<Vec<D>> solidViscousForce_;  // per solid boundary particle: the viscous reaction of the step, N
   std::vector<Real> kappaOverRho_;         // pressurePass's kappa_i / rho_i (not per-particle state)
+  std::vector<Vec<D>> movedPosition_;      // movedCompression's x + dt v (not per-particle state)
   Real fullCount_ = 0;                     // 0.6 x the neighbours of a lattice site inside the fluid
   std::vector<Real>& invRho_;              // scratch: 1 / rho_i
   std::vector<Real>& rate_;                // scratch: D rho_i/Dt of the current velocities
