@@ -410,6 +410,11 @@ TEST(SceneLoader, ValuesThatOverflowAFloatAndImpossibleSetupsAreSceneErrors) {
     EXPECT_TRUE(hasProblem(p, "must fit a " + std::to_string(8 * sizeof(Real)) + "-bit float"))
         << ov << ": " << p.front();
   }
+  // an integer key beyond int: 2^64 - 1 was read as -1, 3e9 clamped silently
+  EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"numerics.reorder_interval=18446744073709551615"}),
+                         "/numerics/reorder_interval: must fit a 32-bit integer, got 18446744073709551615"));
+  EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"numerics.reorder_interval=3000000000"}),
+                         "/numerics/reorder_interval: must fit a 32-bit integer, got 3000000000"));
   // automatic stiffness with nothing to scale it by: no gravity, no motion
   const SceneDesc still = parseScene(kMinimal2D, "test", {"gravity=[0,0]"});
   try {

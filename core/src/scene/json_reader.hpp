@@ -116,10 +116,16 @@ class Obj {
       p_.add(path(key), "must be an integer, got " + describe(*v));
       return def;
     }
-    const auto x = v->get<long long>();
-    if (!r.contains(static_cast<double>(x))) p_.add(path(key), "must be " + r.text() + ", got " + std::to_string(x));
+    // (an integer above the largest signed one, 2^64 - 1, read as signed would be -1)
+    const bool big = v->is_number_unsigned();
+    const double x = big ? static_cast<double>(v->get<unsigned long long>()) : static_cast<double>(v->get<long long>());
+    const std::string text = big ? std::to_string(v->get<unsigned long long>()) : std::to_string(v->get<long long>());
+    if (!r.contains(x))
+      p_.add(path(key), "must be " + r.text() + ", got " + text);
+    else if (!(x >= -2147483648.0 && x <= 2147483647.0))
+      p_.add(path(key), "must fit a 32-bit integer, got " + text);
     const double lo = std::max(r.lo, -2e9), hi = std::min(r.hi, 2e9);
-    return static_cast<int>(std::clamp<double>(static_cast<double>(x), lo, hi));
+    return static_cast<int>(std::clamp<double>(x, lo, hi));
   }
   bool boolean(const std::string& key, bool def) {
     const json* v = get(key);
@@ -256,11 +262,7 @@ class JsonParamReader final : public ParamVisitor {
   void integer(const ParamInfo& i, int& v) override { v = obj(i).integer(std::string(i.key), v, i.range); }
   void boolean(const ParamInfo& i, bool& v) override { v = obj(i).boolean(std::string(i.key), v); }
   void choice(const ParamInfo& i, int& v, std::span<const Choice> choices) override {
-    std::vector<std::string> names;
-    for (const Choice& c : choices) names.emplace_back(c.name);
-    const std::string got = obj(i).string(std::string(i.key), std::string(choiceName(choices, v)), names);
-    for (const Choice& c : choices)
-      if (c.name == got) v = c.value;
+    v = obj(i).choice(std::string(i.key), v, choices);
   }
   void vector(const ParamInfo& i, std::span<Real, 3> v) override {
     Vec3d def{};
