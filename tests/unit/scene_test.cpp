@@ -166,6 +166,10 @@ TEST(SceneLoader, GeometryProblems) {
   EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"dimension=4"}), "/dimension: must be 2 or 3"));
   EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"fluids.0.shape=\"sphere\""}), "/fluids/0/shape: must be one of"));
   EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"output.fps=1e7"}), "/output/fps: gives 10000001 frames"));
+  // a probe named t would repeat probes.csv's time column
+  EXPECT_TRUE(
+      hasProblem(problemsOf(kMinimal2D, {"probes={\"points\": [{\"name\": \"t\", \"position\": [0.1, 0.1]}]}"}),
+                 "/probes/points/0/name: must be non-empty, without commas, quotes or line breaks, and not \"t\""));
   // a name names the output folder: a NUL or a newline in it cannot
   EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"name=\"b\\u0000d\""}), "/name: must be a non-empty name"));
   EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"name=\"a\\nb\""}), "control characters, got \"a\\nb\""));

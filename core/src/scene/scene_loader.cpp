@@ -585,8 +585,11 @@ void checkEmittersSinksProbes(SceneDesc& s, Problems& p, const ReadState& st, do
     const std::string qp = "/probes/points/" + std::to_string(i);
     if (st.domainOk && !inside(q.position, s, tol))
       p.add(qp + "/position", "outside the domain, got " + vecText(q.position, dim));
-    if (q.name.empty() || q.name.find_first_of(",\"\n\r") != std::string::npos)
-      p.add(qp + "/name", "must be non-empty, without commas or quotes (a CSV column), got \"" + q.name + "\"");
+    if (q.name.empty() || q.name.find_first_of(",\"\n\r") != std::string::npos || q.name == "t")
+      p.add(qp + "/name",
+            "must be non-empty, without commas, quotes or line breaks, and not \"t\" (a column of probes.csv beside "
+            "its time column t), got " +
+                json(q.name).dump());
     for (std::size_t j = 0; j < i; ++j)
       if (s.probes[j].name == q.name)
         p.add(qp + "/name", "must be unique, \"" + q.name + "\" is /probes/points/" + std::to_string(j));
