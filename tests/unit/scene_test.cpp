@@ -166,6 +166,15 @@ TEST(SceneLoader, GeometryProblems) {
   EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"dimension=4"}), "/dimension: must be 2 or 3"));
   EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"fluids.0.shape=\"sphere\""}), "/fluids/0/shape: must be one of"));
   EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"output.fps=1e7"}), "/output/fps: gives 10000001 frames"));
+  // overlapping blocks would put two particles at the overlap's lattice sites; blocks meeting along
+  // a face are fine
+  const std::string first = "fluids=[{\"min\": [0, 0], \"max\": [0.5, 0.5]}, ";
+  EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {first + "{\"min\": [0.4, 0], \"max\": [0.6, 0.5]}]"}),
+                         "/fluids/1: overlaps /fluids/0"));
+  EXPECT_TRUE(
+      hasProblem(problemsOf(kMinimal2D, {first + "{\"shape\": \"disc\", \"center\": [0.55, 0.3], \"radius\": 0.1}]"}),
+                 "/fluids/1: overlaps /fluids/0"));
+  EXPECT_NO_THROW(parseScene(kMinimal2D, "test", {first + "{\"min\": [0.5, 0], \"max\": [0.7, 0.5]}]"}));
   // a probe named t would repeat probes.csv's time column
   EXPECT_TRUE(
       hasProblem(problemsOf(kMinimal2D, {"probes={\"points\": [{\"name\": \"t\", \"position\": [0.1, 0.1]}]}"}),

@@ -546,6 +546,44 @@ void checkFluids(const SceneDesc& s, Problems& p, const ReadState& st, double to
                       vecText(s.domainMin, dim) + " .. " + vecText(s.domainMax, dim));
     }
   }
+  // Blocks that overlap fill the overlap twice: two particles at each of its lattice sites, twice
+  // the mass there. (Blocks that meet along a face do not overlap.)
+  const auto overlap = [&](const FluidBlockDesc& a, const FluidBlockDesc& b) {
+    const auto boxSphere = [&](const FluidBlockDesc& box, const FluidBlockDesc& ball) {
+      double d2 = 0;  // squared distance from the centre to the box
+      for (int k = 0; k < dim; ++k) {
+        const auto u = static_cast<std::size_t>(k);
+        const double c = std::clamp(ball.center[u], box.min[u], box.max[u]) - ball.center[u];
+        d2 += c * c;
+      }
+      return std::sqrt(d2) < ball.radius - tol;
+    };
+    using Shape = FluidBlockDesc::Shape;
+    if (a.shape == Shape::Box && b.shape == Shape::Box) {
+      for (int k = 0; k < dim; ++k) {
+        const auto u = static_cast<std::size_t>(k);
+        if (!(std::min(a.max[u], b.max[u]) - std::max(a.min[u], b.min[u]) > tol)) return false;
+      }
+      return true;
+    }
+    if (a.shape == Shape::Sphere && b.shape == Shape::Sphere) {
+      double d2 = 0;
+      for (int k = 0; k < dim; ++k) {
+        const double c = a.center[static_cast<std::size_t>(k)] - b.center[static_cast<std::size_t>(k)];
+        d2 += c * c;
+      }
+      return std::sqrt(d2) < a.radius + b.radius - tol;
+    }
+    return a.shape == Shape::Box ? boxSphere(a, b) : boxSphere(b, a);
+  };
+  for (std::size_t i = 1; i < s.fluids.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (st.fluidOk[i] && st.fluidOk[j] && overlap(s.fluids[i], s.fluids[j])) {
+        p.add("/fluids/" + std::to_string(i), "overlaps /fluids/" + std::to_string(j) +
+                                                  ": the overlap would hold two particles at each lattice site; let "
+                                                  "the blocks meet without overlapping");
+        break;
+      }
 }
 
 void checkEmittersSinksProbes(SceneDesc& s, Problems& p, const ReadState& st, double tol) {
