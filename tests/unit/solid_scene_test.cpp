@@ -220,6 +220,12 @@ TEST(SolidMotion, SceneKeysAndTheirErrors) {
   // a motion that carries the solid out of the domain (1 m/s for the tank's run)
   EXPECT_TRUE(hasProblem(problemsOf(kTank2D, with(R"({"translation": {"type": "constant", "velocity": [1, 0]}})")),
                          "/solids/0/motion: the motion leaves the domain: at t = "));
+  // a sinusoid of 1 m whose period divides the spacing of the evenly spread check times (every
+  // one of them on a zero of the sine: it passed); its crest is checked too
+  auto fast = with(R"({"translation": {"type": "sinusoid", "amplitude": [1, 0], "period": 1e-4}})");
+  fast.push_back("time.end=1");
+  EXPECT_TRUE(
+      hasProblem(problemsOf(kTank2D, fast), "/solids/0/motion: the motion leaves the domain: at t = 2.5e-05 s"));
 }
 
 class TempDir {

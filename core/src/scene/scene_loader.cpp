@@ -679,9 +679,18 @@ void checkSolidsIn(SceneDesc& s, Problems& p) {
       const Motion<D> m = sd.template motion<D>();
       std::vector<double> times;
       for (int k = 0; k <= 1000; ++k) times.push_back(s.endTime * k / 1000);
-      for (const Signal* g : {&m.translation, &m.rotation})
+      for (const Signal* g : {&m.translation, &m.rotation}) {
         for (double t : g->times)
           if (t <= s.endTime) times.push_back(t);
+        // and a sinusoid's first crest and trough: with a period that divides the step of the
+        // even times, those may all fall on its zeros (amplitude 1 m, period 1e-4 s passed)
+        if (g->kind == Signal::Kind::Sinusoid)
+          for (const double target : {M_PI / 2, 3 * M_PI / 2}) {
+            const double t =
+                std::fmod(std::fmod(target - g->phase, 2 * M_PI) + 2 * M_PI, 2 * M_PI) / (2 * M_PI) * g->period;
+            if (t <= s.endTime) times.push_back(t);
+          }
+      }
       for (double t : times) {
         const auto pose = m.pose(t);
         bool within = true;
