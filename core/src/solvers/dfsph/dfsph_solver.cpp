@@ -964,8 +964,8 @@ requires SupportedDim<D> StepInfo DfsphSolver<D>::step(Real dtCap) {
     densityIterations_ += static_cast<std::uint64_t>(lastDensityIterations_);
     clock.lap(stageIds_[kDensitySolve]);
     if (!retry) break;
-    const Real vmax = this->maxSpeed();
-    const bool tooFast = vmax * dt > reach;
+    Real vmax = this->maxSpeed();
+    bool tooFast = vmax * dt > reach;
     if (!tooFast) {
       // The mean compression the move will leave, against the tolerance (a step the caller
       // shortened also leaves (1 - errorShare_) of the compression it started from). Where it
@@ -980,7 +980,8 @@ requires SupportedDim<D> StepInfo DfsphSolver<D>::step(Real dtCap) {
       };
       Real after = moved();
       bool fixable = true;
-      for (int extra = 0; after > allowed && extra < kMaxExtraSolves; ++extra) {
+      int extra = 0;
+      for (; after > allowed && extra < kMaxExtraSolves; ++extra) {
         const Real target = allowed - (after - lastPredictedError_);
         if (!(target > 0)) {
           fixable = false;
@@ -993,7 +994,12 @@ requires SupportedDim<D> StepInfo DfsphSolver<D>::step(Real dtCap) {
         after = moved();
       }
       clock.lap(stageIds_[kDensitySolve]);
-      if (!(after > allowed && (!fixable || after > kMaxMovedCompression * allowed))) break;
+      if (extra > 0) {
+        // the solve's continuation may have made the fluid too fast for the step after all
+        vmax = this->maxSpeed();
+        tooFast = vmax * dt > reach;
+      }
+      if (!tooFast && !(after > allowed && (!fixable || after > kMaxMovedCompression * allowed))) break;
     }
     ++rejectedSteps_;
     std::copy(savedVelocity_.begin(), savedVelocity_.end(), P.velocity.begin());
