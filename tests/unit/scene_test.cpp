@@ -153,6 +153,8 @@ TEST(SceneLoader, ListsEveryProblemWithItsPath) {
   EXPECT_TRUE(hasProblem(p, "/wcsph/colour: unknown key"));
   EXPECT_TRUE(hasProblem(p, "/time/end: must be > 0, got 0"));
   EXPECT_TRUE(hasProblem(p, "/kernel/support_radius: must be > /particle_spacing"));
+  EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"kernel.support_radius=1e38"}),
+                         "/kernel/support_radius: must be at most 50 x /particle_spacing (2.5 m"));
   EXPECT_GE(p.size(), 6u);
 }
 

@@ -425,6 +425,9 @@ void readProbes(Obj& root, SceneDesc& s, Problems& p) {
   });
 }
 
+/// The widest kernel support a scene may ask for, in particle spacings.
+constexpr double kMaxSupportSpacings = 50;
+
 /// The parameters every solver shares (kernel, gravity, time step limits, numerics).
 void readCommon(Sections& sec, SceneDesc& s, Problems& p) {
   const double dx = s.particleSpacing > 0 && std::isfinite(s.particleSpacing) ? s.particleSpacing : 0;
@@ -437,6 +440,11 @@ void readCommon(Sections& sec, SceneDesc& s, Problems& p) {
   if (dx > 0 && std::isfinite(h) && h > 0 && !(h > static_cast<double>(static_cast<Real>(dx))))
     p.add("/kernel/support_radius",
           "must be > /particle_spacing (" + fmt(dx) + "; 2 x spacing is usual), got " + fmt(h));
+  // (a support of 1e38 m left the kernel's normalisation at 0 in float: every mass infinite)
+  if (dx > 0 && std::isfinite(h) && h > kMaxSupportSpacings * dx)
+    p.add("/kernel/support_radius",
+          "must be at most " + fmt(kMaxSupportSpacings) + " x /particle_spacing (" + fmt(kMaxSupportSpacings * dx) +
+              " m; there a particle has about 7,900 neighbours in 2D, 520,000 in 3D), got " + fmt(h));
 }
 
 /// `solver` and the solver's own section; the sections of the other registered solvers are

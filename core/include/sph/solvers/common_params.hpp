@@ -59,7 +59,7 @@ struct CommonParams {
                    "kernel"},
                   kernel, kKernelChoices);
     v.real({"support_radius", "m", "h: kernel support and neighbour-grid cell size", Range::positive(), "kernel", false,
-            "(and > /particle_spacing)", "2 x `particle_spacing`"},
+            "(and > /particle_spacing, at most 50 x it)", "2 x `particle_spacing`"},
            supportRadius);
     v.vector({"gravity", "m/s²", "body acceleration", Range::any(), ".", true, {}, "-9.81 along the last axis"},
              gravity);
