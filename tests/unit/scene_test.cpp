@@ -198,7 +198,20 @@ TEST(SceneLoader, RefusesWhatDoesNotFitInMemory) {
   try {
     checkMemory(s, 1e9);
   } catch (const SceneError& e) {
-    EXPECT_NE(std::string(e.what()).find("too many particles"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/fluids/0: too many particles"), std::string::npos) << e.what();
+  }
+  // an emitter that would add more than the counts hold is named, with its own advice
+  const SceneDesc jet = parseScene(kMinimal2D, "test",
+                                   {"emitters=[{\"position\": [0.7, 0.7], \"direction\": [0, -1], \"radius\": 0.1, "
+                                    "\"speed\": 1e38}]"});
+  try {
+    checkMemory(jet, 1e9);
+    ADD_FAILURE() << "accepted";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("/emitters/0: too many particles: more than 1e18 particles (use a larger "
+                                         "spacing, or a lower rate, speed or radius)"),
+              std::string::npos)
+        << e.what();
   }
   EXPECT_NO_THROW(checkMemory(parseScene(kMinimal2D, "test")));
 }

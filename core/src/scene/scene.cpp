@@ -138,15 +138,29 @@ double availableMemoryBytes() {
 
 void checkMemory(const SceneDesc& s, double available) {
   if (available <= 0) available = availableMemoryBytes();
-  double n = 0;
-  for (auto c : countBlockParticles(s)) n += static_cast<double>(c);
-  for (const auto& e : s.emitters) n += static_cast<double>(emitterTotalParticles(s, e));
+  // the total, and the block or emitter that brings the most (the one to change)
+  double n = 0, most = -1;
+  std::string where = "/fluids";
+  const auto count = [&](double c, const std::string& path) {
+    n += c;
+    if (c > most) most = c, where = path;
+  };
+  const auto blocks = countBlockParticles(s);
+  for (std::size_t i = 0; i < blocks.size(); ++i) count(static_cast<double>(blocks[i]), "/fluids/" + std::to_string(i));
+  for (std::size_t i = 0; i < s.emitters.size(); ++i)
+    count(static_cast<double>(emitterTotalParticles(s, s.emitters[i])), "/emitters/" + std::to_string(i));
   const double need = estimateMemoryBytes(s.dimension, n);
   if (need > available) {
     std::ostringstream m;
     m.precision(3);
-    m << "/fluids: too many particles: " << n << " particles need about " << need / 1e9 << " GB, but only "
-      << available / 1e9 << " GB of memory are available (use a larger spacing)";
+    m << where << ": too many particles: ";
+    if (n >= 1e18)  // the counts saturate there
+      m << "more than 1e18 particles";
+    else
+      m << n << " particles (" << most << " from " << where << ") need about " << need / 1e9 << " GB, but only "
+        << available / 1e9 << " GB of memory are available";
+    m << (where.rfind("/emitters", 0) == 0 ? " (use a larger spacing, or a lower rate, speed or radius)"
+                                           : " (use a larger spacing)");
     throw SceneError(s.name + ": refused before building:", {m.str()});
   }
 }
