@@ -1,5 +1,6 @@
 """Bad input is a Python exception with the command's message, never a crash."""
 import math
+import re
 
 import numpy as np
 import pytest
@@ -28,7 +29,15 @@ def test_broken_scenes_give_the_commands_messages(name, tmp_path):
     # the same message as `sphkit run` prints ("sphkit: " + message), every problem on its line
     p = run_cli("run", BROKEN / name, "--out", tmp_path / "never", check=False)
     assert p.returncode == 2
-    assert "sphkit: " + message in p.stderr, f"{name}:\n{p.stderr}\nvs\n{message}"
+    # the memory available is read at each call and moves between the two (24.7 against 24.8 GB
+    # while other tests ran): compared as a number, not as text
+    memory = re.compile(r"only ([0-9.e+]+) GB of memory")
+    ours, stderr = message, p.stderr
+    if memory.search(message) and memory.search(stderr):
+        a, b = float(memory.search(message).group(1)), float(memory.search(stderr).group(1))
+        assert abs(a - b) <= 0.05 * a + 0.2, f"{name}: {a} GB against {b} GB"
+        ours, stderr = memory.sub("only X GB of memory", ours), memory.sub("only X GB of memory", stderr)
+    assert "sphkit: " + ours in stderr, f"{name}:\n{p.stderr}\nvs\n{message}"
     assert e.problems == [line[2:] for line in message.splitlines()[1:]]
     for problem, path in zip(e.problems, e.paths):
         assert (path is None) == (not problem.startswith("/")) and (path is None or problem.startswith(path + ": "))
