@@ -325,6 +325,12 @@ def test_resume_bitwise(tmp):
     for name in ("frame_000002.csv", "checkpoint_final.sphc"):
         check((a / name).read_bytes() == (b / name).read_bytes(), f"{name}: resumed run differs from the uninterrupted one")
     check(not (b / "frame_000000.csv").exists(), "a resumed run does not rewrite the frames before its checkpoint")
+    # an interval too short for the checkpoint count (1e-22 s): one every step, not none (its count overflowed)
+    d = tmp / "d"
+    run_ok("run", "--end-time", 0.002, "--format", "none", "--checkpoint-every", 1e-22, "--max-steps", 4, "--out", d,
+           "--quiet")
+    periodic = [f for f in os.listdir(d) if f.startswith("checkpoint_") and f != "checkpoint_final.sphc"]
+    check(len(periodic) >= 3, f"a checkpoint a step at --checkpoint-every 1e-22: {sorted(os.listdir(d))}")
     # and the same run without checkpoints at all
     c = tmp / "c"
     run_ok("run", *common, "--out", c)

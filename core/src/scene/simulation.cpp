@@ -94,7 +94,10 @@ RunStatus SimulationBase::run(RunObserver* obs, std::uint64_t maxSteps, double u
     const StepInfo info = step(scheduleCap(*this, progress_, until));
     consumeDueFrames(*this, progress_, obs);
     if (checkpointInterval_ > 0) {
-      const auto due = static_cast<std::uint64_t>(std::floor(time() / checkpointInterval_ + 1e-9));
+      // (an interval so short that the count would not fit 62 bits, 1e-22 s, writes one every step:
+      // the cast overflowed and wrote none)
+      const double q = std::floor(time() / checkpointInterval_ + 1e-9);
+      const std::uint64_t due = q < 4.6e18 ? static_cast<std::uint64_t>(q) : progress_.checkpointsWritten + 1;
       if (due > progress_.checkpointsWritten && !finished()) {
         progress_.checkpointsWritten = due;
         if (obs) obs->checkpoint(due);
