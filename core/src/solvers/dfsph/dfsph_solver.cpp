@@ -880,8 +880,8 @@ int DfsphSolver<D>::divergenceSolve(Real dt) {
 
 template <int D>
 requires SupportedDim<D>
-int DfsphSolver<D>::densitySolve(Real dt) {
-  const int it = solve(true, dt);
+int DfsphSolver<D>::densitySolve(Real dt, Real target) {
+  const int it = solve(true, dt, target);
   this->checkFinite(kStageNames[kDensitySolve], "velocity", nullptr, &this->particles_.velocity);
   return it;
 }
@@ -987,8 +987,7 @@ requires SupportedDim<D> StepInfo DfsphSolver<D>::step(Real dtCap) {
           fixable = false;
           break;
         }
-        const int more = solve(true, dt, target);
-        this->checkFinite(kStageNames[kDensitySolve], "velocity", nullptr, &P.velocity);
+        const int more = densitySolve(dt, target);
         lastDensityIterations_ += more;
         densityIterations_ += static_cast<std::uint64_t>(more);
         after = moved();

@@ -91,8 +91,9 @@ class DfsphSolver final : public SolverBase<D> {
   void viscosity();
   /// The CFL step of the current velocities and accelerations, s.
   Real timeStep(Real dtCap) const;
-  /// Makes the predicted density rest density; returns the iterations taken.
-  int densitySolve(Real dt);
+  /// Makes the predicted density rest density; returns the iterations taken. A `target` >= 0
+  /// continues the last density solve to that mean predicted compression (solve()).
+  int densitySolve(Real dt, Real target = -1);
 
  private:
   template <class F>
