@@ -216,14 +216,7 @@ void reschedule(sph::SimulationBase& s, double end, double fps) {
   const double last = any ? s.frameTime(std::min(p.nextFrame, s.frameCount()) - 1) : 0;
   s.setEndTime(end);
   s.setFps(fps);
-  const double tol = 1e-9 * std::max(1.0, end);
-  const std::uint64_t count = s.frameCount();
-  std::uint64_t k = 0;
-  if (any) {
-    if (fps > 0) k = static_cast<std::uint64_t>(std::max(0.0, std::floor(last * fps) - 1));
-    while (k < count && s.frameTime(k) <= last + tol) ++k;
-  }
-  p.nextFrame = k;
+  p.nextFrame = any ? s.framesReachedBy(last) : 0;
   s.setProgress(p);
 }
 

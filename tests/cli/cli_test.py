@@ -331,6 +331,21 @@ def test_resume_bitwise(tmp):
            "--quiet")
     periodic = [f for f in os.listdir(d) if f.startswith("checkpoint_") and f != "checkpoint_final.sphc"]
     check(len(periodic) >= 3, f"a checkpoint a step at --checkpoint-every 1e-22: {sorted(os.listdir(d))}")
+    # a run resumed to a later end time, into its own folder: the first run's end (0.015 s, off
+    # the 100 fps grid) was its frame 2; the resumed run writes the grid's frame 2 (0.02 s) over it,
+    # and the .pvd lists each file at the time the file holds (it listed the old file at 0.02 s)
+    import meshio
+    e = tmp / "e"
+    run_ok("run", "--end-time", 0.015, "--fps", 100, "--format", "vtk", "--quiet", "--checkpoint-every", 0.01,
+           "--out", e)
+    out, _ = run_ok("run", "--end-time", 0.03, "--fps", 100, "--format", "vtk", "--quiet", "--json", "--resume",
+                    e / "checkpoint_final.sphc", "--out", e)
+    check(json.loads(out)["frames"] == 2, f"frames 0.02 and 0.03 s written after the resume: {out}")
+    listed = [(float(d.get("timestep")), d.get("file")) for d in ET.parse(e / "dam_break_2d.pvd").iter("DataSet")]
+    check([t for t, _ in listed] == [0, 0.01, 0.02, 0.03], f"the resumed series: {listed}")
+    for t, f in listed:
+        held = float(meshio.read(e / f).field_data["TimeValue"].ravel()[0])
+        check(abs(held - t) < 1e-9, f"{f}: listed at t = {t}, holds t = {held}")
     # and the same run without checkpoints at all
     c = tmp / "c"
     run_ok("run", *common, "--out", c)

@@ -324,13 +324,19 @@ TEST(Checkpoint, ResumeIsBitwiseIdenticalWithEmittersAndSinks) {
   auto& a = static_cast<Simulation<3>&>(*first);
   for (int i = 0; i < 150; ++i) ref.step(), a.step();
   const auto file = std::filesystem::temp_directory_path() / ("sph_ckpt_" + std::to_string(::getpid()) + ".sphc");
+  // a run counter the checkpoint keeps as it was, and the schedule's position, which the resume
+  // takes from the clock: the frames k / fps at or before t (t is before the end time)
   RunProgress pr;
   pr.nextFrame = 7;
+  pr.checkpointsWritten = 5;
   a.setProgress(pr);
   writeCheckpoint(file, a);
   AnySimulation resumed = makeSimulation(s);
   readCheckpoint(file, *resumed);
-  EXPECT_EQ(resumed->progress().nextFrame, 7u);
+  ASSERT_GT(s.fps, 0);
+  ASSERT_LT(a.time(), s.endTime);
+  EXPECT_EQ(resumed->progress().nextFrame, static_cast<std::uint64_t>(std::floor(a.time() * s.fps)) + 1);
+  EXPECT_EQ(resumed->progress().checkpointsWritten, 5u);
   auto& b = static_cast<Simulation<3>&>(*resumed);
   expectSameState(a, b);
   for (int i = 0; i < 450; ++i) ref.step(), b.step();

@@ -113,7 +113,10 @@ void restore(const std::string& data, const std::string& file, Simulation<D>& si
   const auto steps = r.get<std::uint64_t>("the clock");
   const auto nextId = r.get<std::uint64_t>("the particle ids");
   RunProgress progress;
-  progress.nextFrame = r.get<std::uint64_t>("the run counters");
+  // (the frame count the run had reported; the schedule resumes from the clock instead, which
+  // gives the same count unless the end time changed: a run that ended at 0.05 s, off the frame
+  // grid, wrote that end as frame 2, and resumed to 0.1 s its frame 2 is the grid's 0.0667 s)
+  (void)r.get<std::uint64_t>("the run counters");
   progress.checkpointsWritten = r.get<std::uint64_t>("the run counters");
   SimulationCounters c;
   const auto emitters = r.get<std::uint64_t>("the emitter counters");
@@ -156,6 +159,7 @@ void restore(const std::string& data, const std::string& file, Simulation<D>& si
   sim.particles() = std::move(P);
   sim.solver().setClock(time, steps);
   sim.setCounters(c);
+  progress.nextFrame = sim.framesReachedBy(time);
   sim.setProgress(progress);
 }
 

@@ -57,11 +57,16 @@ double SimulationBase::frameTime(std::uint64_t k) const {
 
 namespace {
 
+/// True when the clock at t has reached frame k (to 1e-9 of the end time: the steps land on the
+/// frame times in float).
+bool frameReached(const SimulationBase& sim, std::uint64_t k, double t) {
+  return t >= sim.frameTime(k) - 1e-9 * std::max(1.0, sim.endTime());
+}
+
 /// Reports the frames whose time the clock has reached and moves past them.
 void consumeDueFrames(SimulationBase& sim, RunProgress& progress, RunObserver* obs) {
   const std::uint64_t frames = sim.frameCount();
-  const double tol = 1e-9 * std::max(1.0, sim.endTime());
-  while (progress.nextFrame < frames && sim.time() >= sim.frameTime(progress.nextFrame) - tol) {
+  while (progress.nextFrame < frames && frameReached(sim, progress.nextFrame, sim.time())) {
     if (obs) obs->frame(progress.nextFrame);
     ++progress.nextFrame;
   }
@@ -78,6 +83,15 @@ double scheduleCap(const SimulationBase& sim, const RunProgress& progress, doubl
 }
 
 }  // namespace
+
+std::uint64_t SimulationBase::framesReachedBy(double t) const {
+  // the frame times rise with k (the end frame, when off the grid, comes after the grid's last)
+  const std::uint64_t frames = frameCount();
+  std::uint64_t k = scene_.fps > 0 ? static_cast<std::uint64_t>(std::max(0.0, std::floor(t * scene_.fps) - 1)) : 0;
+  k = std::min(k, frames);
+  while (k < frames && frameReached(*this, k, t)) ++k;
+  return k;
+}
 
 StepInfo SimulationBase::advance() {
   consumeDueFrames(*this, progress_, nullptr);

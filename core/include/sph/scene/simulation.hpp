@@ -103,6 +103,10 @@ class SimulationBase {
   /// does not depend on the formats written.
   std::uint64_t frameCount() const;
   double frameTime(std::uint64_t k) const;
+  /// How many frames of the schedule a run that reached time t has reported: those at or before
+  /// t (to the schedule's tolerance). A checkpoint resumes its schedule from there, so that a run
+  /// continued to a later end time writes the frames its first end time did not have.
+  std::uint64_t framesReachedBy(double t) const;
   /// Changes the frame rate (before the run: it changes the step caps, hence the trajectory).
   void setFps(double fps) { scene_.fps = fps; }
   /// Seconds of simulated time between checkpoints (0: none).
