@@ -112,8 +112,10 @@ struct WcsphParams {
                    "particle shifting after each move: none, or lind: dr_i = -A hs U dt grad C_i, C the "
                    "particle concentration (Lind et al. 2012), tangential only at the free surface"},
                   shifting, kShiftingChoices);
+    // (at most 100: dam_break_2d with shifting ran to 0.6 s at A = 256 and came apart at 512, its
+    // particles piled onto one another at a density 1e19 x rho0; validation uses 1-16)
     v.real({"shifting_coefficient", "", "A in the shifting diffusivity D = A hs U dt (Lind et al. 2012: 2)",
-            Range::positive(), "", true},
+            Range::leftOpen(0, 100), "", true},
            shiftingCoefficient);
     v.enumeration({"shifting_velocity", "",
                    "U in the shifting diffusivity: particle, the particle's own speed |v_i| (Lind et al. 2012); "
