@@ -822,6 +822,18 @@ TEST(TriangleMeshTest, BrokenMeshesAreRefusedWithCounts) {
   TriangleMesh nan = test::boxMesh({0, 0, 0}, {1, 1, 1});
   nan.vertices[3].y = std::numeric_limits<double>::quiet_NaN();
   EXPECT_GEOMETRY_ERROR(validateMesh(nan, "m"), "file", "1 vertex with non-finite coordinates, the first is vertex 3");
+  // as an OBJ importer gives it: a vertex per face corner, the bad one copied into each of its
+  // triangles; welded, it is still one vertex
+  TriangleMesh corners;
+  for (const auto& f : nan.triangles) {
+    const auto base = static_cast<std::uint32_t>(corners.vertices.size());
+    for (const std::uint32_t v : f) corners.vertices.push_back(nan.vertices[v]);
+    corners.triangles.push_back({base, base + 1, base + 2});
+  }
+  ASSERT_GT(corners.vertices.size(), nan.vertices.size());
+  EXPECT_GEOMETRY_ERROR(validateMesh(weldVertices(corners), "m"), "file",
+                        "has 1 vertex with non-finite coordinates, the first is vertex ");
+  EXPECT_GEOMETRY_ERROR(validateMesh(weldVertices(corners), "m"), "file", " at (1, nan, 0)");
   const MeshTopology t = analyzeMesh(test::twoTetsSharingAnEdge());
   EXPECT_EQ(t.openEdges, 0u);
   EXPECT_EQ(t.misorientedEdges, 0u);

@@ -319,6 +319,12 @@ TEST(MeshSolidTest, BadFilesAreRefusedWithTheirProblem) {
         "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty float z\n"
         "element face 12\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n");
   EXPECT_GEOMETRY_ERROR(load("short.ply"), "file", "(a truncated file?)");
+  // a negative index (assimp reads it as 2^32 - 1) is shown as the file wrote it
+  write("negative.ply",
+        "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+        "element face 4\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
+        "3 0 2 1\n3 0 1 3\n3 -1 3 2\n3 1 2 3\n");
+  EXPECT_GEOMETRY_ERROR(load("negative.ply"), "file", "face 2 names vertex -1 of 4");
   test::writeMesh(test::boxMesh(dvec3(0), dvec3(1)), dir.file("cut.ply"), MeshFormat::PlyBinary);
   std::filesystem::resize_file(dir.file("cut.ply"), std::filesystem::file_size(dir.file("cut.ply")) * 2 / 3);
   EXPECT_GEOMETRY_ERROR(load("cut.ply"), "file", "cannot read mesh file");
@@ -336,7 +342,12 @@ TEST(MeshSolidTest, BadFilesAreRefusedWithTheirProblem) {
   test::writeMesh(test::boxMesh(dvec3(0), dvec3(1)), cube, MeshFormat::StlBinary);
   EXPECT_GEOMETRY_ERROR(loadMeshSolid(cube, {0, 0.1f}), "voxel_size", "> 0");
   EXPECT_GEOMETRY_ERROR(loadMeshSolid(cube, {0.1f, -1}), "band_width", "> 0");
-  EXPECT_GEOMETRY_ERROR(loadMeshSolid(cube, {1e-5f, 0.1f}), "voxel_size", "too fine");
+  EXPECT_GEOMETRY_ERROR(loadMeshSolid(cube, {1e-5f, 0.1f}), "voxel_size", "1e-05 m is too fine");
+  // a scaled mesh: the voxel size as the scene gave it (the SDF's own is 1e-5 / 0.001 = 0.01)
+  Placement<3> small;
+  small.scale = 0.001f;
+  EXPECT_GEOMETRY_ERROR(loadMeshSolid(cube, {1e-8f, 1e-4f}, small), "voxel_size",
+                        "1e-08 m is too fine for mesh '" + cube + "' (scaled 0.001 x)");
   Placement<3> p;
   p.scale = -2;
   EXPECT_GEOMETRY_ERROR(loadMeshSolid(dir.file("missing.obj"), opt, p), "scale", "> 0");

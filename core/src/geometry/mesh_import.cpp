@@ -2,6 +2,7 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <assimp/Importer.hpp>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -59,10 +60,14 @@ TriangleMesh readMeshFile(const std::string& path) {
       if (f.mNumIndices == 0 || !f.mIndices)
         throw GeometryError("file", what + "face " + std::to_string(i) + " has no vertices (a truncated file?)");
       for (unsigned c = 0; c < f.mNumIndices; ++c)
-        if (f.mIndices[c] >= m->mNumVertices)
-          throw GeometryError("file", what + "face " + std::to_string(i) + " names vertex " +
-                                          std::to_string(f.mIndices[c]) + " of " + std::to_string(m->mNumVertices) +
-                                          " (a truncated or corrupt file?)");
+        if (const unsigned v = f.mIndices[c]; v >= m->mNumVertices) {
+          // assimp keeps indices unsigned: a negative one in the file comes out near 2^32
+          const std::string index = v > 0x7fffffffu
+                                        ? std::to_string(static_cast<std::int64_t>(v) - (std::int64_t(1) << 32))
+                                        : std::to_string(v);
+          throw GeometryError("file", what + "face " + std::to_string(i) + " names vertex " + index + " of " +
+                                          std::to_string(m->mNumVertices) + " (a truncated or corrupt file?)");
+        }
     }
   }
   scene = importer.ApplyPostProcessing(aiProcess_Triangulate);

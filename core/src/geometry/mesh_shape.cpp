@@ -197,7 +197,7 @@ std::size_t MeshShape::memoryBytes() const {
 }
 
 std::shared_ptr<const MeshShape> makeMeshShape(TriangleMesh mesh, const MeshSdfOptions& options,
-                                               const std::string& name) {
+                                               const std::string& name, double scale) {
   requirePositive(options.voxelSize, "voxel_size");
   requirePositive(options.bandWidth, "band_width");
   const MeshTopology topology = validateMesh(mesh, name, "file");
@@ -210,7 +210,8 @@ std::shared_ptr<const MeshShape> makeMeshShape(TriangleMesh mesh, const MeshSdfO
   const double v = options.voxelSize;
   const double voxels = area / (v * v) * 2 * (std::ceil(options.bandWidth / v) + 2);
   if (voxels > 4e8)
-    throw GeometryError("voxel_size", formatNumber(v) + " is too fine for " + name +
+    throw GeometryError("voxel_size", formatNumber(static_cast<Real>(v * scale)) + " m is too fine for " + name +
+                                          (scale != 1 ? " (scaled " + formatNumber(scale) + " x)" : "") +
                                           ": its distance field would need " + formatNumber(std::round(voxels)) +
                                           " voxels (limit 4e8)");
   return std::shared_ptr<const MeshShape>(new MeshShape(std::move(mesh), topology, options));
@@ -222,7 +223,7 @@ Solid<3> loadMeshSolid(const std::string& path, const MeshSdfOptions& options, c
   requirePositive(options.voxelSize, "voxel_size");
   requirePositive(options.bandWidth, "band_width");
   const MeshSdfOptions local{options.voxelSize / T.scale(), options.bandWidth / T.scale()};
-  return Solid<3>(makeMeshShape(readMeshFile(path), local, "mesh '" + path + "'"), placement, interior);
+  return Solid<3>(makeMeshShape(readMeshFile(path), local, "mesh '" + path + "'", T.scale()), placement, interior);
 }
 
 }  // namespace sph

@@ -21,7 +21,7 @@ bool meshSupport() {
 TriangleMesh readMeshFile(const std::string&) {
   noMeshSupport();
 }
-std::shared_ptr<const MeshShape> makeMeshShape(TriangleMesh, const MeshSdfOptions&, const std::string&) {
+std::shared_ptr<const MeshShape> makeMeshShape(TriangleMesh, const MeshSdfOptions&, const std::string&, double) {
   noMeshSupport();
 }
 Solid<3> loadMeshSolid(const std::string&, const MeshSdfOptions&, const Placement<3>&, Interior) {

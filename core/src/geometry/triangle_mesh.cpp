@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <numbers>
@@ -50,15 +52,23 @@ std::string plural(std::size_t n, const std::string& one, const std::string& man
 TriangleMesh weldVertices(const TriangleMesh& mesh) {
   checkIndices(mesh);
   TriangleMesh out;
-  std::map<std::array<double, 3>, std::uint32_t> at;  // exact position -> new index
+  std::map<std::array<double, 3>, std::uint32_t> at;                // exact position -> new index
+  std::map<std::array<std::uint64_t, 3>, std::uint32_t> nonFinite;  // the bits of a non-finite one
   std::vector<std::uint32_t> remap(mesh.vertices.size(), std::numeric_limits<std::uint32_t>::max());
   auto index = [&](std::uint32_t i) {
     if (remap[i] != std::numeric_limits<std::uint32_t>::max()) return remap[i];
     const dvec3& v = mesh.vertices[i];
     const auto next = static_cast<std::uint32_t>(out.vertices.size());
-    if (!finite(v)) {  // NaN has no order: never merged
-      out.vertices.push_back(v);
-      return remap[i] = next;
+    if (!finite(v)) {
+      // NaN has no order: merged by its bits, so that a file's one bad vertex, which an OBJ
+      // importer copies into every face corner, is counted once
+      std::array<std::uint64_t, 3> bits;
+      std::memcpy(bits.data(), &v.x, sizeof(double));
+      std::memcpy(bits.data() + 1, &v.y, sizeof(double));
+      std::memcpy(bits.data() + 2, &v.z, sizeof(double));
+      const auto [it, added] = nonFinite.try_emplace(bits, next);
+      if (added) out.vertices.push_back(v);
+      return remap[i] = it->second;
     }
     const auto [it, added] = at.try_emplace({v.x, v.y, v.z}, next);
     if (added) out.vertices.push_back(v);
@@ -129,7 +139,8 @@ MeshTopology validateMesh(const TriangleMesh& mesh, const std::string& name, con
   if (t.triangles == 0) problems.push_back("has no triangles (only points or lines, or nothing at all)");
   if (t.nonFiniteVertices)
     problems.push_back("has " + plural(t.nonFiniteVertices, "vertex", "vertices") +
-                       " with non-finite coordinates, the first is vertex " + std::to_string(t.firstNonFinite));
+                       " with non-finite coordinates, the first is vertex " + std::to_string(t.firstNonFinite) +
+                       " at " + at(static_cast<std::uint32_t>(t.firstNonFinite)));
   if (t.degenerateTriangles) {
     const auto& f = mesh.triangles[t.firstDegenerate];
     problems.push_back("has " + plural(t.degenerateTriangles, "degenerate triangle", "degenerate triangles") +

@@ -88,7 +88,7 @@ class MeshShape final : public Shape<3> {
   bool nearestInBand(const glm::dvec3& x, Nearest& out) const;
   MeshShape(TriangleMesh mesh, MeshTopology topology, const MeshSdfOptions& options);
   friend std::shared_ptr<const MeshShape> makeMeshShape(TriangleMesh mesh, const MeshSdfOptions& options,
-                                                        const std::string& name);
+                                                        const std::string& name, double scale);
 
   TriangleMesh mesh_;
   MeshTopology topology_;
@@ -100,9 +100,10 @@ class MeshShape final : public Shape<3> {
 
 /// Validates the mesh (validateMesh with `name` in the message, key "file") and builds its SDF;
 /// options in the mesh's own units. Throws GeometryError for invalid options ("voxel_size",
-/// "band_width") or a grid of more than 4e8 voxels.
+/// "band_width") or a grid of more than 4e8 voxels. `scale` is the placement's: the messages give
+/// the voxel size in the scene's units (x scale), as the scene wrote it.
 std::shared_ptr<const MeshShape> makeMeshShape(TriangleMesh mesh, const MeshSdfOptions& options,
-                                               const std::string& name);
+                                               const std::string& name, double scale = 1);
 
 /// readMeshFile + makeMeshShape + Solid: options in world units (divided by placement.scale for
 /// the mesh's own frame).
