@@ -12,6 +12,7 @@ from typing import Any, Callable, Iterable, Iterator, Mapping, MutableMapping, N
 import numpy as np
 
 from . import _core
+from ._errors import SceneError
 from ._views import ParticleArray, wrap
 
 #: The build's real type: the dtype of every float particle array (float32 unless sphkit was
@@ -32,6 +33,33 @@ def _jsonable(v):
     raise TypeError(f"{type(v).__name__} is not a JSON value")
 
 
+def _non_finite(value, path: str = "") -> Iterator[str]:
+    """The problems of the NaN and infinite numbers in a scene value, each with its JSON path:
+    JSON has no such numbers, so json.dumps would write a text the scene reader refuses as a whole
+    ("not valid JSON"), without saying where."""
+    if isinstance(value, Mapping):
+        for k, v in value.items():
+            yield from _non_finite(v, f"{path}/{k}")
+    elif isinstance(value, (list, tuple, np.ndarray)):
+        for i, v in enumerate(value):
+            yield from _non_finite(v, f"{path}/{i}")
+    elif isinstance(value, (numbers.Real, np.generic)) and not isinstance(value, (bool, np.bool_)):
+        try:
+            x = float(value)
+        except (TypeError, ValueError):
+            return
+        if not math.isfinite(x):
+            yield f"{path or '/'}: must be a finite number, got {x}"
+
+
+def _refuse_non_finite(value, path: str, source: str) -> None:
+    problems = list(_non_finite(value, path))
+    if problems:
+        n = len(problems)
+        raise SceneError(f"{source}: invalid scene ({n} problem{'s' if n > 1 else ''}):\n  " + "\n  ".join(problems),
+                         problems)
+
+
 def _override_strings(overrides) -> list[str]:
     """`--set` strings ("wcsph.stiffness=200000.0") from a dict or a list of such strings."""
     if overrides is None:
@@ -43,6 +71,7 @@ def _override_strings(overrides) -> list[str]:
         for key, value in overrides.items():
             if not isinstance(key, str) or not key:
                 raise TypeError(f"overrides: keys are key paths like 'wcsph.stiffness', got {key!r}")
+            _refuse_non_finite(value, "/" + key.replace(".", "/"), "overrides")
             try:
                 text = json.dumps(value, default=_jsonable)
             except (TypeError, ValueError) as e:
@@ -78,6 +107,7 @@ def load(scene: SceneLike = None, overrides: Union[Mapping[str, Any], Iterable[s
     if scene is None:
         core = _core.load_default(ov, res)
     elif isinstance(scene, Mapping):
+        _refuse_non_finite(scene, "", "scene (dict)")
         core = _core.load_text(json.dumps(scene, default=_jsonable), "scene (dict)", ov, res)
     elif isinstance(scene, (str, os.PathLike)):
         core = _core.load_file(os.fspath(scene), ov, res)

@@ -54,7 +54,8 @@ def test_overrides_with_a_wrong_path_or_type_are_scene_errors():
         ({"particle_spacing.x": 1}, "/particle_spacing is number"),
         ({"gravity": [0, -9.81, 0]}, "/gravity: must be an array of 2 numbers"),
         ({"wcsph.equation_of_state": "ideal"}, '/wcsph/equation_of_state: must be one of "linear", "tait", got "ideal"'),
-        ({"time.end": math.nan}, "/time/end: must be a number"),
+        ({"time.end": math.nan}, "/time/end: must be a finite number, got nan"),
+        ({"fluids.0.max": np.array([0.5, np.inf])}, "/fluids/0/max/1: must be a finite number, got inf"),
         (["fluids.0.spacing"], "must be key.path=value"),
     ]
     for overrides, text in cases:
@@ -74,6 +75,14 @@ def test_overrides_with_a_wrong_path_or_type_are_scene_errors():
     with pytest.raises(sphkit.SceneError, match="/particle_spacing: must be > 0, got 0"):
         sphkit.load({"dimension": 2, "domain": {"min": [0, 0], "max": [1, 1]}, "particle_spacing": 0,
                      "fluids": [{"min": [0, 0], "max": [0.5, 0.5]}]})
+    # JSON has no NaN: a dict's non-finite numbers are named by their paths (json.dumps wrote
+    # NaN, which the reader refused as "not valid JSON" without saying where)
+    with pytest.raises(sphkit.SceneError) as info:
+        sphkit.load({"dimension": 2, "domain": {"min": [0, 0], "max": [1, np.float32("inf")]},
+                     "particle_spacing": math.nan, "fluids": [{"min": [0, 0], "max": [0.5, 0.5]}]})
+    assert info.value.problems == ["/domain/max/1: must be a finite number, got inf",
+                                   "/particle_spacing: must be a finite number, got nan"]
+    assert str(info.value).startswith("scene (dict): invalid scene (2 problems):\n  /domain/max/1: ")
     with pytest.raises(sphkit.SceneError, match="no such scene file"):
         sphkit.load(ROOT / "no_such_scene.json")
     with pytest.raises(sphkit.SceneError, match="is a folder"):

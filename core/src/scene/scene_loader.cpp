@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <system_error>
+#include <vector>
 
 #include "json_reader.hpp"
 #include "sph/geometry/mesh_solid.hpp"
@@ -37,9 +39,49 @@ bool inside(const Vec3d& x, const SceneDesc& s, double tol) {
   return true;
 }
 
-json parseJson(std::string_view text, const std::string& source) {
+/// Parses a scene's text. A key given twice in one object is a problem at its JSON path (the
+/// parser keeps the last silently, so the first would be ignored without a word).
+json parseJson(std::string_view text, const std::string& source, Problems& p) {
+  // where the parser is: per open object its keys and the current one, per array the index
+  struct Level {
+    bool object;
+    std::set<std::string> keys;
+    std::string key;
+    std::size_t index = 0;
+  };
+  std::vector<Level> levels;
+  auto here = [&] {
+    std::string path;
+    for (const Level& l : levels) path += "/" + (l.object ? l.key : std::to_string(l.index));
+    return path;
+  };
+  auto elementDone = [&] {
+    if (!levels.empty() && !levels.back().object) ++levels.back().index;
+  };
+  const json::parser_callback_t track = [&](int, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+      case json::parse_event_t::array_start:
+        levels.push_back({event == json::parse_event_t::object_start, {}, {}, 0});
+        break;
+      case json::parse_event_t::key:
+        levels.back().key = parsed.get<std::string>();
+        if (!levels.back().keys.insert(levels.back().key).second)
+          p.add(here(), "is given twice in its object (a JSON reader keeps only the last: remove one)");
+        break;
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        levels.pop_back();
+        elementDone();
+        break;
+      case json::parse_event_t::value:
+        elementDone();
+        break;
+    }
+    return true;
+  };
   try {
-    return json::parse(text.begin(), text.end(), nullptr, true, /*ignore_comments=*/false);
+    return json::parse(text.begin(), text.end(), track, true, /*ignore_comments=*/false);
   } catch (const json::parse_error& e) {
     // e.byte is the 1-based offset of the error; turn it into a line and column.
     std::size_t line = 1, col = 1;
@@ -863,10 +905,12 @@ std::string_view defaultSceneText() {
 
 SceneDesc parseScene(std::string_view text, const std::string& source, const std::vector<std::string>& overrides,
                      const std::string& defaultName, const std::filesystem::path& baseDir) {
-  json doc = parseJson(text, source);
+  Problems duplicates;
+  json doc = parseJson(text, source, duplicates);
   Problems p;
   for (const auto& ov : overrides) applyOverride(doc, ov, p);
   if (!p.list.empty()) throw SceneError(source + ": bad --set:", p.list);
+  p.list = duplicates.list;
 
   SceneDesc s;
   ReadState st;
