@@ -458,6 +458,18 @@ TEST(SceneLoader, ValuesThatOverflowAFloatAndImpossibleSetupsAreSceneErrors) {
     ASSERT_EQ(e.problems.size(), 1u);
     EXPECT_EQ(e.problems[0].rfind("/wcsph/stiffness: cannot be chosen automatically", 0), 0u) << e.problems[0];
   }
+  // an automatic choice that overflows names what made it: here the fluid's speed 3e19 m/s
+  // (c0 = 3e20 fits a float, c0^2 does not), not gravity
+  try {
+    makeSimulation(parseScene(kMinimal2D, "test", {"fluids.0.velocity=[3e19,0]"}));
+    ADD_FAILURE() << "accepted";
+  } catch (const SceneError& e) {
+    ASSERT_EQ(e.problems.size(), 1u);
+    EXPECT_EQ(
+        e.problems[0].rfind("/wcsph/stiffness: the automatic choice c0 = 10 x the fastest fluid particle's speed", 0),
+        0u)
+        << e.problems[0];
+  }
   // with the stiffness set, or the fluid moving, it runs
   EXPECT_NO_THROW(makeSimulation(parseScene(kMinimal2D, "test", {"gravity=[0,0]", "wcsph.stiffness=100"})));
   EXPECT_NO_THROW(makeSimulation(parseScene(kMinimal2D, "test", {"gravity=[0,0]", "fluids.0.velocity=[1,0]"})));

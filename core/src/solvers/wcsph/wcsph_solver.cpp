@@ -117,14 +117,21 @@ void WcsphSolver<D>::initialize() {
     }
     const Real vmax = std::sqrt(this->maxOverParticles([&](std::size_t i) { return lengthSquared<D>(P.velocity[i]); }));
     // moving solids count with the largest speed of their material over the run (motion.hpp)
-    const Real c0 = std::max({Real(10) * std::sqrt(Real(2) * g * height), Real(10) * vmax,
-                              Real(10) * this->solidWalls_.maxWallSpeed(), Real(10) * this->sourceSpeed()});
+    // (each with what it is, for the message when it overflows)
+    const std::pair<Real, const char*> bounds[] = {
+        {Real(10) * std::sqrt(Real(2) * g * height), "10 sqrt(2 |g| H), H the fluid's height (gravity too large?)"},
+        {Real(10) * vmax, "10 x the fastest fluid particle's speed (an initial velocity too large?)"},
+        {Real(10) * this->solidWalls_.maxWallSpeed(),
+         "10 x the fastest moving solid's wall speed (a motion too fast?)"},
+        {Real(10) * this->sourceSpeed(), "10 x the emitters' speed at the floor (an emitter too fast?)"}};
+    const auto& [c0, what] = *std::max_element(std::begin(bounds), std::end(bounds),
+                                               [](const auto& a, const auto& b) { return a.first < b.first; });
     if (!(c0 > 0))
       throw SetupError("stiffness",
                        "cannot be chosen automatically without gravity or moving fluid; set it (k = c0², m²/s²)");
     if (!std::isfinite(c0 * c0))
-      throw SetupError("stiffness", "the automatic choice c0 = 10 sqrt(2 |g| H) = " + formatNumber(c0) +
-                                        " m/s overflows (gravity or velocities too large); set it");
+      throw SetupError("stiffness", "the automatic choice c0 = " + std::string(what) + " = " + formatNumber(c0) +
+                                        " m/s overflows; set it");
     stiffness_ = c0 * c0;
   }
   soundSpeed_ = std::sqrt(stiffness_);
