@@ -14,6 +14,7 @@
 #include "sph/scene/fluid_block.hpp"
 #include "sph/scene/probes.hpp"
 #include "sph/scene/scene_loader.hpp"
+#include "sph/solvers/solver_base.hpp"
 
 namespace sph {
 
@@ -195,6 +196,15 @@ Simulation<D>::Simulation(SceneDesc sc) : SimulationBase(std::move(sc)) {
   if (!scene_.solverParams)
     throw SceneError(scene_.name + ": the scene has no solver parameters (not from the loader?)");
   solver_ = scene_.solverEntry().template make<D>(scene_.template solverSetup<D>(), *scene_.solverParams);
+  // a solid too small for the lattice gets no boundary particles: fluid would pass through it
+  const auto* base = dynamic_cast<const SolverBase<D>*>(solver_.get());
+  const std::vector<std::size_t> shells = base ? base->solidWalls().countPerSolid() : std::vector<std::size_t>{};
+  for (std::size_t s = 0; s < shells.size(); ++s)
+    if (shells[s] == 0)
+      throw SceneError(
+          scene_.name + ": invalid scene (1 problem):",
+          {"/solids/" + std::to_string(s) + ": has no boundary particles: it is too small for the particle spacing " +
+           formatNumber(scene_.particleSpacing) + " m (make it larger or the spacing smaller)"});
   const CommonParams& common = solver_->common();
   auto& P = solver_->particles();
   std::size_t total = 0;
