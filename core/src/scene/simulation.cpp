@@ -344,8 +344,20 @@ StepInfo Simulation<D>::step(double dtCap) {
   counters_.maxCompression = std::max(counters_.maxCompression, static_cast<double>(info.maxCompression));
   counters_.maxMeanCompression = std::max(counters_.maxMeanCompression, static_cast<double>(info.meanCompression));
   counters_.maxP99Compression = std::max(counters_.maxP99Compression, static_cast<double>(info.p99Compression));
-  // The guard: a particle faster than the solver's limit (WCSPH: 20 c0) has been flung out by a
-  // blow-up that has not reached infinity yet.
+  // The guards. A density above 11 rho0 means particles piled onto one another: a particle
+  // whose neighbours all sat on it would reach about 6 rho0 in 2D and 10 rho0 in 3D (the cubic
+  // spline at h = 2 dx: m W(0) = 0.45 / 0.32 rho0, 12 / 30 neighbours); a run that gets there
+  // has lost its particles' spacing (a shift of 1e6 x its usual size reached 1e19 rho0 and
+  // went on finite, with exit 0).
+  if (!(info.maxCompression <= kCollapsedCompression)) {
+    char b[200];
+    std::snprintf(b, sizeof b,
+                  "particles collapsed onto one another (max density %.3g x the rest density, above the limit %.3g x)",
+                  1 + static_cast<double>(info.maxCompression), 1 + kCollapsedCompression);
+    throw DivergenceError("guard", b, time(), stepCount());
+  }
+  // A particle faster than the solver's limit (WCSPH: 20 c0) has been flung out by a blow-up
+  // that has not reached infinity yet.
   const Real limit = solver_->speedLimit();
   if (!(info.maxSpeed <= limit)) {
     char b[160];

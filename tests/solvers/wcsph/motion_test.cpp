@@ -188,5 +188,27 @@ TYPED_TEST(MotionTest, AStepThatCannotAdvanceTheClockIsADivergence) {
   }
 }
 
+TYPED_TEST(MotionTest, ParticlesPiledOntoOnePointAreADivergence) {
+  // 80 particles of a resting column moved onto one point: a density of about 80 m W(0), 36 rho0
+  // in 2D and 25 rho0 in 3D (m W(0) = 0.45 / 0.32 rho0 at h = 2 dx), far above the 11 rho0 of
+  // the guard; the rest of the column stays as it was, finite and slow. Density summation sees
+  // the pile at once (a carried density, continuity, would grow towards it step by step).
+  constexpr int D = TestFixture::D;
+  auto s = test::hydrostaticColumn<D>(
+      0.1f, 0.1f, 0.01f, {"wcsph.density=\"summation\"", "wcsph.density_diffusion=0", "wcsph.shifting=\"none\""});
+  auto& P = s->particles();
+  ASSERT_GE(P.size(), 80u);
+  Vec<D> c(0.05f);
+  for (std::size_t i = 0; i < 80; ++i) P.position[i] = c;
+  try {
+    s->step();
+    FAIL() << "no DivergenceError";
+  } catch (const DivergenceError& e) {
+    EXPECT_NE(std::string(e.what()).find("particles collapsed onto one another (max density "), std::string::npos)
+        << e.what();
+    EXPECT_EQ(e.step, 1u);
+  }
+}
+
 }  // namespace
 }  // namespace sph

@@ -45,6 +45,10 @@ struct RunStats {
   std::string outputDir;     ///< "" : no output
 };
 
+/// (rho - rho0) / rho0 above which a step is a divergence: particles piled onto one another
+/// (Simulation::step).
+inline constexpr double kCollapsedCompression = 10;
+
 /// Where a run stands in its schedule (checkpointed with it).
 struct RunProgress {
   std::uint64_t nextFrame = 0;  ///< index of the next frame due
