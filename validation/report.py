@@ -372,17 +372,21 @@ have WCSPH's short-range repulsion from the boundary particles (`boundary.solid_
 solid's floor (the poured glass, glass_3d.json: 1,444 pushbacks in 2 s without it, 63 with it).
 
 The other solvers at 4 and 2.5 cm (runs "dfsph", "pbf"; their wall models for solids in docs/scene-format.md): DFSPH
-(static boundary samples carrying the pressure of Adami et al. 2012 extrapolated from the fluid) takes 1,333 / 1,971
-steps and 16.7 / 134 s against WCSPH's 6,563 / 10,957 steps and 89 / 523 s: 5.3 / 3.9 x less wall time (wall times
-follow this machine's load: the same runs at eee9f6f, with the same bits, took 18.5 / 132 and 89 / 584 s). Its first
-impact comes 19 / 14 ms late (goal met), P1's post-impact level reads +20 / +34 % (goal met at 4 cm only; WCSPH +10
-/ +19 %), the water heights H1-H4 are 13, 45, 18, 9 % / 21, 44, 27, 4 % off, 43 / 1,031 pushbacks, largest
-compression 33 / 33 %. PBF (samples in the density constraint, the solids as collision constraints) takes 1,264 /
+(static boundary samples carrying the pressure of Adami et al. 2012 extrapolated from the fluid) takes 1,342 / 2,101
+steps and 24 / 208 s against WCSPH's 6,563 / 10,957 steps and 86 / 593 s: 3.6 / 2.9 x less wall time (wall times
+follow this machine's load: the WCSPH runs, the same bits as at d2dcfa3, took 89 / 523 s then). Since 2026-12-25 each
+DFSPH step checks the density its move gives and continues the solve, or takes the step again, where the move
+compresses more than the solve predicted (docs/dfsph.md, "The density the move gives"); the runs before it, at
+d2dcfa3, took 1,333 / 1,971 steps and 16.7 / 134 s, so the check costs about 30 / 40 % here beyond the machine's
+load. Its first impact comes 19 / 14 ms late (goal met), P1's post-impact level reads +29 / +32 % (goal met at
+neither; +20 / +34 % before the check; WCSPH +10 / +19 %), the water heights H1-H4 are 19, 27, 18, 9 % / 19, 44, 15,
+4 % off (before: 13, 45, 18, 9 % / 21, 44, 27, 4 %), 90 / 696 pushbacks (before: 43 / 1,031), largest compression
+10 / 20 % (before: 33 / 33 %). PBF (samples in the density constraint, the solids as collision constraints) takes 1,264 /
 1,762 steps and 43 / 383 s, 0 pushbacks; its first impact comes 49 / 29 ms late, P1 reads +115 / +154 % (PBF's
 pressure output is the constraint's multiplier per step, not a pressure field), the heights are 19, 35, 36, 11 % /
 24, 32, 21, 7 % off. With the edge line (above) DFSPH's and PBF's heights moved by up to 21 points, of the order of
 their scatter (below: up to 12.5 points between two runs), and DFSPH's pushbacks at 2.5 cm rose from 597 to 1,031 (at 4 cm
-48 -> 43). Those are not at the edges: in a rerun stepped from Python (700 pushbacks), 83 % of them came at 4.2-5.0 s,
+48 -> 43; both before the moved-density check). Those are not at the edges: in a rerun stepped from Python (700 pushbacks), 83 % of them came at 4.2-5.0 s,
 and 94 % of the particles found on the box's surface after a pushback lay on its top face away from its edges, where
 a thin film of the water sloshing back runs over the box (docs/dfsph.md: DFSPH's pushbacks are on films).
 Refining brings neither solver nearer the experiment. Their height errors come from the first 1.5 s, the impact's
@@ -396,7 +400,9 @@ How far one run's figures can be trusted (2026-12-24): this validate again with 
 (`--set 'gravity=[0,0,-9.8101]'`, a change of 1e-5 that the flow's chaos after the impact amplifies; the 2 cm run
 left out), and the WCSPH and DFSPH runs once more stepped from Python with the frame schedule of `sphkit run` (the
 same settings, every step also capped at the scene's frame times: 34-58 more steps in 6 s), each figure as this report's run / the
-perturbed run / the Python run:
+perturbed run / the Python run (the DFSPH rows: the runs of d2dcfa3, before the moved-density check; with it, this
+report's DFSPH runs read 19.3 / 14.0 ms, +29.2 / +32.5 %, 19.0 / 26.9 / 18.0 / 9.0 and 18.9 / 44.4 / 15.3 / 3.9 %,
+inside that spread except P1's level at 4 cm, 9 points worse, and H1 and H3 at 2.5 cm, 2-3 points better):
 
 | run | P1 first impact (ms late) | P1 level | H1 / H2 / H3 / H4 RMS (%) |
 |---|---|---|---|
@@ -424,15 +430,15 @@ report's runs:
 | WCSPH 4 cm | 17.4 / 17.6 | 7.7 / 7.7 | 8.8 / 8.8 | 6.5 / 6.5 |
 | WCSPH 2.5 cm | 10.4 / 10.7 | 8.6 / 8.6 | 5.9 / 5.9 | 5.5 / 5.5 |
 | WCSPH 2 cm | 10.6 / 11.8 | 11.0 / 9.1 | 5.9 / 5.9 | 5.5 / 5.5 |
-| DFSPH 4 cm | 12.6 / 13.2 | 44.9 / 15.8 | 18.2 / 11.4 | 8.7 / 8.7 |
-| DFSPH 2.5 cm | 21.0 / 9.3 | 44.4 / 12.1 | 27.3 / 10.1 | 4.2 / 4.3 |
+| DFSPH 4 cm | 19.0 / 11.7 | 26.9 / 13.6 | 18.0 / 11.0 | 9.0 / 9.0 |
+| DFSPH 2.5 cm | 18.9 / 9.8 | 44.4 / 12.9 | 15.3 / 9.5 | 3.9 / 3.9 |
 | PBF 4 cm | 18.6 / 14.3 | 34.6 / 13.2 | 36.0 / 15.0 | 10.7 / 10.7 |
 | PBF 2.5 cm | 24.1 / 10.2 | 32.5 / 9.1 | 21.1 / 11.9 | 6.9 / 7.0 |
 
 WCSPH's heights hardly depend on the reading, except at 2 cm: there the splash sheet over H2 (above) counts with its
 thickness (11.0 -> 9.1 %), and H1 reads 10.6 -> 11.8 % (not looked into). DFSPH's and
 PBF's errors are mostly their splash: read as wetted lengths they fall to 4-15 % (from up to 45 %), at 2.5 cm to
-within 4 points of WCSPH's (DFSPH's H2 over 0-1.5 s, in a run stepped from Python: 40.1 -> 8.9 points). So the
+within 4.3 (DFSPH) and 6.0 (PBF) points of WCSPH's (DFSPH's H2 over 0-1.5 s, in a run stepped from Python: 40.1 -> 8.9 points). So the
 incompressible solvers throw sheets of water higher than the experiment's gauges saw, or MARIN's gauges, if they
 were wire gauges, did not read them as height.
 
