@@ -349,7 +349,7 @@ StepInfo Simulation<D>::step(double dtCap) {
   // spline at h = 2 dx: m W(0) = 0.45 / 0.32 rho0, 12 / 30 neighbours); a run that gets there
   // has lost its particles' spacing (a shift of 1e6 x its usual size reached 1e19 rho0 and
   // went on finite, with exit 0).
-  if (!(info.maxCompression <= kCollapsedCompression)) {
+  if (info.maxCompression > kCollapsedCompression) {  // (NaN: the stages' finite checks name it)
     char b[200];
     std::snprintf(b, sizeof b,
                   "particles collapsed onto one another (max density %.3g x the rest density, above the limit %.3g x)",
