@@ -574,17 +574,13 @@ NB_MODULE(_core, m) {
           "run",
           [](PySimulation& s, bool stopAtFrame) {
             sph::SimulationBase& sim = s.sim();
-            // frames due now (frame 0 at the start) are reported before any step
-            std::uint64_t due = 0;
-            {
-              sph::RunProgress p = sim.progress();
-              const double tol = 1e-9 * std::max(1.0, sim.endTime());
-              while (p.nextFrame < sim.frameCount() && sim.time() >= sim.frameTime(p.nextFrame) - tol) {
-                ++p.nextFrame;
-                ++due;
-              }
-              sim.setProgress(p);
-            }
+            // frames due now (frame 0 at the start) are reported before any step (the frames
+            // reached are a prefix of the schedule: its times rise)
+            sph::RunProgress p = sim.progress();
+            const std::uint64_t reached = std::max(p.nextFrame, sim.framesReachedBy(sim.time()));
+            const std::uint64_t due = reached - p.nextFrame;
+            p.nextFrame = reached;
+            sim.setProgress(p);
             if ((stopAtFrame && due > 0) || sim.finished()) return std::make_pair(due, sim.finished());
             s.beforeSteps();
             FrameObserver obs(sim, s.stats(), stopAtFrame);
