@@ -62,7 +62,7 @@ def read_checkpoint(path):
     check(data[:8] == b"SPHKCKPT", "checkpoint magic")
     version, dim, real, _ = struct.unpack_from("<4I", data, 8)
     payload, _checksum = struct.unpack_from("<2Q", data, 24)
-    check(version == 2 and dim in (2, 3) and real in (4, 8), f"checkpoint header {version} {dim} {real}")
+    check(version == 3 and dim in (2, 3) and real in (4, 8), f"checkpoint header {version} {dim} {real}")
     check(payload == len(data) - 40, "checkpoint length")
     pos = 40
     (scene_len,) = struct.unpack_from("<Q", data, pos)
@@ -79,6 +79,13 @@ def read_checkpoint(path):
     pos += 16
     next_id, next_frame, ckpts, n_em = struct.unpack_from("<4Q", data, pos)
     pos += 32 + 8 * n_em + 16 + 24  # layers, emitted, removed, the density-error maxima (max, mean, p99)
+    series = []
+    for _ in range(2):  # the probe samples, the solid-load rows: rows x width f64
+        rows, width = struct.unpack_from("<2Q", data, pos)
+        series.append(np.frombuffer(data, dtype=np.float64, count=rows * width, offset=pos + 16).reshape(rows, width))
+        pos += 16 + 8 * rows * width
+    (n_solids,) = struct.unpack_from("<Q", data, pos)
+    pos += 8 + 48 * n_solids + 8  # the solid loads' open interval: force, torque per solid; its length
     (n,) = struct.unpack_from("<Q", data, pos)
     pos += 8
     dt = np.float32 if real == 4 else np.float64
@@ -100,7 +107,8 @@ def read_checkpoint(path):
         fields[name] = arr.reshape(n, comps) if comps > 1 else arr
     check([b[0] for b in builtin] == list(fields)[:7], f"the built-in fields first: {list(fields)}")
     check(pos == len(data), "checkpoint parsed to its end")
-    return {"time": t, "steps": steps, "n": n, "dim": dim, "scene": scene, "solver": solver, **fields}
+    return {"time": t, "steps": steps, "n": n, "dim": dim, "scene": scene, "solver": solver, "probe_rows": series[0],
+            "load_rows": series[1], **fields}
 
 
 # ---------------------------------------------------------------------------------------------
@@ -548,13 +556,20 @@ def test_solid_forces(tmp):
     # a moving solid's pose follows from the time: a resume is bitwise (the wave maker, coarse)
     coarse = ["--set", "particle_spacing=0.02", "--set", "kernel.support_radius=0.04", "--set", "fluids.0.spacing=0.02",
               "--end-time", 0.3, "--fps", 10, "--format", "csv", "--quiet"]
-    run_ok("run", SCENES / "wave_maker_2d.json", *coarse, "--out", tmp / "wa", "--checkpoint-every", 0.1)
-    run_ok("run", SCENES / "wave_maker_2d.json", *coarse, "--out", tmp / "wb", "--resume",
+    # checkpoints every 0.05 s: checkpoint 1 lies halfway through the first frame interval
+    run_ok("run", SCENES / "wave_maker_2d.json", *coarse, "--out", tmp / "wa", "--checkpoint-every", 0.05)
+    run_ok("run", SCENES / "wave_maker_2d.json", *coarse, "--out", tmp / "wb", "--checkpoint-every", 0.05, "--resume",
            tmp / "wa" / "checkpoint_000001.sphc")
     check((tmp / "wa" / "frame_000003.csv").read_bytes() == (tmp / "wb" / "frame_000003.csv").read_bytes(),
           "a resume with a moving solid is bitwise")
-    resumed = read_csv(tmp / "wb" / "solid_forces.csv")
-    check(len(resumed) == 2 and float(resumed[0]["t"]) > 0.1, f"the resumed run's rows start after the resume: {resumed}")
+    # the checkpoint carries the rows so far and the interval under way: the resumed run's
+    # solid_forces.csv and probes.csv are the uninterrupted run's, byte for byte, from t = 0 (before,
+    # they started at the resume, and their first row averaged 0.05-0.1 s only, labelled 0.1)
+    full, resumed = read_csv(tmp / "wa" / "solid_forces.csv"), read_csv(tmp / "wb" / "solid_forces.csv")
+    check([round(float(r["t"]), 6) for r in resumed] == [0.1, 0.2, 0.3], f"the resumed run's rows: {resumed}")
+    for name in ("solid_forces.csv", "probes.csv"):
+        check((tmp / "wa" / name).read_bytes() == (tmp / "wb" / name).read_bytes(),
+              f"{name} of the resumed run is the uninterrupted run's: {full} / {resumed}")
     # the solids beside the frames: solids_NNNNNN.vtu (read back with meshio), part 1 of the .pvd;
     # the paddle where its motion puts it, x(t) = 0.03 sin(2 pi t), moving at its velocity
     import math

@@ -348,6 +348,46 @@ TEST(Checkpoint, ResumeIsBitwiseIdenticalWithEmittersAndSinks) {
   std::filesystem::remove(file);
 }
 
+// FNV-1a 64 of the payload after the 40-byte header, written out here from its definition
+// (offset basis 14695981039346656037, prime 1099511628211); versions up to 2 used the basis
+// 1469598103934665603.
+std::uint64_t payloadHash(const std::string& file, std::uint64_t basis = 14695981039346656037ull) {
+  std::uint64_t hash = basis;
+  for (std::size_t i = 40; i < file.size(); ++i) hash = (hash ^ static_cast<unsigned char>(file[i])) * 1099511628211ull;
+  return hash;
+}
+
+// A version 2 checkpoint (before the series were kept) is still read: the same file less the
+// series' 48 bytes (a scene without probes and solids: two empty row blocks of (rows, width), no
+// solids, an interval of length 0), with version 2 and its length and checksum redone.
+TEST(Checkpoint, VersionTwoIsStillRead) {
+  const SceneDesc s = parseScene(kMinimal2D, "test");
+  AnySimulation sim = makeSimulation(s);
+  for (int i = 0; i < 3; ++i) sim->step();
+  const std::string v3 = encodeCheckpoint(*sim);
+  std::uint64_t stored = 0;
+  std::memcpy(&stored, v3.data() + 32, sizeof stored);
+  EXPECT_EQ(stored, payloadHash(v3)) << "the header's checksum is FNV-1a 64 of the payload";
+  auto& a = static_cast<Simulation<2>&>(*sim);
+  const std::uint64_t n = a.particles().size();
+  std::string tail(48, '\0');
+  tail.append(reinterpret_cast<const char*>(&n), sizeof n);
+  const std::size_t at = v3.find(tail);
+  ASSERT_NE(at, std::string::npos) << "the empty series before the particle count";
+  std::string v2 = v3.substr(0, at) + v3.substr(at + 48);
+  const std::uint32_t version = 2;
+  std::memcpy(v2.data() + 8, &version, sizeof version);
+  const std::uint64_t payload = v2.size() - 40, hash = payloadHash(v2, 1469598103934665603ull);
+  std::memcpy(v2.data() + 24, &payload, sizeof payload);
+  std::memcpy(v2.data() + 32, &hash, sizeof hash);
+  const auto file = std::filesystem::temp_directory_path() / ("sph_v2_" + std::to_string(::getpid()) + ".sphc");
+  { std::ofstream(file, std::ios::binary) << v2; }
+  AnySimulation fresh = makeSimulation(s);
+  readCheckpoint(file, *fresh);
+  expectSameState(a, static_cast<Simulation<2>&>(*fresh));
+  std::filesystem::remove(file);
+}
+
 TEST(Checkpoint, CorruptTruncatedOrForeignFilesAreRefused) {
   const SceneDesc s = parseScene(kMinimal2D, "test");
   AnySimulation sim = makeSimulation(s);

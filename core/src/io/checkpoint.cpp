@@ -14,8 +14,12 @@ namespace {
 constexpr char kMagic[8] = {'S', 'P', 'H', 'K', 'C', 'K', 'P', 'T'};
 constexpr std::size_t kHeaderSize = 8 + 4 * 4 + 8 + 8;
 
-std::uint64_t fnv1a(const char* p, std::size_t n) {
-  std::uint64_t h = 1469598103934665603ull;
+// FNV-1a 64 (offset basis 14695981039346656037). Versions up to 2 were written with the basis
+// 1469598103934665603 (a digit short), which reading them still accepts.
+constexpr std::uint64_t kFnvBasis = 14695981039346656037ull, kLegacyFnvBasis = 1469598103934665603ull;
+
+std::uint64_t fnv1a(const char* p, std::size_t n, std::uint64_t basis = kFnvBasis) {
+  std::uint64_t h = basis;
   for (std::size_t i = 0; i < n; ++i) {
     h ^= static_cast<unsigned char>(p[i]);
     h *= 1099511628211ull;
@@ -92,7 +96,7 @@ bool allFinite(const std::vector<T>& v) {
 }
 
 template <int D>
-void restore(const std::string& data, const std::string& file, Simulation<D>& sim) {
+void restore(const std::string& data, const std::string& file, std::uint32_t version, Simulation<D>& sim) {
   Reader r(data, kHeaderSize, file);
   const auto sceneLen = r.get<std::uint64_t>("the scene length");
   if (sceneLen > r.left()) throw CheckpointError(file + ": truncated checkpoint (ends inside the scene)");
@@ -129,6 +133,34 @@ void restore(const std::string& data, const std::string& file, Simulation<D>& si
   c.maxCompression = r.get<double>("the run counters");
   c.maxMeanCompression = r.get<double>("the run counters");
   c.maxP99Compression = r.get<double>("the run counters");
+  // the series so far (version 3 on; a version 2 checkpoint resumes them empty)
+  SimulationBase::SeriesState series;
+  if (version >= 3) {
+    const auto rows = [&](std::vector<std::vector<double>>& out, std::size_t width, const char* what) {
+      const auto count = r.get<std::uint64_t>(what);
+      if (r.get<std::uint64_t>(what) != width)
+        throw CheckpointError(file + ": corrupt checkpoint (" + what + " are not " + std::to_string(width) +
+                              " values wide)");
+      std::vector<double> all;
+      if (width > 0 && count > r.left() / (width * sizeof(double)))
+        throw CheckpointError(file + ": truncated checkpoint (ends inside " + what + ")");
+      r.array(all, static_cast<std::size_t>(count * width), what);
+      for (std::size_t i = 0; i < all.size(); i += width) out.emplace_back(all.begin() + i, all.begin() + i + width);
+    };
+    const auto& sc = sim.scene();
+    rows(series.probeRows, sc.probes.empty() ? 0 : 1 + sc.probes.size(), "the probe samples");
+    rows(series.solidForceRows, sc.solids.empty() ? 0 : (D == 2 ? 5 : 8), "the solid loads");
+    const auto solids = r.get<std::uint64_t>("the solid loads");
+    if (solids != 0 && solids != sc.solids.size())
+      throw CheckpointError(file + ": corrupt checkpoint (loads of " + std::to_string(solids) +
+                            " solids, the scene has " + std::to_string(sc.solids.size()) + ")");
+    series.solidImpulse.resize(static_cast<std::size_t>(solids));
+    for (auto& l : series.solidImpulse) {
+      for (auto& v : l.force) v = r.get<double>("the solid loads");
+      for (auto& v : l.torque) v = r.get<double>("the solid loads");
+    }
+    series.solidSpan = r.get<double>("the solid loads");
+  }
   const auto n = r.get<std::uint64_t>("the particle count");
   // Into a copy of the simulation's set, so that its registered fields are there to fill.
   ParticleSet<D> P = sim.particles();
@@ -159,6 +191,7 @@ void restore(const std::string& data, const std::string& file, Simulation<D>& si
   sim.particles() = std::move(P);
   sim.solver().setClock(time, steps);
   sim.setCounters(c);
+  sim.setSeriesState(std::move(series));
   progress.nextFrame = sim.framesReachedBy(time);
   sim.setProgress(progress);
 }
@@ -189,6 +222,22 @@ std::string encode(const Simulation<D>& sim) {
   put<double>(payload, c.maxCompression);
   put<double>(payload, c.maxMeanCompression);
   put<double>(payload, c.maxP99Compression);
+  const auto series = sim.seriesState();
+  const auto rows = [&](const std::vector<std::vector<double>>& v, std::size_t width) {
+    put<std::uint64_t>(payload, v.size());
+    put<std::uint64_t>(payload, width);
+    for (const auto& row : v)
+      for (double x : row) put<double>(payload, x);
+  };
+  const auto& sc = sim.scene();
+  rows(series.probeRows, sc.probes.empty() ? 0 : 1 + sc.probes.size());
+  rows(series.solidForceRows, sc.solids.empty() ? 0 : (D == 2 ? 5 : 8));
+  put<std::uint64_t>(payload, series.solidImpulse.size());
+  for (const auto& l : series.solidImpulse) {
+    for (double v : l.force) put<double>(payload, v);
+    for (double v : l.torque) put<double>(payload, v);
+  }
+  put<double>(payload, series.solidSpan);
   put<std::uint64_t>(payload, P.size());
   P.forEachField([&](const char* field, const auto& v) {
     const std::string fieldName(field);
@@ -235,9 +284,10 @@ void readCheckpoint(const std::filesystem::path& file, SimulationBase& sim) {
   r.get<std::uint32_t>("the header");
   const auto payload = r.get<std::uint64_t>("the header");
   const auto checksum = r.get<std::uint64_t>("the header");
-  if (version != kCheckpointVersion)
+  if (version < kOldestCheckpointVersion || version > kCheckpointVersion)
     throw CheckpointError(f + ": checkpoint version " + std::to_string(version) +
-                          " is not supported (this sphkit reads version " + std::to_string(kCheckpointVersion) + ")");
+                          " is not supported (this sphkit reads versions " + std::to_string(kOldestCheckpointVersion) +
+                          " to " + std::to_string(kCheckpointVersion) + ")");
   if (dim != 2 && dim != 3) throw CheckpointError(f + ": corrupt checkpoint (dimension " + std::to_string(dim) + ")");
   if (realSize != sizeof(Real))
     throw CheckpointError(f + ": the checkpoint stores " + std::to_string(realSize * 8) + "-bit reals, this sphkit " +
@@ -246,13 +296,14 @@ void readCheckpoint(const std::filesystem::path& file, SimulationBase& sim) {
     throw CheckpointError(
         f + (payload > data.size() - kHeaderSize ? ": truncated checkpoint (" : ": corrupt checkpoint (") +
         std::to_string(data.size() - kHeaderSize) + " payload bytes, the header says " + std::to_string(payload) + ")");
-  if (fnv1a(data.data() + kHeaderSize, data.size() - kHeaderSize) != checksum)
+  if (fnv1a(data.data() + kHeaderSize, data.size() - kHeaderSize, version >= 3 ? kFnvBasis : kLegacyFnvBasis) !=
+      checksum)
     throw CheckpointError(f + ": corrupt checkpoint (checksum mismatch)");
   const int want = sim.dimension();
   if (static_cast<int>(dim) != want)
     throw CheckpointError(f + ": the checkpoint is " + std::to_string(dim) + "D, the scene " + std::to_string(want) +
                           "D");
-  withDimension(sim, [&](auto& s) { restore(data, f, s); });
+  withDimension(sim, [&](auto& s) { restore(data, f, version, s); });
 }
 
 }  // namespace sph

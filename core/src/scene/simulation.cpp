@@ -165,6 +165,21 @@ std::string SimulationBase::solidForceCsv() const {
   return out;
 }
 
+void SimulationBase::setSeriesState(SeriesState s) {
+  probeRows_ = std::move(s.probeRows);
+  solidForceRows_ = std::move(s.solidForceRows);
+  solidImpulse_ = std::move(s.solidImpulse);
+  solidSpan_ = s.solidSpan;
+  nextLoadFrame_ = 0;  // found again from the next step's start
+  nextProbe_ = 0;
+  if (!probeRows_.empty()) nextProbe_ = nextProbeAfter(probeRows_.back().front());
+}
+
+double SimulationBase::nextProbeAfter(double t) const {
+  const double dt = scene_.probeInterval;
+  return dt > 0 ? (std::floor(t / dt + 1e-9) + 1) * dt : 0;
+}
+
 void SimulationBase::accumulateSolidLoads(const std::vector<SolidLoad>& loads, double before, double dt) {
   if (loads.empty()) return;
   if (solidImpulse_.size() != loads.size()) solidImpulse_.assign(loads.size(), SolidLoad{});
@@ -425,8 +440,7 @@ void Simulation<D>::sampleProbes() {
     row.push_back(read(those));
   }
   probeRows_.push_back(std::move(row));
-  const double dt = scene_.probeInterval;
-  nextProbe_ = dt > 0 ? (std::floor(time() / dt + 1e-9) + 1) * dt : 0;
+  nextProbe_ = nextProbeAfter(time());
 }
 
 template <int D>

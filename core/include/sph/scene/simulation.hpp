@@ -146,8 +146,8 @@ class SimulationBase {
   void setCounters(const SimulationCounters& c) { counters_ = c; }
   /// The scene's probes sampled so far: one row per sample, the time (s) first, then one value
   /// per probe (Pa, or m of water height). A sample is taken after the first step past each
-  /// multiple of the scene's probe interval (after every step when it is 0). Not in checkpoints:
-  /// a resumed run samples from the resume time on.
+  /// multiple of the scene's probe interval (after every step when it is 0). Checkpoints carry
+  /// them (seriesState), so a resumed run's series starts at t = 0 as the uninterrupted run's.
   const std::vector<std::vector<double>>& probeSamples() const { return probeRows_; }
   /// The samples as CSV (header `t,<probe name>...`, 9 significant digits); "" without probes.
   std::string probeCsv() const;
@@ -156,11 +156,22 @@ class SimulationBase {
   /// ty tz in 3D, about the solid's reference point, SolidWalls::referencePoint), each the mean
   /// over the steps since the previous frame, weighted by their dt (the impulse over the
   /// interval divided by its length, so that acoustic noise averages out and impulses add up).
-  /// Not in checkpoints, as the probes. Empty without solids.
+  /// In checkpoints with the interval under way, as the probes. Empty without solids.
   const std::vector<std::vector<double>>& solidForceSamples() const { return solidForceRows_; }
   /// The rows as CSV (header `t,solid,fx,fy,tz` in 2D, `t,solid,fx,fy,fz,tx,ty,tz` in 3D,
   /// 9 significant digits); "" without solids.
   std::string solidForceCsv() const;
+  /// What a checkpoint keeps of the series: the probe and solid-force rows so far, and the
+  /// solid loads' interval under way (its impulses per solid and its length in s).
+  struct SeriesState {
+    std::vector<std::vector<double>> probeRows, solidForceRows;
+    std::vector<SolidLoad> solidImpulse;
+    double solidSpan = 0;
+  };
+  SeriesState seriesState() const { return {probeRows_, solidForceRows_, solidImpulse_, solidSpan_}; }
+  /// For checkpoints: restores the series; the next probe sample follows the last row's time as
+  /// it did in the run that wrote them.
+  void setSeriesState(SeriesState s);
 
   /// True once the clock is at t, to the schedule's tolerance (1e-9 of t: the steps land on it
   /// in float, a little short).
@@ -175,6 +186,9 @@ class SimulationBase {
   double checkpointInterval_ = 0;
   std::vector<std::vector<double>> probeRows_;
   double nextProbe_ = 0;  ///< s, time of the next probe sample
+  /// The time of the probe sample after one at t: the next multiple of the probe interval (0 when
+  /// the probes sample every step).
+  double nextProbeAfter(double t) const;
   /// Adds a step's solid loads (dt s, taken from `before` s) to the running impulses and writes
   /// the rows of solidForceSamples() when the step reached a frame time.
   void accumulateSolidLoads(const std::vector<SolidLoad>& loads, double before, double dt);
