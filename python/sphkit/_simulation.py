@@ -18,6 +18,21 @@ from ._views import ParticleArray, wrap
 #: The build's real type: the dtype of every float particle array (float32 unless sphkit was
 #: built with SPH_USE_DOUBLE).
 REAL = np.float32 if _core.real_size == 4 else np.float64
+_MAX_STEPS = 2**63 - 1  # step(n): the core counts in 64 bits
+
+
+def _real_values(value, what: str) -> np.ndarray:
+    """``value`` as a numpy array of real numbers for add_particles, or ValueError naming ``what``
+    (numpy would drop a complex number's imaginary part with only a warning)."""
+    try:
+        a = np.asarray(value)
+    except (TypeError, ValueError) as e:
+        raise ValueError(f"add_particles: {what} must be real numbers: {e}") from None
+    if a.dtype == object:  # ragged or mixed input: converted by numpy below, which names the problem
+        return a
+    if a.dtype.kind not in "biuf":
+        raise ValueError(f"add_particles: {what} must be real numbers, got {a.dtype} values")
+    return a
 
 PathLike = Union[str, "os.PathLike[str]"]
 SceneLike = Union[PathLike, Mapping[str, Any], None]
@@ -214,8 +229,8 @@ class Simulation:
         ``max_speed`` (m/s) and the density error max, mean and 99th percentile of
         max(rho/rho0 - 1, 0). Raises :class:`sphkit.DivergenceError` if the run blows up."""
         self._not_in_callback("step")
-        if isinstance(n, bool) or not isinstance(n, numbers.Integral) or n < 0:
-            raise ValueError(f"step(n): n must be an integer >= 0, got {n!r}")
+        if isinstance(n, bool) or not isinstance(n, numbers.Integral) or not 0 <= n <= _MAX_STEPS:
+            raise ValueError(f"step(n): n must be an integer in [0, 2**63 - 1], got {n!r}")
         return self._core.step(int(n))
 
     def run(self, until: Optional[float] = None, every: Optional[float] = None,
@@ -282,14 +297,14 @@ class Simulation:
         Raises ValueError, adding nothing, for shapes that do not fit, values that are not finite
         or positions outside the domain."""
         d = self.dimension
-        x = np.array(position, dtype=REAL, ndmin=2, copy=True)
+        x = np.array(_real_values(position, "position"), dtype=REAL, ndmin=2, copy=True)
         if x.ndim != 2 or x.shape[1] != d:
             raise ValueError(f"add_particles: position must be an (n, {d}) array (m), got shape "
                              f"{np.shape(position)}")
         if velocity is None:
             v = np.zeros_like(x)
         else:
-            v = np.asarray(velocity, dtype=REAL)
+            v = np.asarray(_real_values(velocity, "velocity"), dtype=REAL)
             try:
                 v = np.array(np.broadcast_to(v, x.shape), dtype=REAL)
             except ValueError:

@@ -152,12 +152,20 @@ def test_bad_arguments_are_exceptions_not_crashes(tmp_path):
         sim.add_particles([[0.1, 0.1]], [[0.0, 0.0, 0.0]])
     with pytest.raises(ValueError, match="non-finite velocity"):
         sim.add_particles([[0.1, 0.1]], [[0.0, np.nan]])
+    # complex input was taken with its imaginary part dropped (numpy's ComplexWarning only); text
+    # was numpy's own "could not convert string to float"
+    with pytest.raises(ValueError, match="position must be real numbers, got complex"):
+        sim.add_particles([[0.1 + 1j, 0.1]])
+    with pytest.raises(ValueError, match="velocity must be real numbers, got complex"):
+        sim.add_particles([[0.1, 0.1]], np.array([[0.0, 1j]]))
+    with pytest.raises(ValueError, match="position must be real numbers"):
+        sim.add_particles([["a", "b"]])
     with pytest.raises(ValueError, match="integers"):
         sim.remove_particles([1.5])
     with pytest.raises(ValueError, match=">= 0"):
         sim.remove_particles([-1])
-    for bad in (-1, 1.5, True):
-        with pytest.raises(ValueError):
+    for bad in (-1, 1.5, True, 2**70):  # 2**70 was nanobind's "incompatible function arguments" TypeError
+        with pytest.raises(ValueError, match=r"step\(n\): n must be an integer in \[0, 2\*\*63 - 1\]"):
             sim.step(bad)
     for kwargs in ({"until": -1.0}, {"until": math.inf}, {"until": 0.1, "every": 0.0}):
         with pytest.raises(ValueError):
