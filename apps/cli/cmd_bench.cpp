@@ -89,8 +89,13 @@ nlohmann::ordered_json benchOne(int dim, std::size_t requested, int steps, int w
     solver.resetTimings();
     const auto t0 = std::chrono::steady_clock::now();
     if (o.simTime > 0) {
+      // at least one step: a time shorter than a step (1e-30 s) timed none and printed inf ms/step
       steps = 0;
-      for (const double end = run.time() + o.simTime; run.time() < end; ++steps) run.step();
+      const double end = run.time() + o.simTime;
+      do {
+        run.step();
+        ++steps;
+      } while (run.time() < end);
     } else {
       for (int k = 0; k < steps; ++k) run.step();
     }
@@ -203,8 +208,10 @@ Command addBenchCommand(CLI::App& app) {
   auto* sub = app.add_subcommand("bench", "Measure whole-step throughput on the benchmark dam break");
   auto o = std::make_shared<BenchOptions>();
   sub->add_option("--dim", o->dims, "Dimensions to run (2, 3; default both)")->check(CLI::IsMember({2, 3}));
+  // from 100: below that the bench scene's spacing leaves the box narrower than its ghost walls
+  // need (2D from 3 particles, 3D from 16), and nothing below 100 measures a step
   sub->add_option("--particles", o->particles, "Approximate particle counts (default 10000 100000 1000000)")
-      ->check(CLI::Range(std::size_t{1}, std::size_t{200'000'000}));
+      ->check(CLI::Range(std::size_t{100}, std::size_t{200'000'000}));
   sub->add_option("--steps", o->steps, "Timed steps per size (default: about 2e7 particle-steps, 5..200)")
       ->check(CLI::Range(1, 1'000'000));
   sub->add_option("--warmup", o->warmup, "Untimed steps first")->check(CLI::Range(0, 1000));

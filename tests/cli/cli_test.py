@@ -154,6 +154,13 @@ def test_version_help_usage(tmp):
     r = json.loads(out)[0]
     check(r["solver"] == "dfsph" and r["steps"] > 0 and r["sim_time_s"] == 0.02 and r["wall_time_s"] > 0
           and r["solver_diagnostics"]["mean_density_iterations"] >= 1, f"bench --solver dfsph: {r}")
+    # a simulated time shorter than a step times one step (it timed none: "inf ms/step", nulls in --json)
+    out, _ = run_ok("bench", "--dim", 2, "--particles", 1000, "--sim-time", 1e-30, "--threads", 1, "--json")
+    r = json.loads(out)[0]
+    check(r["steps"] == 1 and r["ms_per_step"] is not None and r["ms_per_step"] > 0, f"bench --sim-time 1e-30: {r}")
+    # fewer than 100 particles is a usage error (1 passed the check, then failed on the walls' width)
+    rc, out, err = sphkit("bench", "--dim", 2, "--particles", 1, "--steps", 1)
+    check(rc == 2 and "--particles" in err and "100" in err, f"bench --particles 1: exit {rc}, {err}")
     rc, out, err = sphkit("bench", "--dim", 2, "--particles", 1000, "--solver", "nope", "--steps", 1)
     check(rc == 2 and '"wcsph"' in err and '"dfsph"' in err and '"pbf"' in err and "nope" in err,
           f"bench --solver nope should exit 2 naming the solvers, got {rc}: {err}")
