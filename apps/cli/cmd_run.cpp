@@ -84,8 +84,8 @@ bool isRunFile(const std::string& n) {
 int prepareFolder(const fs::path& dir, const std::string& scene, double fps, bool force, bool isDefault,
                   bool resuming) {
   std::error_code ec;
-  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
-    error("output folder " + dir.string() + " exists and is not a folder");
+  if (const std::string why = sph::outputFolderProblem(dir); !why.empty()) {
+    error(why);
     return kBadInput;
   }
   if (!fs::exists(dir, ec)) {

@@ -8,7 +8,10 @@
 #include <memory>
 #include <sstream>
 
+#include <sys/wait.h>
+
 #include "commands.hpp"
+#include "sph/io/atomic_file.hpp"
 #include "sph/parallel/parallel_for.hpp"
 #include "sph/scene/scene.hpp"
 #include "sph/validation/validation.hpp"
@@ -55,6 +58,13 @@ int runValidate(const ValidateOptions& o) {
   }
   if (chosen.empty())
     for (const auto& c : all) chosen.push_back(&c);
+  // before any case runs (a file named as --out failed with a raw "filesystem error", exit 1,
+  // after the first case's run)
+  for (const std::string& dir : {o.out, o.report})
+    if (const std::string why = dir.empty() ? "" : sph::outputFolderProblem(dir); !why.empty()) {
+      error(why);
+      return kBadInput;
+    }
   if (o.threads > 0) sph::setNumThreads(o.threads);
 
   v::Options opts;
@@ -108,8 +118,10 @@ int runValidate(const ValidateOptions& o) {
   const std::string line =
       quote(python) + " " + quote(script.string()) + " --in " + quote(o.out) + " --out " + quote(reportDir.string());
   std::cerr << "report: " << line << std::endl;
-  const int rc = std::system(line.c_str());
-  if (rc != 0) {
+  const int status = std::system(line.c_str());
+  if (status != 0) {
+    // std::system gives the wait status (exit 1 read 256)
+    const int rc = WIFEXITED(status) ? WEXITSTATUS(status) : status;
     error("the report script failed (exit " + std::to_string(rc) + "); the results are in " + o.out +
           " (matplotlib and numpy come from scripts/install-deps.sh)");
     return kError;

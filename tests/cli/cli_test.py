@@ -54,6 +54,12 @@ def read_csv(path):
     return rows
 
 
+def has_viewer():
+    """Whether this build has the viewer's commands (view, render)."""
+    out, _ = run_ok("--help")
+    return "render" in out
+
+
 def read_checkpoint(path):
     """Parses a checkpoint from the layout documented in core/include/sph/io/checkpoint.hpp."""
     import numpy as np
@@ -530,6 +536,17 @@ def test_interrupt_and_output_folder(tmp):
     (tmp / "afile").write_text("x")
     rc, _, err = sphkit("run", "--max-steps", 1, "--out", tmp / "afile", "--quiet")
     check(rc == 2 and "not a folder" in err, f"--out names a file: {rc} {err}")
+    # a folder inside a file is bad input too, for each command with an output folder, before it
+    # runs anything (run exited 1 "cannot create", validate 1 with a raw "filesystem error" after
+    # its first case had run, render 1 the same)
+    inside = tmp / "afile" / "sub"
+    for args in (["run", "--max-steps", 1, "--out", inside, "--quiet"], ["validate", "poiseuille", "--out", inside],
+                 ["validate", "poiseuille", "--out", tmp / "v", "--report", inside]) + (
+                     (["render", "--out", inside, "--end-time", 0, "--no-video", "--quiet"],) if has_viewer() else ()):
+        rc, out, err = sphkit(*args)
+        check(rc == 2 and f"{tmp / 'afile'} is a file, not a folder" in err and "running" not in out,
+              f"{args[0]} --out inside a file: {rc} {err}")
+    check(not (tmp / "v").exists(), "validate made no folder before refusing its --report")
 
 
 def read_vtp(path):

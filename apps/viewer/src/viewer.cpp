@@ -11,6 +11,7 @@
 
 #include <unistd.h>
 
+#include "sph/io/atomic_file.hpp"
 #include "sph/scene/scene.hpp"
 #include "viewer_app.hpp"
 
@@ -148,9 +149,8 @@ int renderOffscreen(const RenderOptions& o) {
               << " s gives more than 1000000 frames; lower --fps\n";
     return 2;
   }
-  std::error_code ec;
-  if (std::filesystem::exists(o.outDir, ec) && !std::filesystem::is_directory(o.outDir, ec)) {
-    std::cerr << "sphkit render: output folder " << o.outDir.string() << " exists and is not a folder\n";
+  if (const std::string why = outputFolderProblem(o.outDir); !why.empty()) {
+    std::cerr << "sphkit render: " << why << "\n";
     return 2;
   }
   try {
@@ -190,6 +190,7 @@ int renderOffscreen(const RenderOptions& o) {
     if (!o.quiet) std::cerr << "\n";
     // the frames of an earlier, longer render into this folder would read as this one's (and
     // ffmpeg's frame_%05d.png sequence would go on into them): removed
+    std::error_code ec;
     for (long k = frames;; ++k) {
       char name[32];
       std::snprintf(name, sizeof name, "frame_%05ld.png", k);

@@ -60,4 +60,20 @@ std::string readFile(const std::filesystem::path& path) {
   return ss.str();
 }
 
+std::string outputFolderProblem(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  // the path itself, then each folder above it up to the first that exists
+  for (fs::path p = dir; !p.empty(); p = p.parent_path()) {
+    const auto st = fs::status(p, ec);
+    if (fs::exists(st)) {
+      if (fs::is_directory(st)) return "";
+      return "output folder " + dir.string() + ": " +
+             (p == dir ? "exists and is not a folder" : p.string() + " is a file, not a folder");
+    }
+    if (p == p.parent_path()) break;  // the root
+  }
+  return "";
+}
+
 }  // namespace sph

@@ -20,4 +20,10 @@ void writeFileAtomic(const std::filesystem::path& path, std::string_view data);
 /// Reads a whole file; throws IoError naming the file.
 std::string readFile(const std::filesystem::path& path);
 
+/// Why `dir` cannot be an output folder because of what the path names, or "" when it can: the
+/// path, or a folder it would be made in, is an existing file ("output folder a/b: a is a file,
+/// not a folder"). Bad input (exit 2 on the command line), found before anything runs; a folder
+/// that cannot be made for other reasons (permissions, a full disk) is left to the write.
+std::string outputFolderProblem(const std::filesystem::path& dir);
+
 }  // namespace sph
