@@ -111,6 +111,26 @@ TEST(Camera, FrameBoxKeepsTallAndCubicBoxesInView) {
     }
 }
 
+TEST(Camera, OrthographicFramingLeavesTheOverlayBandsFree) {
+  // a 4 x 3 box in a 640 x 360 image with bands of 76 (legend) and 40 (status) pixels: the box
+  // lies between them, its height filling 1/1.1 of the free part (the margin), centred in it
+  const float aspect = 640.0f / 360.0f, bottom = 76.0f / 360.0f, top = 40.0f / 360.0f;
+  Camera c;
+  c.orthographic = true;
+  c.frameBox(glm::vec3(-2, 0, 0), glm::vec3(2, 3, 0), aspect, bottom, top);
+  const glm::mat4 m = c.projection(aspect) * c.view();
+  const float yLo = 0.5f * ((m * glm::vec4(-2, 0, 0, 1)).y + 1), yHi = 0.5f * ((m * glm::vec4(2, 3, 0, 1)).y + 1);
+  EXPECT_GT(yLo, bottom);
+  EXPECT_LT(yHi, 1 - top);
+  EXPECT_NEAR((yHi - yLo) / (1 - bottom - top), 1 / 1.1f, 1e-4);
+  EXPECT_NEAR(0.5f * (yLo + yHi), bottom + 0.5f * (1 - bottom - top), 1e-4);
+  // without bands the box is centred as before
+  Camera d;
+  d.orthographic = true;
+  d.frameBox(glm::vec3(-2, 0, 0), glm::vec3(2, 3, 0), aspect);
+  EXPECT_FLOAT_EQ(d.orthoCenter.y, 1.5f);
+}
+
 TEST(Camera, OrthographicPanAndZoom) {
   Camera c;
   c.orthographic = true;

@@ -84,11 +84,15 @@ void Camera::zoom(float scrollY) {
   fov = std::clamp(fov - 2.0f * scrollY, 5.0f, 90.0f);
 }
 
-void Camera::frameBox(const glm::vec3& lo, const glm::vec3& hi, float aspect) {
+void Camera::frameBox(const glm::vec3& lo, const glm::vec3& hi, float aspect, float bottomBand, float topBand) {
   const glm::vec3 c = 0.5f * (lo + hi), size = hi - lo;
   if (orthographic) {
-    orthoCenter = glm::vec2(c);
-    orthoHalfHeight = 0.55f * std::max(size.y, size.x / std::max(aspect, 1e-3f));
+    // the box's height fills the free part f of the image, its width the whole width, with a margin
+    const float bottom = std::clamp(bottomBand, 0.0f, 0.25f), top = std::clamp(topBand, 0.0f, 0.25f);
+    const float f = 1 - bottom - top;
+    orthoHalfHeight = 0.55f * std::max(size.y / f, size.x / std::max(aspect, 1e-3f));
+    // the box's centre at the middle of the free part: (bottom - top) half heights above the view's
+    orthoCenter = glm::vec2(c.x, c.y - (bottom - top) * orthoHalfHeight);
     speed = 1;
     return;
   }

@@ -165,7 +165,13 @@ void ViewerApp::createOffscreenTarget() {
 
 void ViewerApp::resetCamera() {
   const float aspect = static_cast<float>(std::max(fbWidth_, 1)) / static_cast<float>(std::max(fbHeight_, 1));
-  camera_.frameBox(sim_->boxMin(), sim_->boxMax(), aspect);
+  // 2D: the box between the overlay's bands, the legend at the bottom (its two lines and bar
+  // with ImGui's default 13-pixel font, padding and the 10-pixel margin: about 76 pixels) and
+  // the status line at the top (about 40), so that neither covers the fluid (at 640 x 360 the
+  // legend hid a quarter of the dam break's column)
+  const float height = static_cast<float>(std::max(fbHeight_, 1));
+  const float bottom = imguiReady_ ? 76.0f / height : 0.0f, top = imguiReady_ ? 40.0f / height : 0.0f;
+  camera_.frameBox(sim_->boxMin(), sim_->boxMax(), aspect, bottom, top);
 }
 
 bool ViewerApp::shouldClose() const {
