@@ -27,6 +27,7 @@
 #include "sph/io/atomic_file.hpp"
 #include "sph/io/checkpoint.hpp"
 #include "sph/io/frame_writers.hpp"
+#include "sph/io/shell.hpp"
 #include "sph/parallel/parallel_for.hpp"
 #include "sph/scene/scene_loader.hpp"
 #include "sph/scene/simulation.hpp"
@@ -298,25 +299,13 @@ std::string launcher() {
 #endif
 }
 
-/// `a` as one shell word: as it is when it holds only characters no shell reads specially,
-/// else in single quotes.
-std::string shellWord(const std::string& a) {
-  const bool plain = !a.empty() && std::all_of(a.begin(), a.end(), [](unsigned char c) {
-    return std::isalnum(c) || std::strchr("_./=:,+-@%", c) != nullptr;
-  });
-  if (plain) return a;
-  std::string q = "'";
-  for (char c : a) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
 /// The command that continues an interrupted run from checkpoint `cp`: this run's scene, output
 /// folder, --set values and the options that shape its schedule and output, so that it resumes
 /// the same run into the same folder.
 std::string continueCommand(const RunOptions& o, const std::string& sceneArg, const fs::path& outDir,
                             const fs::path& cp) {
   std::string c = launcher() + "sphkit run";
-  const auto add = [&](const std::string& a) { c += " " + shellWord(a); };
+  const auto add = [&](const std::string& a) { c += " " + sph::shellQuote(a); };
   if (!sceneArg.empty()) add(sceneArg);
   add("--out"), add(outDir.string());
   for (const auto& kv : o.sets) add("--set"), add(kv);

@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "sph/io/atomic_file.hpp"
+#include "sph/io/shell.hpp"
 #include "sph/parallel/parallel_for.hpp"
 #include "sph/scene/scene.hpp"
 #include "sph/validation/validation.hpp"
@@ -29,12 +30,6 @@ struct ValidateOptions {
   double supportRatio = 2;
   bool noReport = false, list = false, updateDocs = false, noSchemeRuns = false;
 };
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
 
 int runValidate(const ValidateOptions& o) {
   namespace v = sph::validation;
@@ -115,8 +110,8 @@ int runValidate(const ValidateOptions& o) {
                                                  : fs::path(o.out) / "report";
   std::string python = (source / ".venv" / "bin" / "python").string();
   if (!fs::exists(python)) python = "python3";
-  const std::string line =
-      quote(python) + " " + quote(script.string()) + " --in " + quote(o.out) + " --out " + quote(reportDir.string());
+  const std::string line = sph::shellQuote(python) + " " + sph::shellQuote(script.string()) + " --in " +
+                           sph::shellQuote(o.out) + " --out " + sph::shellQuote(reportDir.string());
   std::cerr << "report: " << line << std::endl;
   const int status = std::system(line.c_str());
   if (status != 0) {

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "sph/io/atomic_file.hpp"
+#include "sph/io/shell.hpp"
 #include "sph/scene/scene.hpp"
 #include "viewer_app.hpp"
 
@@ -68,12 +69,6 @@ bool onPath(std::string_view name) {
     if (std::filesystem::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0) return true;
   }
   return false;
-}
-
-std::string shellQuote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
 }
 
 }  // namespace
