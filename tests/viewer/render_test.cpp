@@ -206,6 +206,43 @@ TEST(RenderOffscreen, LegendIsDrawnInTheImage) {
   std::filesystem::remove_all(dir);
 }
 
+// Small 2D discs: at 640 x 360 the built-in dam break's particles are 2-3 pixels across.
+// Drawn as triangle discs they covered different pixels from one particle to the next, and the
+// column showed a moire of background pixels; the default style now draws them as whole points.
+// The column at t = 0 is a solid block: inside its bounding box (2 pixels in from each side)
+// every pixel is fluid.
+TEST(RenderOffscreen, SmallTwoDimensionalDiscsFillTheColumn) {
+  SPH_REQUIRE_OFFSCREEN();
+  const auto dir = std::filesystem::temp_directory_path() / ("sphkit_small_test_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  RenderOptions o;
+  o.builtin = "dam-break-2d";
+  o.outDir = dir;
+  o.width = 640;
+  o.height = 360;
+  o.endTime = 0;
+  o.quiet = true;
+  o.video = false;
+  o.overlay = false;
+  const auto filled = [&](const std::string& draw) {
+    o.draw = draw;
+    EXPECT_EQ(renderOffscreen(o), 0);
+    const Image img = readPng(dir / "frame_00000.png");
+    int x0 = img.width, x1 = -1, y0 = img.height, y1 = -1;
+    for (int y = 0; y < img.height; ++y)
+      for (int x = 0; x < img.width; ++x)
+        if (test::isParticlePixel(img.at(x, y)))
+          x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    EXPECT_GT(x1 - x0, 20);
+    EXPECT_GT(y1 - y0, 40);
+    return test::countParticlePixels(img, x0 + 2, y0 + 2, x1 - 1, y1 - 1, true).fraction();
+  };
+  EXPECT_GT(filled("auto"), 0.99);
+  const double mesh = filled("mesh");  // the triangle discs, as before (measured 0.5-0.8)
+  EXPECT_LT(mesh, filled("auto"));
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace sph::viewer
 

@@ -13,12 +13,14 @@ uniform int uOrtho;             // 1: orthographic projection
 
 out vec3 vColor;
 out vec3 vCenterView;
+out float vSize;  // the point's size, pixels
 
 void main() {
   vec4 viewPos = uView * vec4(iCenter, 1.0);
   gl_Position = uProjection * viewPos;
   float w = uOrtho == 1 ? 1.0 : gl_Position.w;
   gl_PointSize = max(uRadius * uProjection[1][1] * uViewportHeight / w, 1.0);
+  vSize = gl_PointSize;
   vColor = iColor.rgb;
   vCenterView = viewPos.xyz;
 }

@@ -125,7 +125,11 @@ void ParticleRenderer::drawSet(const InstanceSet& set, const glm::mat4& view, co
                                int viewportHeight, bool orthographic, float alpha) const {
   if (set.count == 0) return;
   const glm::vec3 lightWorld(0.35f, -0.5f, 0.8f);
-  if (style_ == ParticleStyle::Sprites) {
+  // a disc's diameter in pixels in an orthographic view (sprite.vert's point size)
+  const bool small = smallAsSprites_ && orthographic &&
+                     radius * projection[1][1] * static_cast<float>(viewportHeight) < kSmallDiscPixels;
+  lastStyle_ = small ? ParticleStyle::Sprites : style_;
+  if (lastStyle_ == ParticleStyle::Sprites) {
     spriteShader_.use();
     spriteShader_.set("uView", view);
     spriteShader_.set("uProjection", projection);

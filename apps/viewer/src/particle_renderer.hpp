@@ -44,6 +44,13 @@ class ParticleRenderer {
   std::size_t trianglesPerParticle() const { return style_ == ParticleStyle::Mesh ? indexCount_ / 3 : 0; }
   void setStyle(ParticleStyle s) { style_ = s; }
   ParticleStyle style() const { return style_; }
+  /// With the mesh style, draw as sprites (whole points) when an orthographic (2D) view shows the
+  /// discs smaller than kSmallDiscPixels across: a disc of 2-3 pixels rasterised from triangles
+  /// covers different pixels from one particle to the next, and a lattice of them shows a moire.
+  void setSmallAsSprites(bool on) { smallAsSprites_ = on; }
+  static constexpr float kSmallDiscPixels = 4;
+  /// The style the last draw() used.
+  ParticleStyle lastStyle() const { return lastStyle_; }
 
   /// Replaces the per-instance buffer (orphaned and refilled each frame).
   void upload(const std::vector<Instance>& instances);
@@ -75,6 +82,8 @@ class ParticleRenderer {
 
   int dimension_, sectors_, stacks_;
   ParticleStyle style_ = ParticleStyle::Mesh;
+  bool smallAsSprites_ = false;
+  mutable ParticleStyle lastStyle_ = ParticleStyle::Mesh;
   ShaderProgram particleShader_, spriteShader_, lineShader_;
   GLuint vbo_ = 0, ebo_ = 0;  // the mesh, shared by both sets
   InstanceSet fluid_, solids_;

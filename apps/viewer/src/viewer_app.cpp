@@ -112,6 +112,7 @@ ViewerApp::ViewerApp(std::unique_ptr<SimulationView> sim, const AppConfig& confi
   const std::size_t spriteAbove = sim_->dimension() == 3 ? kSpriteThreshold3D : kSpriteThreshold2D;
   if (config.style == StyleChoice::Sprites || (config.style == StyleChoice::Auto && n > spriteAbove))
     renderer_->setStyle(ParticleStyle::Sprites);
+  renderer_->setSmallAsSprites(config.style == StyleChoice::Auto);
 
   if (config.imgui) {
     IMGUI_CHECKVERSION();
