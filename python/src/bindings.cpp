@@ -218,11 +218,9 @@ void reschedule(sph::SimulationBase& s, double end, double fps) {
   if (!(std::isfinite(fps) && fps >= 0))
     throw std::invalid_argument("fps: must be a frame rate >= 0 (0: only the last frame), got " +
                                 sph::formatNumber(fps));
-  if (fps * end > sph::kMaxFrames)
-    throw std::invalid_argument("fps: " + sph::formatNumber(fps) + " frames per second to the end time " +
-                                sph::formatNumber(end) + " s give " + sph::formatNumber(std::floor(fps * end) + 1) +
-                                " frames, more than 1000000 (every frame time also shortens a step): "
-                                "use a longer interval");
+  if (const std::string why = sph::tooManyFrames(fps, end); !why.empty())
+    throw std::invalid_argument("fps: " + sph::formatNumber(fps) + " frames per second " + why +
+                                " (every frame time also shortens a step): use a longer interval");
   if (end == s.endTime() && fps == s.scene().fps) return;
   sph::RunProgress p = s.progress();
   const bool any = p.nextFrame > 0 && s.frameCount() > 0;

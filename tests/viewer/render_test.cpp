@@ -94,7 +94,9 @@ TEST(RenderOffscreen, BadOptionsAreErrors) {
   o.endTime = 1;
   testing::internal::CaptureStderr();
   EXPECT_EQ(renderOffscreen(o), 2);
-  EXPECT_NE(testing::internal::GetCapturedStderr().find("more than 1000000 frames"), std::string::npos);
+  EXPECT_NE(
+      testing::internal::GetCapturedStderr().find("--fps 1e+09 gives 1000000001 frames over 1 s, more than 1000000"),
+      std::string::npos);
   o.fps = 10;
   // a scene that cannot be read: exit 2, and no output folder made for it
   o.scene = o.outDir / "missing.json";

@@ -13,6 +13,7 @@
 
 #include "sph/io/atomic_file.hpp"
 #include "sph/io/shell.hpp"
+#include "sph/params/param.hpp"
 #include "sph/scene/scene.hpp"
 #include "viewer_app.hpp"
 
@@ -139,9 +140,8 @@ int renderOffscreen(const RenderOptions& o) {
     std::cerr << "sphkit render: --fps must be > 0 and --end-time >= 0\n";
     return 2;
   }
-  if (o.fps * o.endTime > kMaxFrames) {  // as sphkit run caps a scene's frames
-    std::cerr << "sphkit render: --fps " << o.fps << " over --end-time " << o.endTime
-              << " s gives more than 1000000 frames; lower --fps\n";
+  if (const std::string why = tooManyFrames(o.fps, o.endTime); !why.empty()) {  // as sphkit run caps a scene's
+    std::cerr << "sphkit render: --fps " << formatNumber(o.fps) << " " << why << " (--end-time); lower --fps\n";
     return 2;
   }
   if (const std::string why = outputFolderProblem(o.outDir); !why.empty()) {

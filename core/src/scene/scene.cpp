@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "sph/params/param.hpp"
 #include "sph/scene/fluid_block.hpp"
 #include "sph/scene/scene_loader.hpp"
 
@@ -163,6 +164,12 @@ void checkMemory(const SceneDesc& s, double available) {
                                            : " (use a larger spacing)");
     throw SceneError(s.name + ": refused before building:", {m.str()});
   }
+}
+
+std::string tooManyFrames(double fps, double end) {
+  if (!(std::isfinite(fps) && std::isfinite(end)) || !(fps * end > kMaxFrames)) return "";
+  return "gives " + formatNumber(std::floor(fps * end) + 1) + " frames over " + formatNumber(end) + " s, more than " +
+         std::to_string(static_cast<long long>(kMaxFrames));
 }
 
 }  // namespace sph

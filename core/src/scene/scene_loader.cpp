@@ -664,10 +664,8 @@ void checkEmittersSinksProbes(SceneDesc& s, Problems& p, const ReadState& st, do
                   fmt(k.max[u]));
     }
   }
-  if (std::isfinite(s.fps) && std::isfinite(s.endTime) && s.fps * s.endTime > kMaxFrames)
-    p.add("/output/fps", "gives " + fmt(std::floor(s.fps * s.endTime) + 1) +
-                             " frames over /time/end = " + fmt(s.endTime) +
-                             " s, more than 1000000; lower it (the frame times also shorten the steps)");
+  if (const std::string why = tooManyFrames(s.fps, s.endTime); !why.empty())
+    p.add("/output/fps", why + " (/time/end); lower it (the frame times also shorten the steps)");
   for (std::size_t i = 0; i < s.probes.size(); ++i) {
     const auto& q = s.probes[i];
     const std::string qp = "/probes/points/" + std::to_string(i);

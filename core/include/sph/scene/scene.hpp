@@ -106,6 +106,10 @@ struct SolidDesc {
 /// The most frames a run may schedule (fps x end time): more would mostly be steps shortened to
 /// land on frame times (a run with `every` = 1e-20 s from Python hung).
 inline constexpr double kMaxFrames = 1e6;
+/// "" when `fps` frames per second to the end time `end` (s) stay within kMaxFrames, else what is
+/// wrong, for the caller to put behind its own subject: "gives 10000001 frames over 1 s, more than
+/// 1000000". The one check of the scene loader (/output/fps), Python's schedule and render.
+std::string tooManyFrames(double fps, double end);
 
 struct SceneDesc {
   std::string name;  ///< identifies the run (output folder, marker file)
