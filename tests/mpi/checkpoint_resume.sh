@@ -194,9 +194,15 @@ resumes_across() {
   for run in full more back from_serial; do
     [[ "$(grep '^solid pushbacks' "$out/${name}_$run.txt")" == "$(grep '^solid pushbacks' "$out/${name}_serial.txt")" ]] ||
       fail "$name ($run): the safety net's count differs from the serial run's"
+    # the checkpoint carries the series: a resumed run's probes.csv and solid_forces.csv hold the
+    # whole run, the serial run's byte for byte (a scene with probes or solids)
+    for csv in probes.csv solid_forces.csv; do
+      [[ -f $out/${name}_serial/$csv ]] || continue
+      cmp -s "$out/${name}_$run/$csv" "$out/${name}_serial/$csv" || fail "$name ($run): $csv differs from the serial run's"
+    done
   done
   echo "  $name: checkpoint 1 of $ranks ranks resumed on $((ranks + 1)) ranks and by the serial build, the serial one" \
-    "on $ranks ranks: $n frames bitwise"
+    "on $ranks ranks: $n frames bitwise (and probes.csv, solid_forces.csv where the scene has them)"
 }
 # 5. DFSPH and PBF (DFSPH's warm start, kappa and kappa_v, is State and travels with the
 # particles; each solver's own state, the same on every rank, is in every rank's file)
