@@ -131,6 +131,28 @@ TEST(Camera, OrthographicFramingLeavesTheOverlayBandsFree) {
   EXPECT_FLOAT_EQ(d.orthoCenter.y, 1.5f);
 }
 
+TEST(Camera, PerspectiveFramingLeavesTheOverlayBandsFree) {
+  // the 3D boxes of FrameBoxKeepsTallAndCubicBoxesInView in a 640 x 360 image with the overlay's
+  // bands (76 and 40 pixels): every corner between them and within the width
+  const float aspect = 640.0f / 360.0f, bottom = 76.0f / 360.0f, top = 40.0f / 360.0f;
+  for (const glm::vec3 hi : {glm::vec3(0.2f, 0.2f, 1), glm::vec3(1), glm::vec3(4, 1.5f, 0.3f)}) {
+    Camera c;
+    c.frameBox(glm::vec3(0), hi, aspect, bottom, top);
+    float lowest = 1, highest = -1, widest = 0;
+    for (int k = 0; k < 8; ++k) {
+      const glm::vec3 p((k & 1) ? hi.x : 0, (k & 2) ? hi.y : 0, (k & 4) ? hi.z : 0);
+      const glm::vec4 q = c.projection(aspect) * c.view() * glm::vec4(p, 1);
+      ASSERT_GT(q.w, 0);
+      lowest = std::min(lowest, q.y / q.w), highest = std::max(highest, q.y / q.w);
+      widest = std::max(widest, std::abs(q.x / q.w));
+    }
+    EXPECT_GT(lowest, -1 + 2 * bottom) << hi.x << " x " << hi.y << " x " << hi.z;
+    EXPECT_LT(highest, 1 - 2 * top);
+    EXPECT_LT(widest, 1.0f);
+    EXPECT_GT(std::max(widest, (highest - lowest) / (2 - 2 * bottom - 2 * top)), 0.7f) << "and it fills the free part";
+  }
+}
+
 TEST(Camera, OrthographicPanAndZoom) {
   Camera c;
   c.orthographic = true;

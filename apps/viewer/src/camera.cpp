@@ -116,8 +116,31 @@ void Camera::frameBox(const glm::vec3& lo, const glm::vec3& hi, float aspect, fl
     dist = std::max(dist, std::abs(glm::dot(q, right)) / tanX - along);
     dist = std::max(dist, std::abs(glm::dot(q, up)) / tanY - along);
   }
-  dist = std::max(1.12f * dist, 1e-3f);  // and room for the overlay in the corners
-  position = c - front * dist;
+  const float bottom = std::clamp(bottomBand, 0.0f, 0.25f), top = std::clamp(topBand, 0.0f, 0.25f);
+  if (bottom > 0 || top > 0) {
+    // Between the overlay's bands: the camera lifted by e along up so that the centre is at the
+    // middle of the free part of the image (NDC y = bottom - top), and moved back until every
+    // corner lies within 1/1.12 of the free part's half height and of the half width.
+    const float mid = bottom - top, half = 1 - bottom - top;
+    float e = 0;
+    for (int it = 0; it < 200; ++it, dist *= 1.03f) {
+      e = -mid * dist * tanY;
+      bool inside = true;
+      for (int k = 0; k < 8 && inside; ++k) {
+        const glm::vec3 p((k & 1) ? hi.x : lo.x, (k & 2) ? hi.y : lo.y, (k & 4) ? hi.z : lo.z);
+        const glm::vec3 q = p - c;
+        const float z = dist + glm::dot(q, front);
+        inside = z > 0 && std::abs(glm::dot(q, right)) / (z * tanX) <= 1 / 1.12f &&
+                 std::abs((glm::dot(q, up) - e) / (z * tanY) - mid) <= half / 1.12f;
+      }
+      if (inside) break;
+    }
+    dist = std::max(dist, 1e-3f);
+    position = c - front * dist + up * e;
+  } else {
+    dist = std::max(1.12f * dist, 1e-3f);  // and room for the overlay in the corners
+    position = c - front * dist;
+  }
   speed = std::max(0.1f, radius);
   nearPlane = std::max(1e-4f, dist * 0.01f);
   farPlane = dist * 10 + radius * 4;

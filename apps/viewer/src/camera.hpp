@@ -41,9 +41,9 @@ class Camera {
   void look(float dx, float dy, float viewportHeight);
   /// Scroll: narrows (zooms in) or widens the field of view; 2D scales the view.
   void zoom(float scrollY);
-  /// Places the camera so the whole box [lo, hi] is in view (2D: z ignored). 2D: the box fits
-  /// between bands of `bottomBand` and `topBand` of the image's height (the overlay's legend and
-  /// status line), each clamped to [0, 0.25].
+  /// Places the camera so the whole box [lo, hi] is in view (2D: z ignored), between bands of
+  /// `bottomBand` and `topBand` of the image's height (the overlay's legend and status line), each
+  /// clamped to [0, 0.25].
   void frameBox(const glm::vec3& lo, const glm::vec3& hi, float aspect, float bottomBand = 0, float topBand = 0);
 
   glm::mat4 view() const;
