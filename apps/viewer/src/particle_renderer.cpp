@@ -128,8 +128,7 @@ void ParticleRenderer::drawSet(const InstanceSet& set, const glm::mat4& view, co
   // a disc's diameter in pixels in an orthographic view (sprite.vert's point size)
   const bool small = smallAsSprites_ && orthographic &&
                      radius * projection[1][1] * static_cast<float>(viewportHeight) < kSmallDiscPixels;
-  lastStyle_ = small ? ParticleStyle::Sprites : style_;
-  if (lastStyle_ == ParticleStyle::Sprites) {
+  if (small || style_ == ParticleStyle::Sprites) {
     spriteShader_.use();
     spriteShader_.set("uView", view);
     spriteShader_.set("uProjection", projection);

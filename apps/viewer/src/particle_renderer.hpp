@@ -49,8 +49,6 @@ class ParticleRenderer {
   /// covers different pixels from one particle to the next, and a lattice of them shows a moire.
   void setSmallAsSprites(bool on) { smallAsSprites_ = on; }
   static constexpr float kSmallDiscPixels = 4;
-  /// The style the last draw() used.
-  ParticleStyle lastStyle() const { return lastStyle_; }
 
   /// Replaces the per-instance buffer (orphaned and refilled each frame).
   void upload(const std::vector<Instance>& instances);
@@ -83,7 +81,6 @@ class ParticleRenderer {
   int dimension_, sectors_, stacks_;
   ParticleStyle style_ = ParticleStyle::Mesh;
   bool smallAsSprites_ = false;
-  mutable ParticleStyle lastStyle_ = ParticleStyle::Mesh;
   ShaderProgram particleShader_, spriteShader_, lineShader_;
   GLuint vbo_ = 0, ebo_ = 0;  // the mesh, shared by both sets
   InstanceSet fluid_, solids_;
