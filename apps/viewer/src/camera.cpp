@@ -108,10 +108,13 @@ void Camera::frameBox(const glm::vec3& lo, const glm::vec3& hi, float aspect, fl
   // bounding sphere's distance cut off tall and cubic boxes: the top and bottom of a 3D column.)
   const float tanY = std::tan(glm::radians(fov) * 0.5f), tanX = tanY * std::max(aspect, 1e-3f);
   const glm::vec3 right = glm::normalize(glm::cross(front, up));
+  // corner k of the box, from its centre
+  const auto corner = [&](int k) {
+    return glm::vec3((k & 1) ? hi.x : lo.x, (k & 2) ? hi.y : lo.y, (k & 4) ? hi.z : lo.z) - c;
+  };
   float dist = 0;
   for (int k = 0; k < 8; ++k) {
-    const glm::vec3 p((k & 1) ? hi.x : lo.x, (k & 2) ? hi.y : lo.y, (k & 4) ? hi.z : lo.z);
-    const glm::vec3 q = p - c;
+    const glm::vec3 q = corner(k);
     const float along = glm::dot(q, front);
     dist = std::max(dist, std::abs(glm::dot(q, right)) / tanX - along);
     dist = std::max(dist, std::abs(glm::dot(q, up)) / tanY - along);
@@ -127,8 +130,7 @@ void Camera::frameBox(const glm::vec3& lo, const glm::vec3& hi, float aspect, fl
       e = -mid * dist * tanY;
       bool inside = true;
       for (int k = 0; k < 8 && inside; ++k) {
-        const glm::vec3 p((k & 1) ? hi.x : lo.x, (k & 2) ? hi.y : lo.y, (k & 4) ? hi.z : lo.z);
-        const glm::vec3 q = p - c;
+        const glm::vec3 q = corner(k);
         const float z = dist + glm::dot(q, front);
         inside = z > 0 && std::abs(glm::dot(q, right)) / (z * tanX) <= 1 / 1.12f &&
                  std::abs((glm::dot(q, up) - e) / (z * tanY) - mid) <= half / 1.12f;
