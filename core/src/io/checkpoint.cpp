@@ -82,6 +82,15 @@ class Reader {
   std::string file_;
 };
 
+// The values per row of the scene's series: a probe sample (t and one per probe) and a solid-load
+// row (t, solid, force, torque: SimulationBase::solidForceSamples); 0 without probes or solids.
+std::size_t probeRowWidth(const SceneDesc& s) {
+  return s.probes.empty() ? 0 : 1 + s.probes.size();
+}
+std::size_t loadRowWidth(const SceneDesc& s) {
+  return s.solids.empty() ? 0 : (s.dimension == 2 ? 5 : 8);
+}
+
 template <class T>
 bool allFinite(const std::vector<T>& v) {
   if constexpr (std::is_floating_point_v<T>) {
@@ -148,8 +157,8 @@ void restore(const std::string& data, const std::string& file, std::uint32_t ver
       for (std::size_t i = 0; i < all.size(); i += width) out.emplace_back(all.begin() + i, all.begin() + i + width);
     };
     const auto& sc = sim.scene();
-    rows(series.probeRows, sc.probes.empty() ? 0 : 1 + sc.probes.size(), "the probe samples");
-    rows(series.solidForceRows, sc.solids.empty() ? 0 : (D == 2 ? 5 : 8), "the solid loads");
+    rows(series.probeRows, probeRowWidth(sc), "the probe samples");
+    rows(series.solidForceRows, loadRowWidth(sc), "the solid loads");
     const auto solids = r.get<std::uint64_t>("the solid loads");
     if (solids != 0 && solids != sc.solids.size())
       throw CheckpointError(file + ": corrupt checkpoint (loads of " + std::to_string(solids) +
@@ -229,9 +238,8 @@ std::string encode(const Simulation<D>& sim) {
     for (const auto& row : v)
       for (double x : row) put<double>(payload, x);
   };
-  const auto& sc = sim.scene();
-  rows(series.probeRows, sc.probes.empty() ? 0 : 1 + sc.probes.size());
-  rows(series.solidForceRows, sc.solids.empty() ? 0 : (D == 2 ? 5 : 8));
+  rows(series.probeRows, probeRowWidth(sim.scene()));
+  rows(series.solidForceRows, loadRowWidth(sim.scene()));
   put<std::uint64_t>(payload, series.solidImpulse.size());
   for (const auto& l : series.solidImpulse) {
     for (double v : l.force) put<double>(payload, v);
