@@ -318,7 +318,24 @@ TEST(MeshSolidTest, BadFilesAreRefusedWithTheirProblem) {
   write("short.ply",
         "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty float z\n"
         "element face 12\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n");
-  EXPECT_GEOMETRY_ERROR(load("short.ply"), "file", "(a truncated file?)");
+  EXPECT_GEOMETRY_ERROR(
+      load("short.ply"), "file",
+      "its PLY header declares 8 vertex, 12 face (at least 72 bytes), but 24 bytes follow the header");
+  // a header that never ends: assimp's parser looped on it; counts the file cannot hold: assimp
+  // allocated what they declared (gigabytes) before finding the file short
+  write("no_end.ply", "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\n");
+  EXPECT_GEOMETRY_ERROR(load("no_end.ply"), "file", "its PLY header has no end_header line (a truncated file?)");
+  write("huge.ply",
+        "ply\nformat ascii 1.0\nelement vertex 1000000000\nproperty float x\nproperty float y\nproperty float z\n"
+        "element face 12\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n");
+  // 1e9 vertices of three values, at least "0 " each, and 12 faces of at least a count: 6e9 + 24
+  EXPECT_GEOMETRY_ERROR(load("huge.ply"), "file", "(at least 6000000024 bytes), but 6 bytes follow the header");
+  write("huge_binary.ply",
+        "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty double x\nproperty float y\n"
+        "element face 4000000000\nproperty list uchar int vertex_indices\nend_header\n0123456789");
+  // 4e9 x (8 + 4) + 4e9 x 1
+  EXPECT_GEOMETRY_ERROR(load("huge_binary.ply"), "file",
+                        "(at least 52000000000 bytes), but 10 bytes follow the header");
   // a negative index (assimp reads it as 2^32 - 1) is shown as the file wrote it
   write("negative.ply",
         "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
@@ -328,6 +345,20 @@ TEST(MeshSolidTest, BadFilesAreRefusedWithTheirProblem) {
   test::writeMesh(test::boxMesh(dvec3(0), dvec3(1)), dir.file("cut.ply"), MeshFormat::PlyBinary);
   std::filesystem::resize_file(dir.file("cut.ply"), std::filesystem::file_size(dir.file("cut.ply")) * 2 / 3);
   EXPECT_GEOMETRY_ERROR(load("cut.ply"), "file", "cannot read mesh file");
+  // a binary STL whose triangle count is not its size's (12 triangles: 684 bytes)
+  test::writeMesh(test::boxMesh(dvec3(0), dvec3(1)), dir.file("count.stl"), MeshFormat::StlBinary);
+  ASSERT_EQ(std::filesystem::file_size(dir.file("count.stl")), 684u);
+  {
+    std::fstream f(dir.file("count.stl"), std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(80);
+    const char count[4] = {char(0xe8), char(0x03), 0, 0};  // 1000, little-endian
+    f.write(count, 4);
+  }
+  EXPECT_GEOMETRY_ERROR(load("count.stl"), "file",
+                        "its binary STL header declares 1000 triangles, 84 + 50 x 1000 = 50084 bytes, but the file "
+                        "has 684");
+  write("stub.stl", std::string(40, 'x'));
+  EXPECT_GEOMETRY_ERROR(load("stub.stl"), "file", "84 bytes of header and triangle count, this file has 40");
   test::writeMesh(test::openCube(), dir.file("open.stl"), MeshFormat::StlAscii);
   EXPECT_GEOMETRY_ERROR(load("open.stl"), "file", "is not closed: 4 open edges");
   test::writeMesh(test::flippedCube(), dir.file("flipped.obj"), MeshFormat::Obj);

@@ -121,6 +121,12 @@ TEST(SceneLoader, SetOverridesAnyKey) {
   EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"wcsph.stifness=1"}), "/wcsph/stifness: unknown key"));
   EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"fluids.3.spacing=1"}), "not an index"));
   EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"novalue"}), "key.path=value"));
+  // a number no double holds is that, not a string (in a file it is "number overflow" too)
+  EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"particle_spacing=1e400"}),
+                         "--set particle_spacing: not valid JSON: number overflow, got 1e400"));
+  // an index into an array the scene does not have would make an object with a key "0"
+  EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"emitters.0.speed=1"}),
+                         "--set emitters.0.speed: /emitters is not in the scene: an index needs an array to index"));
 }
 
 // sceneSolver reads `solver` the way the loader does: an override's value is JSON when it parses,
@@ -178,9 +184,25 @@ TEST(SceneLoader, GeometryProblems) {
                  "/fluids/1: overlaps /fluids/0"));
   EXPECT_NO_THROW(parseScene(kMinimal2D, "test", {first + "{\"min\": [0.5, 0], \"max\": [0.7, 0.5]}]"}));
   // a probe named t would repeat probes.csv's time column
-  EXPECT_TRUE(
-      hasProblem(problemsOf(kMinimal2D, {"probes={\"points\": [{\"name\": \"t\", \"position\": [0.1, 0.1]}]}"}),
-                 "/probes/points/0/name: must be non-empty, without commas, quotes or line breaks, and not \"t\""));
+  EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"probes={\"points\": [{\"name\": \"t\", \"position\": [0.1, 0.1]}]}"}),
+                         "/probes/points/0/name: must be non-empty, without commas, quotes or control characters (line "
+                         "breaks, tabs, NUL), and not \"t\""));
+  // a probe's name heads a CSV column: no NUL, tab or other control character in it
+  for (const char* name : {"a\\u0000b", "a\\tb", "a\\nb"})
+    EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {std::string("probes={\"points\": [{\"name\": \"") + name +
+                                                   "\", \"position\": [0.1, 0.1]}]}"}),
+                           "/probes/points/0/name: must be non-empty, without commas, quotes or control characters"))
+        << name;
+  // a sink that does not meet the domain would remove nothing
+  EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {R"(sinks=[{"min":[0,0],"max":[0.1,0.1]},{"min":[5,5],"max":[6,6]}])"}),
+                         "/sinks/1: lies outside the domain ([0.0,0.0] to [1.0,1.0]): it would remove nothing"));
+  EXPECT_NO_THROW(parseScene(kMinimal2D, "test", {R"(sinks=[{"min":[0.9,-1],"max":[2,0.1]}])"}));  // it overlaps
+  // a step that could never reach the end time: 1 s / 1e-30 s is 1e30 steps, more than 1e9
+  EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"time.fixed_dt=1e-30"}),
+                         "/time/fixed_dt: gives 1e+30 steps to /time/end (1 s), more than 1e+09, got 1e-30"));
+  EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"time.max_dt=1e-12", "time.end=0.01"}),
+                         "/time/max_dt: gives at least 1e+10 steps to /time/end (0.01 s), more than 1e+09"));
+  EXPECT_NO_THROW(parseScene(kMinimal2D, "test", {"time.fixed_dt=1e-9"}));  // 1e9 steps: allowed
   // a name names the output folder: a NUL or a newline in it cannot
   EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"name=\"b\\u0000d\""}), "/name: must be a non-empty name"));
   EXPECT_TRUE(hasProblem(problemsOf(kMinimal2D, {"name=\"a\\nb\""}), "control characters, got \"a\\nb\""));
@@ -190,6 +212,23 @@ TEST(SceneLoader, ParseErrorGivesLineAndColumn) {
   const auto p = problemsOf("{\n  \"dimension\": 2,\n  \"domain\": {,\n}");
   ASSERT_EQ(p.size(), 1u);
   EXPECT_NE(p[0].find("not valid JSON: line 3, column 14"), std::string::npos) << p[0];
+  // the parser stopped at a NUL and accepted the scene before it, whatever followed
+  const auto nul = problemsOf(std::string(kMinimal2D) + "\n" + std::string(1, '\0') + "{\"particle_spacing\": -1}");
+  ASSERT_EQ(nul.size(), 1u);
+  EXPECT_NE(nul[0].find("not valid JSON: line 3, column 1: a NUL byte"), std::string::npos) << nul[0];
+}
+
+// /dev/zero (or a large data file named by mistake) is read up to a scene's largest size, not
+// into memory whole
+TEST(SceneLoader, RefusesAFileLargerThanAScene) {
+  if (!std::filesystem::exists("/dev/zero")) GTEST_SKIP() << "no /dev/zero";
+  try {
+    loadSceneFile("/dev/zero");
+    FAIL() << "read /dev/zero as a scene";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("/dev/zero: larger than 64 MiB, not a scene file"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(SceneLoader, RefusesWhatDoesNotFitInMemory) {

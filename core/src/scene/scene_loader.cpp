@@ -80,6 +80,13 @@ json parseJson(std::string_view text, const std::string& source, Problems& p) {
     }
     return true;
   };
+  // the parser takes a NUL for the end of the text, and would accept whatever follows it unread
+  if (const std::size_t z = text.find('\0'); z != std::string_view::npos) {
+    std::size_t line = 1, col = 1;
+    for (std::size_t i = 0; i < z; ++i) text[i] == '\n' ? (++line, col = 1) : ++col;
+    throw SceneError(source + ": not valid JSON: line " + std::to_string(line) + ", column " + std::to_string(col) +
+                     ": a NUL byte (a binary file?)");
+  }
   try {
     return json::parse(text.begin(), text.end(), track, true, /*ignore_comments=*/false);
   } catch (const json::parse_error& e) {
@@ -110,8 +117,15 @@ void applyOverride(json& doc, const std::string& ov, Problems& p) {
     return;
   }
   const std::string key = ov.substr(0, eq), text = ov.substr(eq + 1);
-  json value = json::parse(text, nullptr, false);
-  if (value.is_discarded()) value = text;  // not JSON: a plain string
+  json value;
+  try {
+    value = json::parse(text);
+  } catch (const json::out_of_range&) {  // 1e400: a number, but none a double holds
+    p.add("--set " + key, "not valid JSON: number overflow, got " + text);
+    return;
+  } catch (const json::exception&) {
+    value = text;  // not JSON: a plain string
+  }
   json* cur = &doc;
   std::string path;
   std::size_t start = 0;
@@ -132,6 +146,10 @@ void applyOverride(json& doc, const std::string& ov, Problems& p) {
         return;
       }
       next = &(*cur)[idx];
+    } else if (cur->is_null() && std::all_of(part.begin(), part.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+      // an index into what the scene does not have: it would become an object with a key "0"
+      p.add("--set " + key, path.substr(0, path.rfind('/')) + " is not in the scene: an index needs an array to index");
+      return;
     } else if (cur->is_object() || cur->is_null()) {
       next = &(*cur)[part];
     } else {
@@ -664,17 +682,43 @@ void checkEmittersSinksProbes(SceneDesc& s, Problems& p, const ReadState& st, do
                   fmt(k.max[u]));
     }
   }
+  for (std::size_t i = 0; i < s.sinks.size() && st.domainOk; ++i) {
+    const auto& k = s.sinks[i];
+    bool meets = true;  // the sink's box and the domain overlap
+    for (int a = 0; a < dim; ++a) {
+      const auto u = static_cast<std::size_t>(a);
+      meets = meets && k.min[u] < s.domainMax[u] && k.max[u] > s.domainMin[u];
+    }
+    if (!meets)
+      p.add("/sinks/" + std::to_string(i), "lies outside the domain (" + vecText(s.domainMin, dim) + " to " +
+                                               vecText(s.domainMax, dim) + "): it would remove nothing");
+  }
   if (const std::string why = tooManyFrames(s.fps, s.endTime); !why.empty())
     p.add("/output/fps", why + " (/time/end); lower it (the frame times also shorten the steps)");
+  // a step so short that the run could not end: fixed, or the adaptive step's upper bound
+  const bool fixed = s.common.fixedTimeStep > 0;
+  const double dtBound = fixed ? s.common.fixedTimeStep : s.common.maxTimeStep;
+  // (the step is a float: 1e-9 s is stored as 9.99999972e-10, and its 1e9 steps are allowed)
+  if (const double steps = s.endTime / dtBound;
+      std::isfinite(s.endTime) && dtBound > 0 && steps > kMaxSteps * 1.000001) {
+    char count[32];
+    std::snprintf(count, sizeof count, "%.3g", steps);
+    p.add(fixed ? "/time/fixed_dt" : "/time/max_dt", "gives " + std::string(fixed ? "" : "at least ") + count +
+                                                         " steps to /time/end (" + fmt(s.endTime) + " s), more than " +
+                                                         fmt(kMaxSteps) + ", got " + fmt(dtBound));
+  }
   for (std::size_t i = 0; i < s.probes.size(); ++i) {
     const auto& q = s.probes[i];
     const std::string qp = "/probes/points/" + std::to_string(i);
     if (st.domainOk && !inside(q.position, s, tol))
       p.add(qp + "/position", "outside the domain, got " + vecText(q.position, dim));
-    if (q.name.empty() || q.name.find_first_of(",\"\n\r") != std::string::npos || q.name == "t")
+    const bool control = std::any_of(q.name.begin(), q.name.end(), [](char c) {
+      return static_cast<unsigned char>(c) < 0x20 || c == 0x7f;  // NUL, tab, line breaks, ...
+    });
+    if (q.name.empty() || q.name.find_first_of(",\"") != std::string::npos || control || q.name == "t")
       p.add(qp + "/name",
-            "must be non-empty, without commas, quotes or line breaks, and not \"t\" (a column of probes.csv beside "
-            "its time column t), got " +
+            "must be non-empty, without commas, quotes or control characters (line breaks, tabs, NUL), and not \"t\" "
+            "(a column of probes.csv beside its time column t), got " +
                 json(q.name).dump());
     for (std::size_t j = 0; j < i; ++j)
       if (s.probes[j].name == q.name)
@@ -952,10 +996,17 @@ SceneDesc loadSceneFile(const std::filesystem::path& file, const std::vector<std
   if (std::filesystem::is_directory(st)) throw SceneError(file.string() + ": is a folder, not a scene file");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw SceneError(file.string() + ": cannot open the scene file for reading");
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  // read at most kMaxSceneBytes + 1: /dev/zero or a mistyped path to a large data file is not a
+  // scene, and reading it whole would run out of memory (a pipe, <(...), is read as a file)
+  constexpr std::size_t kMaxSceneBytes = std::size_t(64) << 20;
+  std::string text;
+  char chunk[1 << 16];
+  while (text.size() <= kMaxSceneBytes && in.read(chunk, sizeof chunk).gcount() > 0)
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
   if (in.bad()) throw SceneError(file.string() + ": cannot read the scene file");
-  return parseScene(ss.str(), file.string(), overrides, file.stem().string(), file.parent_path());
+  if (text.size() > kMaxSceneBytes)
+    throw SceneError(file.string() + ": larger than 64 MiB, not a scene file (a scene is a small JSON text)");
+  return parseScene(text, file.string(), overrides, file.stem().string(), file.parent_path());
 }
 
 std::string sceneSolver(const std::filesystem::path& file, const std::vector<std::string>& overrides) {

@@ -106,6 +106,10 @@ struct SolidDesc {
 /// The most frames a run may schedule (fps x end time): more would mostly be steps shortened to
 /// land on frame times (a run with `every` = 1e-20 s from Python hung).
 inline constexpr double kMaxFrames = 1e6;
+/// The most steps a scene's fixed step (or the adaptive step's upper bound, /time/max_dt) may give
+/// to its end time: a billion steps is about a day for a few thousand particles on a laptop's core;
+/// fixed_dt = 1e-30 s ran without end.
+inline constexpr double kMaxSteps = 1e9;
 /// "" when `fps` frames per second to the end time `end` (s) stay within kMaxFrames, else what is
 /// wrong, for the caller to put behind its own subject: "gives 10000001 frames over 1 s, more than
 /// 1000000". The one check of the scene loader (/output/fps), Python's schedule and render.
