@@ -115,9 +115,13 @@ int prepareFolder(const fs::path& dir, const std::string& scene, double fps, boo
     }
   }
   if (ours.empty() && others == 0) return kOk;
-  const bool sameRun = others == 0 && markerScene == scene;
+  // no marker but only sphkit's files: a folder an interrupted --format none run made for its
+  // checkpoint, or a checkpoint copied into an empty folder; a resume may use it
+  const bool sameRun = others == 0 && (markerScene == scene || (markerScene.empty() && resuming));
   if (!force && !(sameRun && (isDefault || resuming))) {
-    std::string what = !markerScene.empty() ? "a run of scene \"" + markerScene + "\"" : "files sphkit did not write";
+    std::string what = !markerScene.empty() ? "a run of scene \"" + markerScene + "\""
+                       : others == 0        ? "sphkit's files but no " + std::string(kMarker) + " saying which run"
+                                            : "files sphkit did not write";
     if (others > 0 && !markerScene.empty()) what += " and " + std::to_string(others) + " other entries";
     error("output folder " + dir.string() + " is not empty (it holds " + what +
           "); pass --force to overwrite its sphkit files, or choose another --out");
@@ -317,10 +321,17 @@ std::string continueCommand(const RunOptions& o, const std::string& sceneArg, co
   return c;
 }
 
-/// probes.csv and solid_forces.csv (with the frames, not with --format none:
+/// The folder's sphkit_run.json: which scene's run wrote it, at what frame rate (prepareFolder).
+void writeMarker(const fs::path& dir, const sph::SceneDesc& scene, const std::string& sceneFile) {
+  nlohmann::json marker = {
+      {"scene", scene.name}, {"sphkit", SPH_VERSION}, {"scene_file", sceneFile}, {"fps", scene.fps}};
+  sph::writeFileAtomic(dir / kMarker, marker.dump(2) + "\n");
+}
+
+/// probes.csv and solid_forces.csv (with the frames, not with --format none, checkpoints or not:
 /// docs/scene-format.md), at the end of a run, an interrupted one or one that diverged.
-void writeSeries(const sph::SimulationBase& sim, bool outputNeeded, const fs::path& outDir) {
-  if (!outputNeeded) return;
+void writeSeries(const sph::SimulationBase& sim, const RunOptions& o, bool outputNeeded, const fs::path& outDir) {
+  if (!outputNeeded || o.format == "none") return;
   if (!sim.scene().probes.empty()) sph::writeFileAtomic(outDir / "probes.csv", sim.probeCsv());
   if (!sim.scene().solids.empty()) sph::writeFileAtomic(outDir / "solid_forces.csv", sim.solidForceCsv());
 }
@@ -375,7 +386,7 @@ int runLoop(sph::SimulationBase& sim, const RunOptions& o, const std::string& sc
     bar.done();
     error("simulation diverged at t = " + num(e.time) + " s, step " + std::to_string(e.step) + ": " + e.what());
     // the probes' and forces' rows up to the divergence are kept, as the frames are
-    writeSeries(sim, outputNeeded, outDir);
+    writeSeries(sim, o, outputNeeded, outDir);
     if (obs.frames())
       error("the " + std::to_string(obs.frames()) + " frames written so far in " + outDir.string() + " are intact");
     return kDiverged;
@@ -383,15 +394,21 @@ int runLoop(sph::SimulationBase& sim, const RunOptions& o, const std::string& sc
   if (status == sph::RunStatus::Stopped) {
     bar.done();
     std::error_code ec;
+    // with --format none the folder may not exist yet: made here, it says whose checkpoint it holds
+    const bool made = !fs::exists(outDir, ec);
     fs::create_directories(outDir, ec);
+#ifdef SPH_HAVE_MPI
+    if (mpi::rank() == 0)
+#endif
+      if (made && !ec) writeMarker(outDir, sim.scene(), o.scene);
     const fs::path cp = obs.writeCheckpoint("interrupted");
-    writeSeries(sim, outputNeeded, outDir);
+    writeSeries(sim, o, outputNeeded, outDir);
     error("interrupted at t = " + num(sim.time()) + " s, step " + std::to_string(sim.stepCount()) +
           "; checkpoint written to " + cp.string() + "\n  continue with: " + continueCommand(o, sceneArg, outDir, cp));
     return kInterrupted;
   }
   if (o.checkpointEvery > 0) obs.writeCheckpoint("checkpoint_final");
-  writeSeries(sim, outputNeeded, outDir);
+  writeSeries(sim, o, outputNeeded, outDir);
   const double wall = nowSeconds() - start;
   bar.update(sim.time(), sim.stepCount() - steps0, sim.particleCount(), wall, true);
   bar.done();
@@ -423,6 +440,11 @@ int runLoop(sph::SimulationBase& sim, const RunOptions& o, const std::string& sc
   if (!scene.emitters.empty() || !scene.sinks.empty())
     std::printf("emitted / removed     %llu / %llu\n", static_cast<unsigned long long>(c.particlesEmitted),
                 static_cast<unsigned long long>(c.particlesRemoved));
+  if (!scene.solids.empty()) {  // as --json's particles_dropped_in_solids
+    std::size_t dropped = 0;
+    for (auto n : scene.blockParticlesInSolids) dropped += n;
+    std::printf("dropped in solids     %zu (fluid particles that started inside solids)\n", dropped);
+  }
   // what describes the fluid first: the worst step's mean and 99th percentile of the compression
   std::printf("density error         mean %.3f %%, 99th percentile %.3f %% (worst step); max %.3f %%\n",
               100 * c.maxMeanCompression, 100 * c.maxP99Compression, 100 * c.maxCompression);
@@ -546,9 +568,7 @@ int runScene(const RunOptions& o) {
     if (rc) return rc;
     {
 #endif
-      nlohmann::json marker = {
-          {"scene", scene->name}, {"sphkit", SPH_VERSION}, {"scene_file", o.scene}, {"fps", scene->fps}};
-      sph::writeFileAtomic(outDir / kMarker, marker.dump(2) + "\n");
+      writeMarker(outDir, *scene, o.scene);
     }
   }
   return runLoop(*sim, o, o.scene, outDir, outputNeeded, distributed);
@@ -568,7 +588,24 @@ Command addRunCommand(CLI::App& app) {
   sub->add_option("--fps", o->fps, "Frames per simulated second (sets output.fps; 0: only the last frame)")
       ->check(sphkit::nonNegativeNumber());
   sub->add_option("--format", o->format,
-                  "Comma-separated frame formats: vtk, ply, csv (sets output.formats), or none: no files at all");
+                  "Comma-separated frame formats: vtk, ply, csv (sets output.formats), or none: no files at all")
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            // the formats themselves are the scene's check (/output/formats); here only the list
+            if (v.empty()) return "must name formats (vtk, ply, csv) or none, got an empty value";
+            std::stringstream ss(v);
+            std::string item;
+            int items = 0;
+            bool none = false;
+            while (std::getline(ss, item, ',')) {
+              if (item.empty()) return "has an empty item, got " + v;
+              ++items, none = none || item == "none";
+            }
+            if (v.back() == ',') return "has an empty item, got " + v;
+            if (none && items > 1) return "none means no files and takes no other format, got " + v;
+            return "";
+          },
+          "FORMATS"));
   sub->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(sphkit::threadCount());
   sub->add_option("--set", o->sets, "Override a scene key, e.g. --set wcsph.stiffness=2e5 (repeatable)")
       ->expected(1)

@@ -65,6 +65,17 @@ int main(int argc, char** argv) {
   std::vector<sphkit::Command> commands;
   for (Factory f : kCommands) commands.push_back(f(app));
 
+  // `sphkit frob` read as "A subcommand is required": name the unknown command and the known ones
+  std::string known;
+  bool isCommand = false;
+  for (const auto& c : commands) {
+    known += (known.empty() ? "" : ", ") + c.app->get_name();
+    isCommand = isCommand || (argc > 1 && c.app->check_name(argv[1]));
+  }
+  if (argc > 1 && argv[1][0] != '-' && !isCommand) {
+    sphkit::error(std::string("unknown command '") + argv[1] + "'; the commands are " + known + " (sphkit --help)");
+    return sphkit::kBadInput;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

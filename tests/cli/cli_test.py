@@ -170,6 +170,15 @@ def test_version_help_usage(tmp):
     rc, out, err = sphkit("bench", "--dim", 2, "--particles", 1000, "--solver", "nope", "--steps", 1)
     check(rc == 2 and '"wcsph"' in err and '"dfsph"' in err and '"pbf"' in err and "nope" in err,
           f"bench --solver nope should exit 2 naming the solvers, got {rc}: {err}")
+    # an unknown command is named, with the known ones (it read "A subcommand is required")
+    rc, out, err = sphkit("frobnicate")
+    check(rc == 2 and "unknown command 'frobnicate'; the commands are run, info, validate, bench" in err,
+          f"sphkit frobnicate: exit {rc}, {err}")
+    # --format: none takes no other format, and no item is empty (none,vtk and vtk, wrote VTK;
+    # an empty value kept the scene's formats)
+    for value in ("none,vtk", "vtk,", "", "vtk,,csv"):
+        rc, out, err = sphkit("run", "--format", value, "--max-steps", 1, "--out", tmp / "fmt", "--quiet")
+        check(rc == 2 and "--format" in err and not (tmp / "fmt").exists(), f"--format {value!r}: exit {rc}, {err}")
     for args, what in [(["frobnicate"], ""), (["run", "--threads", "0"], "threads"), (["run", "--bogus"], "bogus"),
                        (["run", "--end-time", "abc"], "end-time"), ([], "")]:
         rc, out, err = sphkit(*args)
@@ -512,6 +521,21 @@ def test_interrupt_and_output_folder(tmp):
     out, _ = run_ok("run", "--end-time", 5, "--format", "none", "--resume", tmp / "i" / "interrupted.sphc", "--max-steps", 3,
                     "--out", tmp / "i", "--json", "--quiet")
     check(json.loads(out)["sim_time"] > t, "resumed after the interruption")
+    # the folder the --format none run made for its checkpoint says whose it is, and a resume that
+    # writes frames may use it (it was "not empty: files sphkit did not write")
+    check(json.loads((tmp / "i" / "sphkit_run.json").read_text())["scene"] == "dam_break_2d", "marker of the interrupt")
+    out, _ = run_ok("run", "--end-time", 5, "--format", "csv", "--resume", tmp / "i" / "interrupted.sphc",
+                    "--max-steps", 3, "--out", tmp / "i", "--json", "--quiet")
+    check(json.loads(out)["output_dir"] == str(tmp / "i"), f"resumed with frames into the checkpoint's folder: {out}")
+    # so may a checkpoint copied into an empty folder, which has no marker
+    (tmp / "copy").mkdir()
+    shutil.copy(tmp / "i" / "interrupted.sphc", tmp / "copy" / "interrupted.sphc")
+    run_ok("run", "--end-time", 5, "--format", "csv", "--resume", tmp / "copy" / "interrupted.sphc", "--max-steps", 3,
+           "--out", tmp / "copy", "--quiet")
+    # but not into a folder of sphkit's files without a marker when not resuming, and the message says what is there
+    (tmp / "copy" / "sphkit_run.json").unlink()
+    rc, _, err = sphkit("run", "--max-steps", 1, "--out", tmp / "copy", "--quiet")
+    check(rc == 2 and "sphkit's files but no sphkit_run.json" in err, f"no marker, no resume: {rc} {err}")
     # resuming to an end the checkpoint has already passed would run nothing: exit 2, saying so
     rc, _, err = sphkit("run", "--end-time", t / 2, "--format", "none", "--resume", tmp / "i" / "interrupted.sphc",
                         "--out", tmp / "i", "--quiet")
@@ -577,6 +601,17 @@ def test_solid_forces(tmp):
     check(all(v == v and abs(v) < 1e30 for v in vals), "finite loads")
     late = rows[-1]
     check(float(late["fx"]) > 0 and float(late["fy"]) < 0, f"the surge pushes the wedge downstream and down: {late}")
+    # the text summary counts the fluid dropped inside solids, as --json does (a block's particles
+    # that start inside the wedge: the scene's fluid is moved into it by --set)
+    inside = ["--set", "fluids.0.max=[0.25,0.1143]", "--max-steps", 1, "--format", "none", "--quiet"]
+    out, _ = run_ok("run", SCENES / "dam_break_obstacle_2d.json", *inside)
+    dropped = json.loads(run_ok("run", SCENES / "dam_break_obstacle_2d.json", *inside, "--json")[0])["particles_dropped_in_solids"]
+    check(dropped > 0 and f"dropped in solids     {dropped} " in out, f"{dropped} dropped, summary:\n{out}")
+    # --format none writes no files, checkpoints or not: no probes.csv or solid_forces.csv beside them
+    run_ok("run", SCENES / "wave_maker_2d.json", "--end-time", 0.02, "--format", "none", "--checkpoint-every", 0.01,
+           "--out", tmp / "fn", "--quiet")
+    check((tmp / "fn" / "checkpoint_final.sphc").exists() and not (tmp / "fn" / "probes.csv").exists()
+          and not (tmp / "fn" / "solid_forces.csv").exists(), f"--format none: {sorted(os.listdir(tmp / 'fn'))}")
     # a moving solid's pose follows from the time: a resume is bitwise (the wave maker, coarse)
     coarse = ["--set", "particle_spacing=0.02", "--set", "kernel.support_radius=0.04", "--set", "fluids.0.spacing=0.02",
               "--end-time", 0.3, "--fps", 10, "--format", "csv", "--quiet"]

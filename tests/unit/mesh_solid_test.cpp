@@ -374,6 +374,11 @@ TEST(MeshSolidTest, BadFilesAreRefusedWithTheirProblem) {
   EXPECT_GEOMETRY_ERROR(loadMeshSolid(cube, {0, 0.1f}), "voxel_size", "> 0");
   EXPECT_GEOMETRY_ERROR(loadMeshSolid(cube, {0.1f, -1}), "band_width", "> 0");
   EXPECT_GEOMETRY_ERROR(loadMeshSolid(cube, {1e-5f, 0.1f}), "voxel_size", "1e-05 m is too fine");
+  // a unit cube scaled to 1e-20 m: within one voxel (0.05 m), its field had no inside
+  Placement<3> tiny;
+  tiny.scale = 1e-20;
+  EXPECT_GEOMETRY_ERROR(loadMeshSolid(cube, opt, tiny), "scale",
+                        "spans 1e-20 m (scaled 1e-20 x), less than one voxel of its distance field (0.05 m)");
   // a scaled mesh: the voxel size as the scene gave it (the SDF's own is 1e-5 / 0.001 = 0.01)
   Placement<3> small;
   small.scale = 0.001f;

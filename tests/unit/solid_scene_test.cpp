@@ -226,6 +226,31 @@ TEST(SolidMotion, SceneKeysAndTheirErrors) {
   fast.push_back("time.end=1");
   EXPECT_TRUE(
       hasProblem(problemsOf(kTank2D, fast), "/solids/0/motion: the motion leaves the domain: at t = 2.5e-05 s"));
+  // a moving plane (unbounded: the bounds' corners above do not apply) must keep its material in
+  // the domain and leave room for the fluid: the floor y = 0.05 moving at 20 m/s passes y = 1 at
+  // t = 0.0475 s (the first checked time after it 0.048 s), or y = 0 at 0.0025 s (0.003 s)
+  const auto plane = [](const char* velocity) {
+    return std::vector<std::string>{std::string(R"(solids=[{"shape": "plane", "point": [0, 0.05], "normal": [0, 1],
+        "motion": {"translation": {"type": "constant", "velocity": )") +
+                                    velocity + "}}}]"};
+  };
+  EXPECT_TRUE(hasProblem(problemsOf(kTank2D, plane("[0, 20]")),
+                         "/solids/0/motion: the motion makes the plane's material fill the domain: at t = 0.048 s, "
+                         "every corner of [0.0,0.0] .. [1.0,1.0] is behind it"));
+  EXPECT_TRUE(hasProblem(problemsOf(kTank2D, plane("[0, -20]")),
+                         "/solids/0/motion: the motion takes the plane's material out of the domain: at t = 0.003 s, "
+                         "no corner of [0.0,0.0] .. [1.0,1.0] is behind it"));
+  EXPECT_NO_THROW(parseScene(kTank2D, "t", plane("[0, 0.1]")));  // the floor rises from 0.05 to 0.15 m
+  // 0.1 m in 1e-300 s: an infinite speed ("wall speed up to inf m/s", and the run went on); with
+  // float particle data the time itself is refused, as no float holds it
+  const auto tiny = with(R"({"translation": {"type": "keyframes", "times": [0, 1e-300],
+                                 "positions": [[0, 0], [0.1, 0]]}})");
+  if constexpr (sizeof(Real) == 4)
+    EXPECT_TRUE(hasProblem(problemsOf(kTank2D, tiny),
+                           "/solids/0/motion/translation/times/1: must be 0 or at least 1.1754944e-38 in size"));
+  else
+    EXPECT_TRUE(hasProblem(problemsOf(kTank2D, tiny),
+                           "/solids/0/motion/translation: gives an infinite speed (its times or period too short"));
 }
 
 class TempDir {

@@ -267,9 +267,13 @@ TEST(SphkitCommand, RenderWritesNPngsOfTheRequestedSizeShowingFluid) {
   std::filesystem::remove_all(dir);
   int rc = 0;
   const std::string out = run(std::string(SPHKIT_EXE) + " render " + SPH_SCENES_DIR + "/dam_break_3d.json --out " +
-                                  dir.string() + " --width 200 --height 120 --fps 20 --end-time 0.1 --no-video --quiet",
+                                  dir.string() + " --width 200 --height 120 --fps 20 --end-time 0.1 --no-video",
                               rc);
   ASSERT_EQ(rc, 0) << out;
+  // its progress into a pipe (a log): a line a frame, no carriage returns that rewrite one line
+  EXPECT_EQ(out.find('\r'), std::string::npos) << out;
+  for (const char* line : {"sphkit render: frame 1/3, t = 0 s\n", "sphkit render: frame 3/3, t = 0.1 s\n"})
+    EXPECT_NE(out.find(line), std::string::npos) << line << " in\n" << out;
   int n = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     if (e.path().extension() != ".png") continue;

@@ -171,6 +171,7 @@ int renderOffscreen(const RenderOptions& o) {
       std::cerr << "sphkit render: " << s.name() << ", " << s.particleCount() << " particles, " << frames
                 << " frames of " << o.width << " x " << o.height << " to " << o.outDir.string() << " (OpenGL "
                 << app.glVersion() << ", " << app.glRenderer() << ")\n";
+    const bool tty = ::isatty(2) != 0;
     for (long k = 0; k < frames; ++k) {
       const double t = static_cast<double>(k) / o.fps;
       while (!s.run().reached(t)) s.step(1000, t);
@@ -179,10 +180,12 @@ int renderOffscreen(const RenderOptions& o) {
       char name[32];
       std::snprintf(name, sizeof name, "frame_%05ld.png", k);
       writePng(o.outDir / name, img);
+      // on a terminal one line rewritten; into a log one line a frame (as sphkit run's progress)
       if (!o.quiet)
-        std::cerr << "\rsphkit render: frame " << k + 1 << "/" << frames << ", t = " << s.time() << " s" << std::flush;
+        std::cerr << (tty ? "\r" : "") << "sphkit render: frame " << k + 1 << "/" << frames << ", t = " << s.time()
+                  << " s" << (tty ? "" : "\n") << std::flush;
     }
-    if (!o.quiet) std::cerr << "\n";
+    if (!o.quiet && tty) std::cerr << "\n";
     // the frames of an earlier, longer render into this folder would read as this one's (and
     // ffmpeg's frame_%05d.png sequence would go on into them): removed
     std::error_code ec;

@@ -4,7 +4,10 @@
 #include <openvdb/tools/Interpolation.h>
 #include <openvdb/tools/MeshToVolume.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <limits>
 #include <mutex>
 
 #include "checks.hpp"
@@ -208,6 +211,19 @@ std::shared_ptr<const MeshShape> makeMeshShape(TriangleMesh mesh, const MeshSdfO
     area += glm::length(glm::cross(b - a, c - a)) / 2;
   }
   const double v = options.voxelSize;
+  // a mesh within one voxel has no inside the field can see (scaled by 1e-20 it was taken for a
+  // solid that dropped fluid 4-9 cm away from it): refused, in the placed size
+  dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
+  for (const dvec3& x : mesh.vertices) lo = glm::min(lo, x), hi = glm::max(hi, x);
+  if (const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z}); extent < v) {
+    char voxel[32];  // the scene's voxel, back from the mesh's own units (6 digits: 0.05, not 0.049999997)
+    std::snprintf(voxel, sizeof voxel, "%.6g", v * scale);
+    throw GeometryError(scale != 1 ? "scale" : "file",
+                        name + " spans " + formatNumber(extent * scale) + " m" +
+                            (scale != 1 ? " (scaled " + formatNumber(scale) + " x)" : "") +
+                            ", less than one voxel of its distance field (" + voxel +
+                            " m): too small to resolve; scale it up or give a finer voxel_size");
+  }
   const double voxels = area / (v * v) * 2 * (std::ceil(options.bandWidth / v) + 2);
   if (voxels > 4e8)
     throw GeometryError("voxel_size", formatNumber(static_cast<Real>(v * scale)) + " m is too fine for " + name +

@@ -106,6 +106,13 @@ class Obj {
                      fmt(static_cast<double>(std::numeric_limits<Real>::max())) + "), got " + fmt(x));
       return def;
     }
+    // a value a float stores as 0 or as a subnormal: 1e-50 passed "> 0" here and was 0 in the
+    // solver, whose message named neither the key nor the cause
+    if (x != 0 && std::abs(x) < static_cast<double>(std::numeric_limits<Real>::min())) {
+      p_.add(at, "must be 0 or at least " + fmt(static_cast<double>(std::numeric_limits<Real>::min())) +
+                     " in size to fit a " + std::to_string(8 * sizeof(Real)) + "-bit float, got " + fmt(x));
+      return def;
+    }
     if (!r.contains(x)) p_.add(at, "must be " + ruleText(r, note) + ", got " + fmt(x));
     return x;
   }

@@ -39,6 +39,13 @@ bool inside(const Vec3d& x, const SceneDesc& s, double tol) {
   return true;
 }
 
+/// "line L, column C" of the 0-based offset `at` in `text` (offsets past the end: its end).
+std::string lineColumn(std::string_view text, std::size_t at) {
+  std::size_t line = 1, col = 1;
+  for (std::size_t i = 0; i < at && i < text.size(); ++i) text[i] == '\n' ? (++line, col = 1) : ++col;
+  return "line " + std::to_string(line) + ", column " + std::to_string(col);
+}
+
 /// Parses a scene's text. A key given twice in one object is a problem at its JSON path (the
 /// parser keeps the last silently, so the first would be ignored without a word).
 json parseJson(std::string_view text, const std::string& source, Problems& p) {
@@ -81,31 +88,29 @@ json parseJson(std::string_view text, const std::string& source, Problems& p) {
     return true;
   };
   // the parser takes a NUL for the end of the text, and would accept whatever follows it unread
-  if (const std::size_t z = text.find('\0'); z != std::string_view::npos) {
-    std::size_t line = 1, col = 1;
-    for (std::size_t i = 0; i < z; ++i) text[i] == '\n' ? (++line, col = 1) : ++col;
-    throw SceneError(source + ": not valid JSON: line " + std::to_string(line) + ", column " + std::to_string(col) +
-                     ": a NUL byte (a binary file?)");
-  }
+  if (const std::size_t z = text.find('\0'); z != std::string_view::npos)
+    throw SceneError(source + ": not valid JSON: " + lineColumn(text, z) + ": a NUL byte (a binary file?)");
   try {
     return json::parse(text.begin(), text.end(), track, true, /*ignore_comments=*/false);
   } catch (const json::parse_error& e) {
-    // e.byte is the 1-based offset of the error; turn it into a line and column.
-    std::size_t line = 1, col = 1;
-    for (std::size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
-      if (text[i] == '\n')
-        ++line, col = 1;
-      else
-        ++col;
-    }
+    // e.byte is the 1-based offset of the error
     std::string what = e.what();
     const auto pos = what.find("syntax error");
-    throw SceneError(source + ": not valid JSON: line " + std::to_string(line) + ", column " + std::to_string(col) +
-                     ": " + (pos == std::string::npos ? what : what.substr(pos)));
+    throw SceneError(source + ": not valid JSON: " + lineColumn(text, e.byte > 0 ? e.byte - 1 : 0) + ": " +
+                     (pos == std::string::npos ? what : what.substr(pos)));
   } catch (const json::exception& e) {  // e.g. out_of_range 406: a number too large for a double
     std::string what = e.what();
     const auto pos = what.find("] ");
-    throw SceneError(source + ": not valid JSON: " + (pos == std::string::npos ? what : what.substr(pos + 2)));
+    if (pos != std::string::npos) what = what.substr(pos + 2);
+    // "number overflow parsing '1e999'" has no offset: the token's first place in the text gives it
+    std::string where;
+    if (const auto q = what.find("parsing '"); q != std::string::npos) {
+      const std::string token = what.substr(q + 9, what.find('\'', q + 9) - (q + 9));
+      if (const std::size_t at = token.empty() ? std::string_view::npos : text.find(token);
+          at != std::string_view::npos)
+        where = lineColumn(text, at) + ": ";
+    }
+    throw SceneError(source + ": not valid JSON: " + where + what);
   }
 }
 
@@ -291,6 +296,7 @@ Signal readSignal(Obj& parent, const std::string& key, int n, bool angle, Proble
   if (!v) return sig;
   const std::string sp = parent.path(key);
   Obj o(p, v, sp);
+  const std::size_t before = p.size();
   const double unit = angle ? M_PI / 180 : 1;
   sig.components = n;
   const std::string type = o.string("type", "", {"constant", "sinusoid", "keyframes"});
@@ -317,8 +323,9 @@ Signal readSignal(Obj& parent, const std::string& key, int n, bool angle, Proble
     sig.kind = Signal::Kind::Keyframes;
     const std::string vk = angle ? "angles" : "positions";
     o.array("times", [&](const json& q, const std::string& qp) {
+      const std::size_t known = p.size();
       const double t = o.numberValue(q, qp, 0, Range::atLeast(0));
-      if (!sig.times.empty() && !(t > sig.times.back()))
+      if (p.size() == known && !sig.times.empty() && !(t > sig.times.back()))
         p.add(qp, "must be > the time before it (" + fmt(sig.times.back()) + "), got " + fmt(t));
       sig.times.push_back(t);
     });
@@ -342,6 +349,15 @@ Signal readSignal(Obj& parent, const std::string& key, int n, bool angle, Proble
       p.add(sp + "/" + vk, "needs one entry per time (" + std::to_string(sig.times.size()) + "), got " +
                                std::to_string(sig.values.size() / static_cast<std::size_t>(n)));
   }
+  // a rate no double holds (keyframes 1e-300 s apart, a period of 1e-30 s): the walls' speed
+  // enters every solver's step, and WCSPH's sound speed
+  if (p.size() == before && sig.kind != Signal::Kind::None)
+    for (int c = 0; c < n; ++c)
+      if (!std::isfinite(sig.maxRate(c))) {
+        p.add(sp, std::string("gives an infinite ") + (angle ? "angular velocity" : "speed") +
+                      " (its times or period too short for its values)");
+        break;
+      }
   o.finish();
   return sig;
 }
@@ -767,7 +783,7 @@ void checkSolidsIn(SceneDesc& s, Problems& p) {
     // a moving solid's surface stays within the same bound over the run: the corners of its
     // bounds at the pose of every keyframe time and of 1000 times evenly over [0, end]
     const SolidDesc& sd = s.solids[i];
-    if (sd.moves() && b.bounded() && std::isfinite(s.endTime) && s.endTime > 0) {
+    if (sd.moves() && std::isfinite(s.endTime) && s.endTime > 0) {
       const Motion<D> m = sd.template motion<D>();
       std::vector<double> times;
       for (int k = 0; k <= 1000; ++k) times.push_back(s.endTime * k / 1000);
@@ -785,6 +801,26 @@ void checkSolidsIn(SceneDesc& s, Problems& p) {
       }
       for (double t : times) {
         const auto pose = m.pose(t);
+        if (!b.bounded()) {
+          // a moving plane: its material must still reach into the domain and leave room for the
+          // fluid (a corner of the domain in front of it); the corners taken into its own frame
+          int behind = 0;
+          for (int c = 0; c < (1 << D); ++c) {
+            Vec<D> x;
+            for (int k = 0; k < D; ++k) x[k] = (c >> k) & 1 ? hi[k] : lo[k];
+            if (solid.distance(Motion<D>::unplace(pose, x)) < 0) ++behind;
+          }
+          if (behind == 0 || behind == (1 << D)) {
+            p.add(fp + "/motion", "the motion " +
+                                      std::string(behind == 0 ? "takes the plane's material out of the domain"
+                                                              : "makes the plane's material fill the domain") +
+                                      ": at t = " + fmt(t) + " s, " +
+                                      (behind == 0 ? "no corner of " : "every corner of ") + vecText(s.domainMin, D) +
+                                      " .. " + vecText(s.domainMax, D) + " is behind it");
+            break;
+          }
+          continue;
+        }
         bool within = true;
         for (int c = 0; c < (1 << D) && within; ++c) {
           Vec<D> x;
