@@ -197,6 +197,7 @@ int info(const InfoOptions& o) {
       auto& solver = run.solver();
       solver.initialize();
       for (const auto& d : solver.diagnostics()) {
+        if (d.ofTheRun) continue;  // nothing has run: the run's summary reports those
         std::string label = d.key;
         std::replace(label.begin(), label.end(), '_', ' ');
         std::printf("%-21s %.4g %s (%s)\n", label.c_str(), d.value, d.unit.c_str(), d.doc.c_str());

@@ -151,6 +151,14 @@ def test_version_help_usage(tmp):
     c0 = float(re.search(r"sound speed +([0-9.e+-]+) m/s", out).group(1))
     # the physics is tuned elsewhere: only the CFL bound (cfl_factor <= 1) is checked here
     check(c0 > 0 and 0 < dt <= 0.0028575 / c0 * 1.001, f"info c0 {c0}, dt {dt}")
+    # info runs nothing: the figures of a run (iterations, rejected steps, the last step, pushbacks)
+    # are the run's summary's; info listed them as 0 beside its own estimate of the step
+    for solver in ("dfsph", "pbf"):
+        o, _ = run_ok("info", SCENES / "dam_break_obstacle_2d.json", "--set", f"solver={solver}", "--set", "wcsph=null",
+                      "--set", "time.fixed_dt=0")
+        check(not any(t in o for t in ("mean density iterations", "mean iterations", "rejected steps", "(the last step)",
+                                       "solid pushbacks"))
+              and "boundary particles    300" in o and o.count("time step ") == 1, f"info --set solver={solver}:\n{o}")
     mass = float(re.search(r"particle mass ([0-9.e+-]+) kg", out).group(1))
     check(abs(mass / (1000 * 0.00142875 ** 2) - 1) < 0.05, f"particle mass {mass} ~ rho0 dx^2")
     # bench with another solver, for a simulated time: its steps, wall time and iteration counts

@@ -117,7 +117,8 @@ struct Diagnostic {
   std::string key;  ///< machine name (JSON key of the summary)
   double value = 0;
   std::string unit;
-  std::string doc;  ///< one line
+  std::string doc;        ///< one line
+  bool ofTheRun = false;  ///< a figure of the steps taken (0 before the first): `sphkit info` leaves it out
 };
 
 template <int D>

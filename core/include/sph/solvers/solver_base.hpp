@@ -230,7 +230,7 @@ class SolverBase : public Solver<D> {
     d.push_back({"boundary_particles", static_cast<double>(solidWalls_.size()), "",
                  "boundary particles of the solids (their shells, one support radius thick)"});
     d.push_back({"solid_pushbacks", static_cast<double>(solidPushbacks_), "",
-                 "times a particle was found inside a solid and pushed back to its surface (0 in a good run)"});
+                 "times a particle was found inside a solid and pushed back to its surface (0 in a good run)", true});
   }
   /// The mass of a fluid particle on the scene's lattice that sums to rest density there,
   /// rho0 dx^D / sum_j W(x_j) (kg): a solid's boundary particle's in the PBF and DFSPH solvers.

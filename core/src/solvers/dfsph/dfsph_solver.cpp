@@ -207,19 +207,20 @@ const {
   const double n = solves_ ? static_cast<double>(solves_) : 1.0;
   std::vector<Diagnostic> d = {
       {"mean_density_iterations", static_cast<double>(densityIterations_) / n, "",
-       "density-solve iterations per step, mean over the run"},
+       "density-solve iterations per step, mean over the run", true},
       {"mean_divergence_iterations", static_cast<double>(divergenceIterations_) / n, "",
-       "divergence-solve iterations per step, mean over the run"},
+       "divergence-solve iterations per step, mean over the run", true},
       {"unconverged_density_steps", static_cast<double>(unconvergedDensity_), "",
-       "steps whose density solve stopped at max_iterations"},
+       "steps whose density solve stopped at max_iterations", true},
       {"unconverged_divergence_steps", static_cast<double>(unconvergedDivergence_), "",
-       "steps whose divergence solve stopped at max_divergence_iterations"},
+       "steps whose divergence solve stopped at max_divergence_iterations", true},
       {"rejected_steps", static_cast<double>(rejectedSteps_), "",
        "steps taken again, shorter, because their solve made the fluid too fast for them or its move would "
-       "have compressed it more than twice the tolerance"},
+       "have compressed it more than twice the tolerance",
+       true},
       {"predicted_density_error_pct", 100.0 * lastPredictedError_, "%",
-       "mean predicted compression at the end of the last density solve"},
-      {"time_step", lastDt_, "s", "the last step"}};
+       "mean predicted compression at the end of the last density solve", true},
+      {"time_step", lastDt_, "s", "the last step", true}};
   this->appendSolidDiagnostics(d);
   return d;
 }

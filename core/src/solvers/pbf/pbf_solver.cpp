@@ -179,13 +179,13 @@ template <int D>
 requires SupportedDim<D> std::vector<Diagnostic> PbfSolver<D>::diagnostics()
 const {
   std::vector<Diagnostic> d = {
-      {"mean_iterations", meanIterations(), "", "constraint iterations per step, mean over the run"},
-      {"last_iterations", static_cast<double>(lastIterations_), "", "constraint iterations of the last step"},
+      {"mean_iterations", meanIterations(), "", "constraint iterations per step, mean over the run", true},
+      {"last_iterations", static_cast<double>(lastIterations_), "", "constraint iterations of the last step", true},
       {"unconverged_steps", static_cast<double>(unconverged_), "",
-       "steps whose iterations stopped at max_iterations above max_density_error"},
+       "steps whose iterations stopped at max_iterations above max_density_error", true},
       {"solve_density_error_pct", 100.0 * lastSolveError_, "%",
-       "mean corrected compression at the end of the last step's iterations"},
-      {"time_step", lastDt_, "s", "the last step"}};
+       "mean corrected compression at the end of the last step's iterations", true},
+      {"time_step", lastDt_, "s", "the last step", true}};
   this->appendSolidDiagnostics(d);
   return d;
 }
