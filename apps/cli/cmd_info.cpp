@@ -72,8 +72,7 @@ int info(const InfoOptions& o) {
                               : sph::latticeDensitySum<3>(kt, s.common.supportRadius, sph::Real(b.spacing));
     const double mass = b.restDensity * std::pow(b.spacing, D) / sum;
     std::printf("fluid %-3zu             %zu particles (%s, spacing %g m, particle mass %.6g kg%s)\n", i, counts[i],
-                b.shape == sph::FluidBlockDesc::Shape::Box ? "box" : (D == 2 ? "disc" : "sphere"), b.spacing, mass,
-                D == 2 ? " per m of depth" : "");
+                b.shapeName.c_str(), b.spacing, mass, D == 2 ? " per m of depth" : "");
     if (!s.solids.empty() && s.blockParticlesInSolids[i] > 0)
       std::printf("  in solids           %zu particles start inside solids and are dropped\n",
                   s.blockParticlesInSolids[i]);

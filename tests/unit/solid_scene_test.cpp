@@ -4,6 +4,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -301,6 +303,114 @@ TEST(SolidScene, MeshFilesRelativeToTheScene) {
   const SceneDesc a = parseScene(kTank3D, "test");
   EXPECT_EQ(s.blockParticlesInSolids[0], a.blockParticlesInSolids[0]);
   EXPECT_GT(a.blockParticlesInSolids[0], 0u);
+}
+
+// The particles of a scene's run, sorted (the lattice points of its blocks)
+template <int D>
+std::vector<std::array<float, D>> sortedPositions(const SceneDesc& s) {
+  AnySimulation sim = makeSimulation(s);
+  std::vector<std::array<float, D>> out;
+  withDimension(*sim, [&](auto& run) {
+    if constexpr (std::decay_t<decltype(run)>::kDimension == D)
+      for (const auto& x : run.particles().position) {
+        std::array<float, D> a;
+        for (int k = 0; k < D; ++k) a[static_cast<std::size_t>(k)] = x[k];
+        out.push_back(a);
+      }
+  });
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+template <int D>
+void expectSamePoints(const std::vector<std::array<float, D>>& a, const std::vector<std::array<float, D>>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (std::size_t k = 0; k < static_cast<std::size_t>(D); ++k) ASSERT_NEAR(a[i][k], b[i][k], 1e-6) << i;
+}
+
+// A fluid block shaped by a polygon (2D) or a closed mesh (3D): its inside filled on the scene's
+// lattice (domain min + (k + 1/2) spacing). A shape whose faces lie on the lattice's cell faces
+// gives the box block of its corners, particle for particle; a tilted one its area.
+TEST(SolidScene, FluidBlocksShapedByPolygonsAndMeshes) {
+  const char* tank = R"({"dimension": 2, "domain": {"min": [0, 0], "max": [1, 1]}, "particle_spacing": 0.02,
+    "fluids": [{"min": [0.1, 0.1], "max": [0.5, 0.3]}]})";
+  const std::string square =
+      R"(fluids=[{"shape": "polygon", "points": [[0.1, 0.1], [0.5, 0.1], [0.5, 0.3], [0.1, 0.3]]}])";
+  const SceneDesc box = parseScene(tank, "t"), poly = parseScene(tank, "t", {square});
+  EXPECT_EQ(countBlockParticles(poly)[0], 200u);  // 20 x 10
+  expectSamePoints<2>(sortedPositions<2>(box), sortedPositions<2>(poly));
+  // the same rectangle turned 45 degrees, centred on (0.3, 0.4) by its placement: the lattice
+  // points strictly inside it, counted here in double precision in its own axes (218; its area
+  // is 200 cells)
+  const SceneDesc turned = parseScene(
+      tank, "t", {R"(fluids=[{"shape": "polygon", "points": [[-0.2, -0.1], [0.2, -0.1], [0.2, 0.1], [-0.2, 0.1]],
+           "translation": [0.3, 0.4], "rotation": {"angle": 45}}])"});
+  std::size_t inTurned = 0;
+  for (int i = 0; i < 50; ++i)
+    for (int j = 0; j < 50; ++j) {
+      const double c = std::cos(M_PI / 4), sn = std::sin(M_PI / 4), x = (i + 0.5) * 0.02 - 0.3,
+                   y = (j + 0.5) * 0.02 - 0.4;
+      if (std::abs(c * x + sn * y) < 0.2 && std::abs(-sn * x + c * y) < 0.1) ++inTurned;
+    }
+  EXPECT_EQ(countBlockParticles(turned)[0], inTurned);
+  // its particles lie inside the turned square: |u|, |v| within 0.2, 0.1 in its own axes
+  AnySimulation sim = makeSimulation(turned);
+  EXPECT_EQ(sim->particleCount(), countBlockParticles(turned)[0]);
+  withDimension(*sim, [&](auto& run) {
+    for (const auto& x : run.particles().position) {
+      const double c = std::cos(M_PI / 4), sn = std::sin(M_PI / 4), dx = x[0] - 0.3, dy = x[1] - 0.4;
+      EXPECT_LE(std::abs(c * dx + sn * dy), 0.2 + 1e-6);
+      EXPECT_LE(std::abs(-sn * dx + c * dy), 0.1 + 1e-6);
+    }
+  });
+  // bad input at the block's path
+  EXPECT_TRUE(hasProblem(problemsOf(tank, {R"(fluids=[{"shape": "mesh", "file": "x.obj"}])"}),
+                         "/fluids/0/shape: must be one of"));
+  EXPECT_TRUE(hasProblem(problemsOf(tank, {R"(fluids=[{"shape": "polygon", "points": [[0.1, 0.1], [0.5, 0.3],
+                                                [0.5, 0.1], [0.1, 0.3]]}])"}),
+                         "/fluids/0"));  // a bow tie: self-intersecting
+  EXPECT_TRUE(hasProblem(
+      problemsOf(tank, {R"(fluids=[{"shape": "polygon", "points": [[0.1, 0.1], [1.5, 0.1],
+                                                [0.1, 0.3]]}])"}),
+      "/fluids/0: fluid outside the domain: the polygon spans [0.1,0.1] .. [1.5,0.3], not inside the domain"));
+  EXPECT_TRUE(hasProblem(problemsOf(tank, {R"(fluids=[{"min": [0, 0], "max": [0.2, 0.2]},
+                                                {"shape": "polygon", "points": [[0.1, 0.1], [0.5, 0.1], [0.1, 0.3]]}])"}),
+                         "/fluids/1: overlaps /fluids/0"));
+  EXPECT_NO_THROW(parseScene(tank, "t", {R"(fluids=[{"min": [0, 0], "max": [0.1, 0.1]},
+                                            {"shape": "polygon", "points": [[0.1, 0.1], [0.5, 0.1], [0.1, 0.3]]}])"}));
+
+  // 3D: a box mesh on the lattice's cell faces gives the box block; a sphere mesh the analytic
+  // sphere's volume
+  if (!meshSupport()) GTEST_SKIP() << "built without mesh support";
+  TempDir dir;
+  test::writeMesh(test::boxMesh({0.2, 0.2, 0}, {0.6, 0.6, 0.4}), dir.path() / "cube.obj", test::MeshFormat::Obj);
+  test::writeMesh(test::icosphere(4, 0.25, {0.5, 0.5, 0.5}), dir.path() / "ball.stl", test::MeshFormat::StlBinary);
+  const std::string tank3 = R"({"dimension": 3, "domain": {"min": [0, 0, 0], "max": [1, 1, 1]},
+    "particle_spacing": 0.05, "fluids": [{"min": [0.2, 0.2, 0], "max": [0.6, 0.6, 0.4]}]})";
+  writeText(dir.path() / "box.json", tank3);
+  writeText(dir.path() / "mesh.json",
+            std::string(tank3).replace(tank3.find("\"fluids\""), std::string::npos,
+                                       R"("fluids": [{"shape": "mesh", "file": "cube.obj"}]})"));
+  writeText(dir.path() / "ball.json",
+            std::string(tank3).replace(tank3.find("\"fluids\""), std::string::npos,
+                                       R"("fluids": [{"shape": "mesh", "file": "ball.stl"}]})"));
+  const SceneDesc b3 = loadSceneFile(dir.path() / "box.json"), m3 = loadSceneFile(dir.path() / "mesh.json");
+  EXPECT_EQ(countBlockParticles(m3)[0], 512u);  // 8^3
+  expectSamePoints<3>(sortedPositions<3>(b3), sortedPositions<3>(m3));
+  // the icosphere of radius 0.25 about (0.5, 0.5, 0.5) (level 4, its faces within 0.4 % of the
+  // sphere): the lattice points inside the sphere, counted here (552; its volume is 523.6 cells),
+  // within the points of the 0.4 % shell between the icosphere and the sphere
+  std::size_t inBall = 0;
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 20; ++j)
+      for (int k = 0; k < 20; ++k) {
+        const double x = (i + 0.5) * 0.05 - 0.5, y = (j + 0.5) * 0.05 - 0.5, z = (k + 0.5) * 0.05 - 0.5;
+        if (x * x + y * y + z * z < 0.25 * 0.25) ++inBall;
+      }
+  const SceneDesc ball = loadSceneFile(dir.path() / "ball.json");
+  EXPECT_NEAR(double(countBlockParticles(ball)[0]), double(inBall), 0.01 * double(inBall));
+  EXPECT_NE(ball.resolvedJson.find("ball.stl"), std::string::npos);
 }
 
 }  // namespace

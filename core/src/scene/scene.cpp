@@ -70,13 +70,30 @@ std::size_t countSphere(const FluidBlockDesc& b) {
   return n;
 }
 
+/// A polygon's or mesh's points (forEachSolidPoint), or the lattice points of its bounds when
+/// those are more than 2e8 (the memory check's estimate).
+template <int D>
+std::size_t countSolidShape(const SceneDesc& s, const FluidBlockDesc& b) {
+  const Solid<D>* shape = b.solid<D>();
+  if (!shape) return 0;
+  const Aabb<D> a = shape->surfaceBounds();
+  double cells = 1;
+  for (int k = 0; k < D; ++k) cells *= (a.max[k] - a.min[k]) / b.spacing + 2;
+  if (!(cells <= 2e8)) return static_cast<std::size_t>(std::min(cells, 1e18));
+  Vec<D> origin;
+  for (int k = 0; k < D; ++k) origin[k] = static_cast<Real>(s.domainMin[static_cast<std::size_t>(k)]);
+  return forEachSolidPoint<D>(*shape, origin, static_cast<Real>(b.spacing), [](const Vec<D>&) {});
+}
+
 }  // namespace
 
 std::vector<std::size_t> countBlockParticles(const SceneDesc& s) {
   std::vector<std::size_t> out;
   for (const auto& b : s.fluids) {
     double estimate = 1;
-    if (b.shape == FluidBlockDesc::Shape::Box) {
+    if (b.shape == FluidBlockDesc::Shape::Solid) {
+      out.push_back(s.dimension == 2 ? countSolidShape<2>(s, b) : countSolidShape<3>(s, b));
+    } else if (b.shape == FluidBlockDesc::Shape::Box) {
       for (int k = 0; k < s.dimension; ++k) {
         const auto u = static_cast<std::size_t>(k);
         // the same float arithmetic as addFluidBox

@@ -172,11 +172,60 @@ void applyOverride(json& doc, const std::string& ov, Problems& p) {
 
 // --- the readers, one per part of the scene ------------------------------------------------
 
+/// What one entry of `solids` (or a polygon- or mesh-shaped fluid block) says, dimension-free (vectors as three
+/// numbers).
+struct SolidInput {
+  std::string shape;
+  Interior interior = Interior::Solid;
+  Vec3d min{}, max{}, center{}, point{}, normal{}, axis{0, 0, 1};
+  double radius = 0, height = 0, voxelSize = 0;
+  std::vector<Vec3d> points;
+  Vec3d translation{};
+  double angle = 0, scale = 1;
+  Vec3d rotationAxis{0, 0, 1};
+  std::filesystem::path file;
+};
+
 /// What the geometry checks need to know about the parts read before them.
 struct ReadState {
   bool domainOk = true;
-  std::vector<bool> fluidOk;  ///< the block's own keys were fine: check its geometry
+  std::vector<bool> fluidOk;            ///< the block's own keys were fine: check its geometry
+  std::vector<SolidInput> fluidShapes;  ///< per block: a polygon's or mesh's keys, built after readCommon
 };
+
+/// The keys a solid and a shaped fluid block share: the placement (translation, rotation, scale)
+/// and a polygon's points or a mesh's file (relative to `baseDir`) and voxel size. Returns the
+/// mesh file as written ("" for the other shapes).
+std::string readShapeKeys(Obj& o, const std::string& fp, int dim, const std::filesystem::path& baseDir, SolidInput& in,
+                          Problems& p) {
+  in.translation = o.vec("translation", dim, {}, Range::any());
+  {
+    Obj rot(p, o.get("rotation"), fp + "/rotation");
+    in.angle = rot.number("angle", 0, Range::any());
+    if (dim == 3) in.rotationAxis = rot.vec("axis", 3, {0, 0, 1}, Range::any());
+  }
+  in.scale = o.number("scale", 1, Range::any());
+  std::string file;
+  if (in.shape == "polygon") {
+    if (!o.has("points")) p.add(fp + "/points", "is required (an array of [x, y] corners)");
+    o.array("points", [&](const json& q, const std::string& qp) {
+      if (!q.is_array() || q.size() != 2) {
+        p.add(qp, "must be an array of 2 numbers (a corner), got " +
+                      (q.is_array() ? std::to_string(q.size()) + " elements" : describe(q)));
+        return;
+      }
+      Vec3d c{};
+      for (std::size_t k = 0; k < 2; ++k) c[k] = o.numberValue(q[k], qp + "/" + std::to_string(k), 0, Range::any());
+      in.points.push_back(c);
+    });
+  } else if (in.shape == "mesh") {
+    file = o.string("file", "");
+    if (!o.has("file")) p.add(fp + "/file", "is required (a mesh file: OBJ, STL, PLY; relative to the scene file)");
+    in.file = std::filesystem::path(file).is_absolute() ? std::filesystem::path(file) : baseDir / file;
+    in.voxelSize = o.number("voxel_size", 0, Range::atLeast(0), false, "(0: the particle spacing)");
+  }
+  return file;
+}
 
 void readHeader(Obj& root, SceneDesc& s, Problems& p, const std::string& defaultName) {
   s.name = root.string("name", defaultName);
@@ -212,22 +261,32 @@ void readDomain(Obj& root, SceneDesc& s, Problems& p, ReadState& st) {
   st.domainOk = p.size() == before;
 }
 
-void readFluids(Obj& root, SceneDesc& s, Problems& p, ReadState& st) {
+void readFluids(Obj& root, SceneDesc& s, Problems& p, ReadState& st, const std::filesystem::path& baseDir) {
   const int dim = s.dimension;
   const double dx = s.particleSpacing > 0 && std::isfinite(s.particleSpacing) ? s.particleSpacing : 0;
   root.array("fluids", [&](const json& f, const std::string& fp) {
     const std::size_t before = p.size();
     Obj o(p, &f, fp);
     FluidBlockDesc b;
-    const std::string shape = o.string("shape", "box", {"box", dim == 2 ? "disc" : "sphere"});
-    b.shape = shape == "box" ? FluidBlockDesc::Shape::Box : FluidBlockDesc::Shape::Sphere;
+    SolidInput in;
+    const std::string shape =
+        o.string("shape", "box", {"box", dim == 2 ? "disc" : "sphere", dim == 2 ? "polygon" : "mesh"});
+    b.shapeName = shape;
+    b.shape = shape == "box"                         ? FluidBlockDesc::Shape::Box
+              : shape == "disc" || shape == "sphere" ? FluidBlockDesc::Shape::Sphere
+                                                     : FluidBlockDesc::Shape::Solid;
     if (b.shape == FluidBlockDesc::Shape::Box) {
       b.min = o.vec("min", dim, {}, Range::any(), true);
       b.max = o.vec("max", dim, {}, Range::any(), true);
-    } else {
+    } else if (b.shape == FluidBlockDesc::Shape::Sphere) {
       b.center = o.vec("center", dim, {}, Range::any(), true);
       b.radius = o.number("radius", 0, Range::positive(), true);
+    } else {
+      // the inside of a polygon or a closed mesh, placed as a solid is (built after readCommon)
+      in.shape = shape;
+      readShapeKeys(o, fp, dim, baseDir, in, p);
     }
+    st.fluidShapes.push_back(in);
     b.spacing = o.number("spacing", dx, Range::positive());
     b.restDensity = o.number("rest_density", 1000, Range::positive());
     b.velocity = o.vec("velocity", dim, {}, Range::any());
@@ -235,19 +294,6 @@ void readFluids(Obj& root, SceneDesc& s, Problems& p, ReadState& st) {
     st.fluidOk.push_back(p.size() == before);
   });
 }
-
-/// What one entry of `solids` says, dimension-free (vectors as three numbers).
-struct SolidInput {
-  std::string shape;
-  Interior interior = Interior::Solid;
-  Vec3d min{}, max{}, center{}, point{}, normal{}, axis{0, 0, 1};
-  double radius = 0, height = 0, voxelSize = 0;
-  std::vector<Vec3d> points;
-  Vec3d translation{};
-  double angle = 0, scale = 1;
-  Vec3d rotationAxis{0, 0, 1};
-  std::filesystem::path file;
-};
 
 template <int D>
 Vec<D> vecOf(const Vec3d& v) {
@@ -382,13 +428,8 @@ void readSolids(Obj& root, SceneDesc& s, Problems& p, const std::filesystem::pat
     }
     in.shape = d.shape = o.string("shape", "", shapes);
     in.interior = o.string("inside", "solid", {"solid", "fluid"}) == "fluid" ? Interior::Fluid : Interior::Solid;
-    in.translation = o.vec("translation", dim, {}, Range::any());
-    {
-      Obj rot(p, o.get("rotation"), fp + "/rotation");
-      in.angle = rot.number("angle", 0, Range::any());
-      if (dim == 3) in.rotationAxis = rot.vec("axis", 3, {0, 0, 1}, Range::any());
-    }
-    in.scale = o.number("scale", 1, Range::any());
+    d.file = readShapeKeys(o, fp, dim, baseDir, in, p);
+    if (in.shape == "mesh") d.resolvedFile = in.file.string();
     if (in.shape == "box") {
       in.min = o.vec("min", dim, {}, Range::any(), true);
       in.max = o.vec("max", dim, {}, Range::any(), true);
@@ -402,24 +443,6 @@ void readSolids(Obj& root, SceneDesc& s, Problems& p, const std::filesystem::pat
     } else if (in.shape == "plane") {
       in.point = o.vec("point", dim, {}, Range::any(), true);
       in.normal = o.vec("normal", dim, {}, Range::any(), true);
-    } else if (in.shape == "polygon") {
-      if (!o.has("points")) p.add(fp + "/points", "is required (an array of [x, y] corners)");
-      o.array("points", [&](const json& q, const std::string& qp) {
-        if (!q.is_array() || q.size() != 2) {
-          p.add(qp, "must be an array of 2 numbers (a corner), got " +
-                        (q.is_array() ? std::to_string(q.size()) + " elements" : describe(q)));
-          return;
-        }
-        Vec3d c{};
-        for (std::size_t k = 0; k < 2; ++k) c[k] = o.numberValue(q[k], qp + "/" + std::to_string(k), 0, Range::any());
-        in.points.push_back(c);
-      });
-    } else if (in.shape == "mesh") {
-      d.file = o.string("file", "");
-      if (!o.has("file")) p.add(fp + "/file", "is required (a mesh file: OBJ, STL, PLY; relative to the scene file)");
-      in.file = std::filesystem::path(d.file).is_absolute() ? std::filesystem::path(d.file) : baseDir / d.file;
-      d.resolvedFile = in.file.string();
-      in.voxelSize = o.number("voxel_size", 0, Range::atLeast(0), false, "(0: the particle spacing)");
     }
     if (const json* mv = o.get("motion")) {
       Obj m(p, mv, fp + "/motion");
@@ -452,6 +475,25 @@ void readSolids(Obj& root, SceneDesc& s, Problems& p, const std::filesystem::pat
     }
     s.solids.push_back(std::move(d));
   });
+}
+
+/// The polygons and meshes of shaped fluid blocks, as solids (distance < 0 inside), once the
+/// spacing and the support radius are known; a geometry problem at the block's path.
+void buildFluidShapes(SceneDesc& s, Problems& p, ReadState& st) {
+  const double dx = s.particleSpacing, h = s.common.supportRadius;
+  for (std::size_t i = 0; i < s.fluids.size(); ++i) {
+    FluidBlockDesc& b = s.fluids[i];
+    if (b.shape != FluidBlockDesc::Shape::Solid || !st.fluidOk[i] || !(dx > 0 && h > 0 && std::isfinite(h))) continue;
+    try {
+      if (s.dimension == 2)
+        b.solid2 = buildSolid<2>(st.fluidShapes[i], dx, h);
+      else
+        b.solid3 = buildSolid<3>(st.fluidShapes[i], dx, h);
+    } catch (const GeometryError& e) {
+      p.add("/fluids/" + std::to_string(i) + (e.key.empty() ? "" : "/" + e.key), e.message);
+      st.fluidOk[i] = false;
+    }
+  }
 }
 
 void readEmitters(Obj& root, SceneDesc& s, Problems& p) {
@@ -593,6 +635,38 @@ void readOutput(Obj& root, SceneDesc& s, Problems& p) {
 
 // --- checks across parts, once the values themselves are known to be sane ---------------------
 
+/// Whether a polygon- or mesh-shaped block `a` or `b` (at least one) puts a lattice point where
+/// the other block puts one too: one of the shaped block's points inside the other block.
+template <int D>
+bool shapedBlocksOverlap(const FluidBlockDesc& a, const FluidBlockDesc& b, const SceneDesc& s, double tol) {
+  using Shape = FluidBlockDesc::Shape;
+  const FluidBlockDesc& shaped = a.shape == Shape::Solid ? a : b;
+  const FluidBlockDesc& other = a.shape == Shape::Solid ? b : a;
+  if (!shaped.solid<D>() || (other.shape == Shape::Solid && !other.solid<D>())) return false;
+  const auto in = [&](const Vec<D>& x) {
+    switch (other.shape) {
+      case Shape::Box:
+        for (int k = 0; k < D; ++k) {
+          const auto u = static_cast<std::size_t>(k);
+          if (!(x[k] > other.min[u] + tol && x[k] < other.max[u] - tol)) return false;
+        }
+        return true;
+      case Shape::Sphere: {
+        double d2 = 0;
+        for (int k = 0; k < D; ++k) d2 += std::pow(x[k] - other.center[static_cast<std::size_t>(k)], 2);
+        return std::sqrt(d2) < other.radius - tol;
+      }
+      case Shape::Solid:
+        return other.solid<D>()->distance(x) < 0;
+    }
+    return false;
+  };
+  bool hit = false;
+  forEachSolidPoint<D>(*shaped.solid<D>(), vecOf<D>(s.domainMin), static_cast<Real>(shaped.spacing),
+                       [&](const Vec<D>& x) { hit = hit || in(x); });
+  return hit;
+}
+
 void checkFluids(const SceneDesc& s, Problems& p, const ReadState& st, double tol) {
   const int dim = s.dimension;
   if (s.fluids.empty() && s.emitters.empty())
@@ -620,6 +694,30 @@ void checkFluids(const SceneDesc& s, Problems& p, const ReadState& st, double to
       if (ordered && st.domainOk && (!inside(b.min, s, tol) || !inside(b.max, s, tol)))
         p.add(fp, "fluid outside the domain: box " + vecText(b.min, dim) + " .. " + vecText(b.max, dim) +
                       " is not inside the domain " + vecText(s.domainMin, dim) + " .. " + vecText(s.domainMax, dim));
+    } else if (b.shape == FluidBlockDesc::Shape::Solid) {
+      // the shape's bounds (its surface as placed) inside the domain
+      Vec3d lo{}, hi{};
+      if (dim == 2 && b.solid2) {
+        const Aabb<2> a = b.solid2->surfaceBounds();
+        for (int k = 0; k < 2; ++k)
+          lo[static_cast<std::size_t>(k)] = a.min[k], hi[static_cast<std::size_t>(k)] = a.max[k];
+      } else if (dim == 3 && b.solid3) {
+        const Aabb<3> a = b.solid3->surfaceBounds();
+        for (int k = 0; k < 3; ++k)
+          lo[static_cast<std::size_t>(k)] = a.min[k], hi[static_cast<std::size_t>(k)] = a.max[k];
+      } else {
+        continue;
+      }
+      // the bounds are floats: written as such (0.1, not 0.10000000149)
+      const auto text = [&](const Vec3d& v) {
+        std::string t = "[";
+        for (int k = 0; k < dim; ++k)
+          t += (k ? "," : "") + formatNumber(static_cast<Real>(v[static_cast<std::size_t>(k)]));
+        return t + "]";
+      };
+      if (st.domainOk && (!inside(lo, s, tol) || !inside(hi, s, tol)))
+        p.add(fp, "fluid outside the domain: the " + b.shapeName + " spans " + text(lo) + " .. " + text(hi) +
+                      ", not inside the domain " + vecText(s.domainMin, dim) + " .. " + vecText(s.domainMax, dim));
     } else {
       Vec3d lo = b.center, hi = b.center;
       for (int k = 0; k < dim; ++k)
@@ -643,6 +741,8 @@ void checkFluids(const SceneDesc& s, Problems& p, const ReadState& st, double to
       return std::sqrt(d2) < ball.radius - tol;
     };
     using Shape = FluidBlockDesc::Shape;
+    if (a.shape == Shape::Solid || b.shape == Shape::Solid)
+      return dim == 2 ? shapedBlocksOverlap<2>(a, b, s, tol) : shapedBlocksOverlap<3>(a, b, s, tol);
     if (a.shape == Shape::Box && b.shape == Shape::Box) {
       for (int k = 0; k < dim; ++k) {
         const auto u = static_cast<std::size_t>(k);
@@ -897,12 +997,15 @@ std::string resolvedScene(SceneDesc& s, const json& doc) {
   r["domain"] = {{"min", vecJson(s.domainMin, dim)}, {"max", vecJson(s.domainMax, dim)}};
   r["particle_spacing"] = s.particleSpacing;
   r["fluids"] = json::array();
-  for (const auto& b : s.fluids) {
+  for (std::size_t i = 0; i < s.fluids.size(); ++i) {
+    const auto& b = s.fluids[i];
     json f;
     if (b.shape == FluidBlockDesc::Shape::Box) {
       f["shape"] = "box";
       f["min"] = vecJson(b.min, dim);
       f["max"] = vecJson(b.max, dim);
+    } else if (b.shape == FluidBlockDesc::Shape::Solid) {
+      f = doc.at("fluids").at(i);  // the polygon or mesh as written, as the solids are
     } else {
       f["shape"] = dim == 2 ? "disc" : "sphere";
       f["center"] = vecJson(b.center, dim);
@@ -999,12 +1102,13 @@ SceneDesc parseScene(std::string_view text, const std::string& source, const std
     readHeader(root, s, p, defaultName);
     readDomain(root, s, p, st);
     s.particleSpacing = root.number("particle_spacing", 0, Range::positive(), true);
-    readFluids(root, s, p, st);
+    readFluids(root, s, p, st, baseDir);
     readEmitters(root, s, p);
     readSinks(root, s, p);
     readProbes(root, s, p);
     s.hydrostaticStart = root.string("initial_pressure", "none", {"none", "hydrostatic"}) == "hydrostatic";
     readCommon(sec, s, p);
+    buildFluidShapes(s, p, st);
     readSolids(root, s, p, baseDir);
     readSolver(root, sec, s, p);
     readBoundary(root, s, p);

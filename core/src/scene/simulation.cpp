@@ -238,6 +238,9 @@ Simulation<D>::Simulation(SceneDesc sc) : SimulationBase(std::move(sc)) {
     const std::size_t first = P.size();
     if (b.shape == FluidBlockDesc::Shape::Box)
       addFluidBox<D>(P, toVec<D>(b.min), toVec<D>(b.max), r(b.spacing), common.restDensity, toVec<D>(b.velocity));
+    else if (b.shape == FluidBlockDesc::Shape::Solid)
+      addFluidSolid<D>(P, *b.template solid<D>(), toVec<D>(scene_.domainMin), r(b.spacing), common.restDensity,
+                       toVec<D>(b.velocity));
     else
       addFluidSphere<D>(P, toVec<D>(b.center), r(b.radius), r(b.spacing), common.restDensity, toVec<D>(b.velocity));
     // particles that would start inside a solid (the count is the loader's, SceneDesc)

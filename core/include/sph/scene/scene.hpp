@@ -28,11 +28,23 @@ class SceneError : public std::runtime_error {
 };
 
 struct FluidBlockDesc {
-  enum class Shape { Box, Sphere };  ///< Sphere is a disc in 2D
+  /// Sphere is a disc in 2D; Solid is the inside of a polygon (2D) or a closed mesh (3D), filled on
+  /// the scene's lattice (domain min + (k + 1/2) spacing, forEachSolidPoint)
+  enum class Shape { Box, Sphere, Solid };
   Shape shape = Shape::Box;
-  Vec3d min{}, max{};         ///< m, box corners (Box)
-  Vec3d center{};             ///< m (Sphere)
-  double radius = 0;          ///< m (Sphere)
+  Vec3d min{}, max{};                      ///< m, box corners (Box)
+  Vec3d center{};                          ///< m (Sphere)
+  double radius = 0;                       ///< m (Sphere)
+  std::string shapeName;                   ///< as written: "box", "disc", "sphere", "polygon" or "mesh"
+  std::shared_ptr<const Solid<2>> solid2;  ///< Solid, built when dimension == 2
+  std::shared_ptr<const Solid<3>> solid3;  ///< Solid, built when dimension == 3
+  template <int D>
+  const Solid<D>* solid() const {
+    if constexpr (D == 2)
+      return solid2.get();
+    else
+      return solid3.get();
+  }
   double spacing = 0;         ///< m, lattice spacing of the particles
   double restDensity = 1000;  ///< kg/m^3
   Vec3d velocity{};           ///< m/s, initial velocity
