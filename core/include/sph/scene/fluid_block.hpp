@@ -38,6 +38,19 @@ std::size_t forEachBoxPoint(const Vec<D>& lo, const Vec<D>& hi, Real spacing, F&
   return total;
 }
 
+/// f(x) adding a particle at x of a block's lattice: mass rho0 spacing^D, density rho0.
+template <int D>
+auto particleAdder(ParticleSet<D>& set, Real spacing, Real restDensity, const Vec<D>& velocity) {
+  return [&set, velocity, restDensity, mass = restDensity * cellVolume<D>(spacing)](const Vec<D>& x) {
+    ParticleInit<D> p;
+    p.position = x;
+    p.velocity = velocity;
+    p.mass = mass;
+    p.density = restDensity;
+    set.add(p);
+  };
+}
+
 template <int D>
 std::size_t addFluidBox(ParticleSet<D>& set, const Vec<D>& lo, const Vec<D>& hi, Real spacing, Real restDensity,
                         const Vec<D>& velocity = Vec<D>(0)) {
@@ -48,15 +61,7 @@ std::size_t addFluidBox(ParticleSet<D>& set, const Vec<D>& lo, const Vec<D>& hi,
     total *= static_cast<std::size_t>(c);
   }
   set.reserve(set.size() + total);
-  const Real mass = restDensity * cellVolume<D>(spacing);
-  return forEachBoxPoint<D>(lo, hi, spacing, [&](const Vec<D>& x) {
-    ParticleInit<D> p;
-    p.position = x;
-    p.velocity = velocity;
-    p.mass = mass;
-    p.density = restDensity;
-    set.add(p);
-  });
+  return forEachBoxPoint<D>(lo, hi, spacing, particleAdder<D>(set, spacing, restDensity, velocity));
 }
 
 /// Calls f(x) for the lattice points x = center + k spacing (k integer per axis) with
@@ -86,17 +91,9 @@ void forEachSpherePoint(const Vec<D>& center, Real radius, Real spacing, F&& f) 
 template <int D>
 std::size_t addFluidSphere(ParticleSet<D>& set, const Vec<D>& center, Real radius, Real spacing, Real restDensity,
                            const Vec<D>& velocity = Vec<D>(0)) {
-  const Real mass = restDensity * cellVolume<D>(spacing);
+  const auto add = particleAdder<D>(set, spacing, restDensity, velocity);
   std::size_t added = 0;
-  forEachSpherePoint<D>(center, radius, spacing, [&](const Vec<D>& x) {
-    ParticleInit<D> p;
-    p.position = x;
-    p.velocity = velocity;
-    p.mass = mass;
-    p.density = restDensity;
-    set.add(p);
-    ++added;
-  });
+  forEachSpherePoint<D>(center, radius, spacing, [&](const Vec<D>& x) { add(x), ++added; });
   return added;
 }
 
@@ -136,15 +133,7 @@ std::size_t forEachSolidPoint(const Solid<D>& shape, const Vec<D>& origin, Real 
 template <int D>
 std::size_t addFluidSolid(ParticleSet<D>& set, const Solid<D>& shape, const Vec<D>& origin, Real spacing,
                           Real restDensity, const Vec<D>& velocity = Vec<D>(0)) {
-  const Real mass = restDensity * cellVolume<D>(spacing);
-  return forEachSolidPoint<D>(shape, origin, spacing, [&](const Vec<D>& x) {
-    ParticleInit<D> p;
-    p.position = x;
-    p.velocity = velocity;
-    p.mass = mass;
-    p.density = restDensity;
-    set.add(p);
-  });
+  return forEachSolidPoint<D>(shape, origin, spacing, particleAdder<D>(set, spacing, restDensity, velocity));
 }
 
 /// The offsets of one emitted layer: lattice points of spacing dx on the nozzle, a segment of
