@@ -47,7 +47,16 @@ int printParamTables(int dimension) {
 }
 
 int info(const InfoOptions& o) {
-  if (o.params) return printParamTables(o.dimension);
+  if (o.params) {
+    // the table is of the defaults: a scene or --set would be silently ignored
+    if (!o.scene.empty() || !o.sets.empty()) {
+      error(
+          "info --params prints every parameter's default and takes no scene or --set (--dimension 2 for a 2D "
+          "scene's defaults); without --params, info describes a scene");
+      return kBadInput;
+    }
+    return printParamTables(o.dimension);
+  }
   auto scene = loadScene(o.scene, o.sets);
   if (!scene) {
     std::printf("validation            FAILED (see the problems above)\n");

@@ -178,6 +178,9 @@ def test_version_help_usage(tmp):
     rc, out, err = sphkit("bench", "--dim", 2, "--particles", 1000, "--solver", "nope", "--steps", 1)
     check(rc == 2 and '"wcsph"' in err and '"dfsph"' in err and '"pbf"' in err and "nope" in err,
           f"bench --solver nope should exit 2 naming the solvers, got {rc}: {err}")
+    # info --params lists the defaults: a scene given with it was ignored without a word
+    rc, out, err = sphkit("info", "--params", SCENES / "dam_break_2d.json")
+    check(rc == 2 and "takes no scene" in err and not out, f"info --params SCENE: exit {rc}, {err}")
     # an unknown command is named, with the known ones (it read "A subcommand is required")
     rc, out, err = sphkit("frobnicate")
     check(rc == 2 and "unknown command 'frobnicate'; the commands are run, info, validate, bench" in err,

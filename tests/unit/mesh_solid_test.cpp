@@ -359,6 +359,9 @@ TEST(MeshSolidTest, BadFilesAreRefusedWithTheirProblem) {
                         "has 684");
   write("stub.stl", std::string(40, 'x'));
   EXPECT_GEOMETRY_ERROR(load("stub.stl"), "file", "84 bytes of header and triangle count, this file has 40");
+  // a vertex at infinity named by its coordinates as written (it read "(inf, -nan, -nan)")
+  write("inf.obj", "v 0 0 0\nv inf 1 1\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  EXPECT_GEOMETRY_ERROR(load("inf.obj"), "file", "(inf, 1, 1)");
   test::writeMesh(test::openCube(), dir.file("open.stl"), MeshFormat::StlAscii);
   EXPECT_GEOMETRY_ERROR(load("open.stl"), "file", "is not closed: 4 open edges");
   test::writeMesh(test::flippedCube(), dir.file("flipped.obj"), MeshFormat::Obj);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <assimp/Importer.hpp>
 #include <cctype>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -26,7 +27,11 @@ void collect(const aiScene& scene, const aiNode& n, const aiMatrix4x4& parent, T
     const aiMesh& m = *scene.mMeshes[n.mMeshes[k]];
     const auto base = static_cast<std::uint32_t>(out.vertices.size());
     for (unsigned i = 0; i < m.mNumVertices; ++i) {
-      const aiVector3D p = xf * m.mVertices[i];
+      // a vertex at inf or NaN is kept as the file wrote it: through the transform its other
+      // coordinates became NaN (0 x inf), and the message showed (inf, -nan, -nan) for "inf 1 1"
+      const aiVector3D& v = m.mVertices[i];
+      const bool finite = std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+      const aiVector3D p = finite ? xf * v : v;
       out.vertices.emplace_back(p.x, p.y, p.z);
     }
     for (unsigned i = 0; i < m.mNumFaces; ++i) {
