@@ -548,7 +548,9 @@ int runScene(const RunOptions& o) {
       return kBadInput;
     }
   }
-  const bool isDefault = o.out.empty() && scene->outputFolder.empty();
+  // the folder the run picks itself (no --out): out/<name>, or the folder the scene names for its
+  // own runs; a second run of the scene replaces the first there (only --out needs --force)
+  const bool isDefault = o.out.empty();
   const fs::path outDir = !o.out.empty()                 ? fs::path(o.out)
                           : !scene->outputFolder.empty() ? fs::path(scene->outputFolder)
                                                          : fs::path("out") / scene->name;

@@ -557,6 +557,10 @@ def test_interrupt_and_output_folder(tmp):
         out, _ = run_ok("run", "--end-time", 0.01, "--quiet", cwd=tmp)
         check("out/dam_break_2d" in out, f"default output folder in the summary: {out}")
     check(len(list((tmp / "out" / "dam_break_2d").glob("frame_*.vtu"))) == 2, "frames at t = 0 and at the end, 0.01 s")
+    # so do two runs of a scene that names its own output.folder (the second needed --force)
+    for _ in range(2):
+        run_ok("run", "--end-time", 0.01, "--set", f"output.folder=\"{tmp / 'own'}\"", "--quiet")
+    check(len(list((tmp / "own").glob("frame_*.vtu"))) == 2, "the scene's own folder, run twice")
     # another scene into that folder, or an explicit --out there, needs --force
     rc, _, err = sphkit("run", SCENES / "hydrostatic_2d.json", "--max-steps", 1, "--out", tmp / "out" / "dam_break_2d", "--quiet")
     check(rc == 2 and "not empty" in err and "dam_break_2d" in err, f"foreign run: {rc} {err}")
