@@ -219,6 +219,9 @@ TEST(SolidMotion, SceneKeysAndTheirErrors) {
   EXPECT_TRUE(hasProblem(problemsOf(kTank2D, with(R"({"translation": {"type": "constant", "velocity": [1, 0]},
                                                        "spin": 1})")),
                          "/solids/0/motion/spin: unknown key"));
+  // a nozzle inside a solid would emit into it
+  EXPECT_TRUE(hasProblem(problemsOf(kTank2D, {R"(emitters=[{"position": [0.5, 0.2], "speed": 1, "radius": 0.03}])"}),
+                         "/emitters/0/position: inside /solids/0: the nozzle would emit into the solid"));
   // a motion that carries the solid out of the domain (1 m/s for the tank's run)
   EXPECT_TRUE(hasProblem(problemsOf(kTank2D, with(R"({"translation": {"type": "constant", "velocity": [1, 0]}})")),
                          "/solids/0/motion: the motion leaves the domain: at t = "));
@@ -379,6 +382,18 @@ TEST(SolidScene, FluidBlocksShapedByPolygonsAndMeshes) {
                          "/fluids/1: overlaps /fluids/0"));
   EXPECT_NO_THROW(parseScene(tank, "t", {R"(fluids=[{"min": [0, 0], "max": [0.1, 0.1]},
                                             {"shape": "polygon", "points": [[0.1, 0.1], [0.5, 0.1], [0.1, 0.3]]}])"}));
+  // with a solid in it: the shaped block's own points are the ones counted as dropped (the
+  // square's points within the disc of radius 0.05 + the skin 0.005 about (0.3, 0.2): counted here)
+  const SceneDesc holed =
+      parseScene(tank, "t", {square, R"(solids=[{"shape": "sphere", "center": [0.3, 0.2], "radius": 0.05}])"});
+  std::size_t inHole = 0;
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 10; ++j) {
+      const double x = 0.1 + (i + 0.5) * 0.02 - 0.3, y = 0.1 + (j + 0.5) * 0.02 - 0.2;
+      if (x * x + y * y < 0.055 * 0.055 * (1 - 1e-6)) ++inHole;
+    }
+  EXPECT_EQ(holed.blockParticlesInSolids[0], inHole);
+  EXPECT_EQ(makeSimulation(holed)->particleCount(), 200u - inHole);
 
   // 3D: a box mesh on the lattice's cell faces gives the box block; a sphere mesh the analytic
   // sphere's volume

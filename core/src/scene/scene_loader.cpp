@@ -947,6 +947,8 @@ void checkSolidsIn(SceneDesc& s, Problems& p) {
     };
     if (b.shape == FluidBlockDesc::Shape::Box)
       forEachBoxPoint<D>(vecOf<D>(b.min), vecOf<D>(b.max), static_cast<Real>(b.spacing), count);
+    else if (b.shape == FluidBlockDesc::Shape::Solid)
+      forEachSolidPoint<D>(*b.template solid<D>(), vecOf<D>(s.domainMin), static_cast<Real>(b.spacing), count);
     else
       forEachSpherePoint<D>(vecOf<D>(b.center), static_cast<Real>(b.radius), static_cast<Real>(b.spacing), count);
     s.blockParticlesInSolids[i] = in;
@@ -954,6 +956,15 @@ void checkSolidsIn(SceneDesc& s, Problems& p) {
       p.add("/fluids/" + std::to_string(i),
             "fluid entirely inside solids: all " + std::to_string(n) + " particles of the block start inside /solids");
   }
+  // a nozzle inside a solid would emit into it (the safety net then pushes each particle out)
+  for (std::size_t e = 0; e < s.emitters.size(); ++e)
+    for (std::size_t k = 0; k < solids.size(); ++k)
+      if (solids[k].distance(vecOf<D>(s.emitters[e].position)) < 0) {
+        p.add("/emitters/" + std::to_string(e) + "/position", "inside /solids/" + std::to_string(k) +
+                                                                  ": the nozzle would emit into the solid, got " +
+                                                                  vecText(s.emitters[e].position, D));
+        break;
+      }
 }
 
 void checkSolids(SceneDesc& s, Problems& p) {
