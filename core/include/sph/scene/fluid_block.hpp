@@ -97,35 +97,17 @@ std::size_t addFluidSphere(ParticleSet<D>& set, const Vec<D>& center, Real radiu
   return added;
 }
 
-/// Calls f(x) for the points x = origin + (k + 1/2) spacing (k integer per axis; axis 0 fastest)
-/// inside `shape` (distance < 0, its material): a fluid block shaped by a polygon or a mesh, each
-/// point standing for one spacing^D cell. Returns their number; calls nothing for an unbounded
-/// shape. With the domain's min as origin, a polygon or mesh box on the lattice's faces gives the
-/// points of the box block with its corners.
+/// Calls f(x) for the points x = origin + (k + 1/2) spacing (k integer per axis) inside `shape`
+/// (distance < 0, its material), in Solid::fillLattice's fixed order: a fluid block shaped by a
+/// polygon or a mesh, each point standing for one spacing^D cell. Returns their number; calls
+/// nothing for an unbounded shape. With the domain's min as origin, a polygon or mesh box on the
+/// lattice's faces gives the points of the box block with its corners.
 template <int D, class F>
 std::size_t forEachSolidPoint(const Solid<D>& shape, const Vec<D>& origin, Real spacing, F&& f) {
-  const Aabb<D> b = shape.surfaceBounds();
-  if (!b.bounded()) return 0;
-  IVec<D> lo, count;
-  std::size_t total = 1;
-  for (int k = 0; k < D; ++k) {
-    lo[k] = static_cast<int>(std::floor((b.min[k] - origin[k]) / spacing - Real(0.5)));
-    const int hi = static_cast<int>(std::ceil((b.max[k] - origin[k]) / spacing - Real(0.5)));
-    count[k] = hi - lo[k] + 1;
-    total *= static_cast<std::size_t>(count[k]);
-  }
-  std::size_t n = 0;
-  for (std::size_t m = 0; m < total; ++m) {
-    std::size_t rest = m;
-    Vec<D> x;
-    for (int k = 0; k < D; ++k) {
-      const int i = lo[k] + static_cast<int>(rest % static_cast<std::size_t>(count[k]));
-      rest /= static_cast<std::size_t>(count[k]);
-      x[k] = origin[k] + (static_cast<Real>(i) + Real(0.5)) * spacing;
-    }
-    if (shape.distance(x) < 0) f(x), ++n;
-  }
-  return n;
+  if (!shape.bounded()) return 0;
+  const std::vector<Vec<D>> points = shape.fillLattice(Lattice<D>{spacing, origin});
+  for (const Vec<D>& x : points) f(x);
+  return points.size();
 }
 
 /// Fills the inside of `shape` with particles on the lattice of forEachSolidPoint. Mass = rho0
